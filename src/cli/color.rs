@@ -1,0 +1,186 @@
+//! `lumina color convert` and `lumina color mix`.
+
+use super::{CliError, warn};
+use crate::color::{HueMethod, Model, Rgb, mix, parse_literal};
+use clap::{Args, Subcommand};
+use std::io::{self, BufRead, Write};
+
+/// How far a converted color may stray outside the RGB cube before it is
+/// reported: rounding in the CIE matrices moves the cube's faces by ~1e-15.
+const GAMUT_EPS: f64 = 1e-9;
+
+#[derive(Debug, Subcommand)]
+pub(super) enum ColorCommand {
+    /// Convert colors from one model to another. With no numbers, reads
+    /// standard input: one color per line, three numbers separated by
+    /// spaces or commas; blank lines and lines starting with '#' are skipped.
+    Convert(ConvertArgs),
+    /// Interpolate between two colors in a model.
+    Mix(MixArgs),
+}
+
+#[derive(Debug, Args)]
+pub(super) struct ConvertArgs {
+    /// Model of the input: rgb cmy yiq hsv hls linear xyz lab oklab oklch.
+    #[arg(long, value_name = "M")]
+    from: Model,
+    /// Model of the output.
+    #[arg(long, value_name = "M")]
+    to: Model,
+    /// Clamp results outside the RGB cube instead of warning.
+    #[arg(long)]
+    clamp: bool,
+    /// The three components of one color.
+    #[arg(value_name = "A B C", allow_negative_numbers = true, num_args = 0..)]
+    components: Vec<String>,
+}
+
+#[derive(Debug, Args)]
+pub(super) struct MixArgs {
+    /// The model to interpolate in.
+    #[arg(long, value_name = "M")]
+    space: Model,
+    /// Where between the colors: 0 is C1, 1 is C2.
+    #[arg(long = "t", value_name = "T", allow_negative_numbers = true)]
+    t: Option<String>,
+    /// The way round the hue circle, for hsv, hls and oklch.
+    #[arg(long, value_name = "METHOD", default_value = "shorter")]
+    hue: HueMethod,
+    /// Print N evenly spaced steps from C1 to C2 (N >= 2); --t is ignored.
+    #[arg(long, value_name = "N")]
+    steps: Option<usize>,
+    /// Clamp results outside the RGB cube instead of warning.
+    #[arg(long)]
+    clamp: bool,
+    /// First color: MODEL:a,b,c (e.g. hsv:120,1,1) or #rrggbb.
+    c1: String,
+    /// Second color.
+    c2: String,
+}
+
+pub(super) fn run(cmd: ColorCommand) -> Result<(), CliError> {
+    match cmd {
+        ColorCommand::Convert(args) => convert(args),
+        ColorCommand::Mix(args) => mix_cmd(args),
+    }
+}
+
+fn convert(args: ConvertArgs) -> Result<(), CliError> {
+    // Every input is parsed and checked before anything is printed, so a bad
+    // line never leaves half an answer behind.
+    let colors: Vec<(String, [f64; 3])> = if args.components.is_empty() {
+        read_stdin_colors(args.from)?
+    } else {
+        let words: Vec<&str> = args.components.iter().map(String::as_str).collect();
+        let c = parse_components(&words, args.from)
+            .map_err(|e| CliError::msg(format!("command line: {e}")))?;
+        vec![("the command-line color".to_string(), c)]
+    };
+    let mut out = io::stdout().lock();
+    for (label, c) in colors {
+        let rgb = gamut(args.from.to_rgb(c), args.clamp, &label);
+        writeln!(out, "{}", format_triple(args.to.from_rgb(rgb)))?;
+    }
+    Ok(())
+}
+
+/// Reads colors from standard input, labelled with their line numbers.
+fn read_stdin_colors(model: Model) -> Result<Vec<(String, [f64; 3])>, CliError> {
+    let mut colors = Vec::new();
+    for (i, line) in io::stdin().lock().lines().enumerate() {
+        let line_no = i + 1;
+        let line =
+            line.map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
+        let text = line.trim();
+        if text.is_empty() || text.starts_with('#') {
+            continue;
+        }
+        let words: Vec<&str> = text
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|w| !w.is_empty())
+            .collect();
+        let c = parse_components(&words, model)
+            .map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
+        colors.push((format!("standard input line {line_no}"), c));
+    }
+    Ok(colors)
+}
+
+/// Three numbers, range-checked for `model`.
+fn parse_components(words: &[&str], model: Model) -> Result<[f64; 3], String> {
+    if words.len() != 3 {
+        return Err(format!(
+            "expected 3 numbers ({model} components), got {}: '{}'",
+            words.len(),
+            words.join(" ")
+        ));
+    }
+    let mut c = [0.0; 3];
+    for (x, w) in c.iter_mut().zip(words) {
+        *x = w.parse().map_err(|_| format!("'{w}' is not a number"))?;
+    }
+    model.check(c).map_err(|e| e.to_string())?;
+    Ok(c)
+}
+
+/// A color outside the RGB cube is kept as computed and reported, or
+/// clamped when asked: never a silent clamp.
+fn gamut(rgb: Rgb, clamp: bool, label: &str) -> Rgb {
+    if rgb.in_gamut(GAMUT_EPS) {
+        return rgb;
+    }
+    if clamp {
+        return rgb.clamped();
+    }
+    warn(format_args!(
+        "{label}: outside the RGB cube (rgb {}), printed as computed (--clamp clamps it)",
+        format_triple(rgb.to_array())
+    ));
+    rgb
+}
+
+fn mix_cmd(args: MixArgs) -> Result<(), CliError> {
+    let c1 = parse_literal(&args.c1)?.to_rgb();
+    let c2 = parse_literal(&args.c2)?.to_rgb();
+    let ts: Vec<f64> = match (args.steps, &args.t) {
+        (Some(n), _) if n < 2 => {
+            return Err(CliError::msg(format!(
+                "--steps must be at least 2, got {n}"
+            )));
+        }
+        (Some(n), _) => (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
+        (None, Some(t)) => vec![parse_t(t)?],
+        (None, None) => return Err(CliError::msg("give --t T or --steps N".to_string())),
+    };
+    let mut out = io::stdout().lock();
+    for t in ts {
+        let coords = mix(c1, c2, t, args.space, args.hue);
+        let label = format!("t = {t}");
+        let raw = args.space.to_rgb(coords);
+        let rgb = gamut(raw, args.clamp, &label);
+        // A clamped result is another color: print it in the model too.
+        let coords = if rgb == raw {
+            coords
+        } else {
+            args.space.from_rgb(rgb)
+        };
+        writeln!(out, "{} {}", args.space, format_triple(coords))?;
+        writeln!(out, "rgb {}", format_triple(rgb.to_array()))?;
+    }
+    Ok(())
+}
+
+fn parse_t(text: &str) -> Result<f64, CliError> {
+    let t: f64 = text
+        .parse()
+        .map_err(|_| CliError::msg(format!("--t: '{text}' is not a number")))?;
+    if !(0.0..=1.0).contains(&t) {
+        return Err(CliError::msg(format!("--t: {text} is outside 0..1")));
+    }
+    Ok(t)
+}
+
+/// Shortest round-trip formatting, one space apart; -0 prints as 0.
+fn format_triple(c: [f64; 3]) -> String {
+    c.map(|x| format!("{}", x + 0.0)).join(" ")
+}

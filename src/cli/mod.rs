@@ -1,0 +1,86 @@
+//! The `lumina` command line: flags are parsed here (clap), validated into
+//! the library's types, and every failure leaves through one place, [`main`],
+//! as one line on stderr and exit code 2.
+
+mod color;
+
+use clap::{Parser, Subcommand};
+use std::fmt;
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(name = "lumina", version, about = "A renderer of light in images")]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Convert colors between models and interpolate in a model.
+    #[command(subcommand)]
+    Color(color::ColorCommand),
+}
+
+/// A failure that ends the command: printed as `lumina: error: …`.
+#[derive(Debug)]
+pub enum CliError {
+    Message(String),
+    /// Standard output was closed by the reader (`lumina … | head`): not
+    /// an error of ours, so the command ends quietly.
+    BrokenPipe,
+}
+
+impl CliError {
+    pub(crate) fn msg(text: impl Into<String>) -> Self {
+        CliError::Message(text.into())
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Message(m) => f.write_str(m),
+            CliError::BrokenPipe => f.write_str("broken pipe"),
+        }
+    }
+}
+
+impl From<io::Error> for CliError {
+    fn from(e: io::Error) -> Self {
+        if e.kind() == io::ErrorKind::BrokenPipe {
+            CliError::BrokenPipe
+        } else {
+            CliError::msg(e.to_string())
+        }
+    }
+}
+
+impl From<crate::color::LiteralError> for CliError {
+    fn from(e: crate::color::LiteralError) -> Self {
+        CliError::msg(e.to_string())
+    }
+}
+
+/// Prints a warning: something the user should know that does not stop the
+/// command.
+pub(crate) fn warn(msg: impl fmt::Display) {
+    eprintln!("lumina: warning: {msg}");
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Color(cmd) => color::run(cmd),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = io::stdout().flush();
+            eprintln!("lumina: error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! lumina renders light: color models, the fixed-function lighting
+//! equation, and flat, Gouraud and Phong shading of triangle meshes, on the
+//! CPU, exactly to the equations.
+//!
+//! The color library ([`color`]) stands on its own.
+
+pub mod cli;
+pub mod color;
