@@ -6,3 +6,5 @@
 
 pub mod cli;
 pub mod color;
+pub mod lighting;
+pub mod mesh;

@@ -1,0 +1,16 @@
+//! The lighting equation and what it reads: materials, lights, and the
+//! light model (OpenGL 2.1 fixed-function, §2.14.1).
+//!
+//! Everything is in world space and f32, as a GPU evaluates it. The shading
+//! models differ only in *where* they call [`shade`]: once per triangle
+//! (flat), per vertex (Gouraud) or per pixel (Phong).
+
+mod color;
+mod equation;
+mod light;
+mod material;
+
+pub use color::Color;
+pub use equation::{Environment, Viewer, shade};
+pub use light::{Light, LightKind, LightingModel, SpecularModel};
+pub use material::{Material, MaterialPatch};

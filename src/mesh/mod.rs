@@ -1,0 +1,153 @@
+//! Meshes as the files hold them: positions, triangles (polygons split as a
+//! fan from their first corner), the file's normals if any, and materials.
+//!
+//! Everything here is in the file's own (object) space and in the file's
+//! order; the pipeline transforms and draws it. Loaders check what they
+//! read (indices in range, finite coordinates, counts that fit the data)
+//! before allocating, and report errors with the file, line or byte
+//! offset, and the reason.
+
+mod error;
+mod mtl;
+mod normals;
+mod obj;
+mod ply;
+mod read;
+mod stl;
+mod text;
+
+pub use error::MeshError;
+pub use normals::{NormalWeighting, computed_normals};
+
+use crate::lighting::MaterialPatch;
+use glam::DVec3;
+use std::path::Path;
+
+/// Marks a triangle corner without a normal of its own in the file.
+pub const NO_NORMAL: u32 = u32::MAX;
+/// Marks a triangle that uses the default material.
+pub const NO_MATERIAL: u32 = u32::MAX;
+
+/// A triangle mesh as read from a file.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    /// Vertex positions, object space.
+    pub positions: Vec<DVec3>,
+    /// Triangles as indices into `positions`, in file order.
+    pub triangles: Vec<[u32; 3]>,
+    /// The file's normals, if it has any.
+    pub normals: Option<FileNormals>,
+    /// Per triangle, an index into `materials`, or [`NO_MATERIAL`].
+    pub triangle_materials: Vec<u32>,
+    /// The materials the file names (OBJ `usemtl` with its `.mtl`).
+    pub materials: Vec<MaterialPatch>,
+}
+
+/// Normals given by the file, indexed per triangle corner.
+#[derive(Clone, Debug, Default)]
+pub struct FileNormals {
+    pub normals: Vec<DVec3>,
+    /// Per triangle corner, an index into `normals` or [`NO_NORMAL`].
+    pub corners: Vec<[u32; 3]>,
+}
+
+/// The mesh formats lumina reads, chosen by file name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    Obj,
+    Ply,
+    Stl,
+}
+
+impl MeshFormat {
+    /// The format of a file name, and whether it is gzip-compressed.
+    pub fn of(path: &Path) -> Option<(MeshFormat, bool)> {
+        let name = path.file_name()?.to_str()?.to_ascii_lowercase();
+        let (stem, gz) = match name.strip_suffix(".gz") {
+            Some(stem) => (stem.to_string(), true),
+            None => (name, false),
+        };
+        let format = match stem.rsplit_once('.')?.1 {
+            "obj" if !gz => MeshFormat::Obj,
+            "ply" => MeshFormat::Ply,
+            "stl" => MeshFormat::Stl,
+            _ => return None,
+        };
+        Some((format, gz))
+    }
+}
+
+/// Reads a mesh file (`.obj`, `.ply`, `.stl`, `.ply.gz`, `.stl.gz`).
+/// Problems that do not stop the load (an undefined `usemtl`) are pushed
+/// onto `warnings`.
+pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
+    let Some((format, gz)) = MeshFormat::of(path) else {
+        return Err(MeshError::at(
+            path,
+            "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)",
+        ));
+    };
+    let bytes = read::read_file(path, gz)?;
+    let mesh = match format {
+        MeshFormat::Obj => obj::parse(path, &bytes, warnings)?,
+        MeshFormat::Ply => ply::parse(path, &bytes)?,
+        MeshFormat::Stl => stl::parse(path, &bytes)?,
+    };
+    mesh.check(path)?;
+    Ok(mesh)
+}
+
+impl Mesh {
+    /// The checks every format shares: at least one triangle, finite
+    /// coordinates and normals.
+    fn check(&self, path: &Path) -> Result<(), MeshError> {
+        if self.triangles.is_empty() {
+            return Err(MeshError::at(path, "the mesh has no triangles"));
+        }
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::at(
+                path,
+                format!("vertex {} has a non-finite coordinate", i + 1),
+            ));
+        }
+        if let Some(n) = &self.normals {
+            if let Some(i) = n.normals.iter().position(|p| !p.is_finite()) {
+                return Err(MeshError::at(
+                    path,
+                    format!("normal {} has a non-finite component", i + 1),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Splits a polygon's corners into a fan of triangles from its first corner.
+pub(crate) fn fan<T: Copy>(corners: &[T], mut emit: impl FnMut([T; 3])) {
+    for k in 1..corners.len().saturating_sub(1) {
+        emit([corners[0], corners[k], corners[k + 1]]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_by_name() {
+        let f = |s: &str| MeshFormat::of(Path::new(s));
+        assert_eq!(f("a/b.OBJ"), Some((MeshFormat::Obj, false)));
+        assert_eq!(f("dragon.ply.gz"), Some((MeshFormat::Ply, true)));
+        assert_eq!(f("x.stl"), Some((MeshFormat::Stl, false)));
+        assert_eq!(f("x.obj.gz"), None);
+        assert_eq!(f("x.off"), None);
+        assert_eq!(f("noext"), None);
+    }
+
+    #[test]
+    fn fan_from_first_corner() {
+        let mut out = vec![];
+        fan(&[0, 1, 2, 3, 4], |t| out.push(t));
+        assert_eq!(out, vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
+    }
+}

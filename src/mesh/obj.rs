@@ -1,0 +1,163 @@
+//! Wavefront OBJ: `v`, `vn`, `f` (every `v/vt/vn` form, negative indices),
+//! `mtllib` and `usemtl`. Other statements (`vt`, `o`, `g`, `s`, …) do not
+//! change how a mesh is lit, and are skipped.
+//!
+//! Hand-written rather than tobj: errors must name the line, a face corner
+//! without `vn` must fall back to the computed normal per corner, and an
+//! index out of range is an error, not a panic or a silent skip.
+
+use super::{FileNormals, Mesh, MeshError, NO_MATERIAL, NO_NORMAL, fan, mtl, text};
+use crate::lighting::MaterialPatch;
+use glam::DVec3;
+use std::collections::HashMap;
+use std::path::Path;
+
+pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
+    let mut mesh = Mesh::default();
+    let mut normals = Vec::new();
+    let mut corner_normals: Vec<[u32; 3]> = Vec::new();
+    let mut library: HashMap<String, MaterialPatch> = HashMap::new();
+    let mut used: Vec<String> = Vec::new();
+    let mut current = NO_MATERIAL;
+    let mut corners: Vec<(u32, u32)> = Vec::new();
+
+    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = i + 1;
+        let raw = raw.split(|&b| b == b'#').next().unwrap_or_default();
+        let text = String::from_utf8_lossy(raw);
+        let mut words = text.split_ascii_whitespace();
+        let Some(op) = words.next() else { continue };
+        let fail = |reason: String| MeshError::at_line(path, line, reason);
+        match op {
+            "v" | "vn" => {
+                let xyz: Vec<f64> = words
+                    .take(3)
+                    .map(|w| text::number(w.as_bytes()).filter(|x| x.is_finite()))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| fail(format!("'{op}' needs 3 finite numbers")))?;
+                if xyz.len() < 3 {
+                    return Err(fail(format!("'{op}' needs 3 finite numbers")));
+                }
+                let p = DVec3::new(xyz[0], xyz[1], xyz[2]);
+                if op == "v" { mesh.positions.push(p) } else { normals.push(p) }
+            }
+            "f" => {
+                corners.clear();
+                for w in words {
+                    corners.push(corner(w, mesh.positions.len(), normals.len()).map_err(fail)?);
+                }
+                if corners.len() < 3 {
+                    return Err(fail("a face needs at least 3 corners".into()));
+                }
+                fan(&corners, |[a, b, c]| {
+                    mesh.triangles.push([a.0, b.0, c.0]);
+                    corner_normals.push([a.1, b.1, c.1]);
+                    mesh.triangle_materials.push(current);
+                });
+            }
+            "mtllib" => {
+                let dir = path.parent().unwrap_or(Path::new("."));
+                for name in words {
+                    library.extend(mtl::parse_file(&dir.join(name))?);
+                }
+            }
+            "usemtl" => {
+                let name = words.collect::<Vec<_>>().join(" ");
+                current = match used.iter().position(|n| *n == name) {
+                    Some(k) => k as u32,
+                    None => {
+                        used.push(name);
+                        (used.len() - 1) as u32
+                    }
+                };
+            }
+            _ => {}
+        }
+    }
+
+    for name in &used {
+        let patch = library.get(name).copied().unwrap_or_else(|| {
+            warnings.push(format!(
+                "{}: usemtl '{name}' is not defined in a .mtl file: using the defaults",
+                path.display()
+            ));
+            MaterialPatch::default()
+        });
+        mesh.materials.push(patch);
+    }
+    if corner_normals.iter().flatten().any(|&n| n != NO_NORMAL) {
+        mesh.normals = Some(FileNormals { normals, corners: corner_normals });
+    }
+    Ok(mesh)
+}
+
+/// One face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based position
+/// index and normal index (or [`NO_NORMAL`]). Negative indices count back
+/// from the last element read so far.
+fn corner(word: &str, positions: usize, normals: usize) -> Result<(u32, u32), String> {
+    let fields: Vec<&str> = word.split('/').collect();
+    if fields.len() > 3 || fields[0].is_empty() {
+        return Err(format!("malformed face corner '{word}'"));
+    }
+    let resolve = |s: &str, count: usize, what: &str| -> Result<u32, String> {
+        let i: i64 = s.parse().map_err(|_| format!("malformed face corner '{word}'"))?;
+        let index = match i {
+            0 => return Err(format!("index 0 in face corner '{word}'")),
+            i if i > 0 => i - 1,
+            i => count as i64 + i,
+        };
+        if index < 0 || index >= count as i64 {
+            let plural = if what == "vertex" { "vertices" } else { "normals" };
+            return Err(format!("{what} index out of range in '{word}' ({count} {plural} defined)"));
+        }
+        Ok(index as u32)
+    };
+    let v = resolve(fields[0], positions, "vertex")?;
+    let n = match fields.get(2) {
+        Some(s) if !s.is_empty() => resolve(s, normals, "normal")?,
+        _ => NO_NORMAL,
+    };
+    Ok((v, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(s: &str) -> Result<Mesh, MeshError> {
+        parse(Path::new("t.obj"), s.as_bytes(), &mut vec![])
+    }
+
+    #[test]
+    fn quads_fan_and_normals_per_corner() {
+        let m = parse_str("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3 -1//1 # quad\n").unwrap();
+        assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+        let n = m.normals.unwrap();
+        assert_eq!(n.corners, vec![[0, 0, NO_NORMAL], [0, NO_NORMAL, 0]]);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let e = parse_str("v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap_err();
+        assert_eq!(e.to_string(), "t.obj:3: vertex index out of range in '3' (2 vertices defined)");
+        let e = parse_str("v 0 0\n").unwrap_err();
+        assert!(e.to_string().starts_with("t.obj:1: 'v' needs 3"), "{e}");
+        let e = parse_str("v 0 0 nan\n").unwrap_err();
+        assert!(e.to_string().starts_with("t.obj:1:"), "{e}");
+        let e = parse_str("v 0 0 0\nf 1 1\n").unwrap_err();
+        assert!(e.to_string().contains("at least 3 corners"), "{e}");
+        let e = parse_str("v 0 0 0\nf 0 1 1\n").unwrap_err();
+        assert!(e.to_string().contains("index 0"), "{e}");
+        let e = parse_str("v 0 0 0\nf 1//x 1 1\n").unwrap_err();
+        assert!(e.to_string().contains("malformed face corner"), "{e}");
+    }
+
+    #[test]
+    fn undefined_material_warns_and_uses_defaults() {
+        let mut w = vec![];
+        let m = parse(Path::new("t.obj"), b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl nope\nf 1 2 3\n", &mut w).unwrap();
+        assert_eq!(m.triangle_materials, vec![0]);
+        assert_eq!(m.materials, vec![MaterialPatch::default()]);
+        assert!(w[0].contains("usemtl 'nope'"), "{w:?}");
+    }
+}
