@@ -381,6 +381,8 @@ mod tests {
         let e = parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 x 0\n1 1 0 0\n0 1 0 0\n3 0 1 2\n").as_bytes()).unwrap_err();
         assert_eq!(e.to_string(), "q.ply:12: 'x' is not a number");
         let e = parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 0 0\n").as_bytes()).unwrap_err();
+        assert!(e.to_string().contains("declares 4 records"), "{e}");
+        let e = parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1").as_bytes()).unwrap_err();
         assert!(e.to_string().contains("unexpected end of data"), "{e}");
         let huge = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
         let e = parse(Path::new("h.ply"), huge.as_bytes()).unwrap_err();
