@@ -8,3 +8,4 @@ pub mod cli;
 pub mod color;
 pub mod lighting;
 pub mod mesh;
+pub mod scene;

@@ -1,0 +1,26 @@
+use std::fmt;
+use std::path::PathBuf;
+
+/// A scene file that cannot be rendered: the file, the line, the key and
+/// the reason, e.g. `scene.toml:4: [image] width: out of range 1..=16384, got 0`.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct SceneError {
+    pub path: PathBuf,
+    pub line: Option<usize>,
+    /// Where in the scene, e.g. `[[light]] #2 cutoff`.
+    pub key: Option<String>,
+    pub reason: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.path.display())?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, ": {key}")?;
+        }
+        write!(f, ": {}", self.reason)
+    }
+}

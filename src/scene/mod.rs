@@ -1,0 +1,189 @@
+//! The scene file (TOML, `../shared/spec/scene-format.md` in the project's
+//! history; see docs/SCENE.md): parsed into serde structs that keep every
+//! value's position ([`raw`]), then validated into the types below
+//! ([`validate`]), so that every error names the file, line and key.
+
+mod camera;
+mod error;
+mod raw;
+mod validate;
+
+pub use camera::{Camera, Projection};
+pub use error::SceneError;
+pub use validate::parse_scene;
+
+use crate::lighting::{Color, Light, LightingModel, MaterialPatch};
+use crate::mesh::NormalWeighting;
+use glam::{DMat4, DVec3};
+use std::path::{Path, PathBuf};
+
+/// The largest image side, in pixels.
+pub const MAX_SIZE: u32 = 16384;
+/// The largest supersampling factor per axis.
+pub const MAX_SAMPLES: u32 = 8;
+
+/// A validated scene: what to draw, with what lights, seen from where.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The scene file, for messages; meshes are resolved against its folder.
+    pub path: PathBuf,
+    pub image: ImageSettings,
+    pub camera: CameraSettings,
+    pub normals: NormalsMode,
+    pub normal_weighting: NormalWeighting,
+    pub lighting: LightingModel,
+    /// The scene's lights; empty means the default headlight.
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+    /// Things worth telling the user that do not stop the render.
+    pub warnings: Vec<String>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImageSettings {
+    pub width: u32,
+    pub height: u32,
+    pub background: Color,
+    pub gamma: Gamma,
+    /// Supersampling per axis: `samples²` samples per pixel.
+    pub samples: u32,
+}
+
+impl Default for ImageSettings {
+    fn default() -> Self {
+        ImageSettings { width: 640, height: 480, background: Color::BLACK, gamma: Gamma::Linear, samples: 1 }
+    }
+}
+
+/// How lit values are encoded in the 8-bit output.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Gamma {
+    /// As they are (classic OpenGL).
+    #[default]
+    Linear,
+    /// With the sRGB transfer curve.
+    Srgb,
+}
+
+/// The `[camera]` table; what is left out is filled in by the auto camera
+/// when the scene's bounds are known ([`Camera::resolve`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSettings {
+    pub projection: Projection,
+    pub position: Option<DVec3>,
+    pub target: Option<DVec3>,
+    pub up: Option<DVec3>,
+    pub fov_y: f64,
+    pub ortho_height: Option<f64>,
+    pub near: Option<f64>,
+    pub far: Option<f64>,
+    /// Line of `[camera]` in the scene file (1 if absent), for errors found
+    /// when the camera is resolved.
+    pub line: usize,
+}
+
+impl Default for CameraSettings {
+    fn default() -> Self {
+        CameraSettings {
+            projection: Projection::Perspective,
+            position: None,
+            target: None,
+            up: None,
+            fov_y: 45.0,
+            ortho_height: None,
+            near: None,
+            far: None,
+            line: 1,
+        }
+    }
+}
+
+/// Where the lighting equation is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Shading {
+    /// Once per triangle, at its centroid, with its geometric normal.
+    Flat,
+    /// At each vertex; the colors are interpolated.
+    Gouraud,
+    /// At each pixel, with the interpolated, renormalized normal.
+    #[default]
+    Phong,
+}
+
+impl Shading {
+    pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+}
+
+/// How attributes are interpolated across a triangle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Perspective-correct, as GPUs do.
+    #[default]
+    Perspective,
+    /// Linear in screen space: the scanline algorithm's incremental scheme.
+    Screen,
+}
+
+/// Which faces are not drawn. Front faces wind counter-clockwise on screen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Cull {
+    #[default]
+    None,
+    Back,
+    Front,
+}
+
+/// Where vertex normals come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum NormalsMode {
+    /// The mesh's own normals where it has them, else computed.
+    #[default]
+    Auto,
+    /// Always computed from the faces.
+    Computed,
+}
+
+/// One `[[object]]`: a mesh placed in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    pub mesh: PathBuf,
+    /// M = T · R · S.
+    pub world_from_object: DMat4,
+    pub shading: Shading,
+    pub interpolation: Interpolation,
+    pub cull: Cull,
+    pub material: MaterialPatch,
+}
+
+impl Scene {
+    /// The scene of a bare mesh file: every default, the auto camera and
+    /// the headlight.
+    pub fn for_mesh(mesh: &Path) -> Scene {
+        Scene {
+            path: mesh.to_path_buf(),
+            image: ImageSettings::default(),
+            camera: CameraSettings::default(),
+            normals: NormalsMode::Auto,
+            normal_weighting: NormalWeighting::Area,
+            lighting: LightingModel::default(),
+            lights: vec![],
+            objects: vec![Object {
+                mesh: mesh.to_path_buf(),
+                world_from_object: DMat4::IDENTITY,
+                shading: Shading::Phong,
+                interpolation: Interpolation::Perspective,
+                cull: Cull::None,
+                material: MaterialPatch::default(),
+            }],
+            warnings: vec![],
+        }
+    }
+}
