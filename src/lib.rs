@@ -2,10 +2,32 @@
 //! equation, and flat, Gouraud and Phong shading of triangle meshes, on the
 //! CPU, exactly to the equations.
 //!
-//! The color library ([`color`]) stands on its own.
+//! The color library ([`color`]) stands on its own. The renderer follows
+//! the data flow of [`pipeline`]: a [`scene`] and its [`mesh`]es become a
+//! [`pipeline::Frame`], which is drawn by a [`raster`]izer into a
+//! [`framebuffer`], resolved to an image and written by [`output`].
 
 pub mod cli;
 pub mod color;
+pub mod framebuffer;
 pub mod lighting;
 pub mod mesh;
+pub mod output;
+pub mod pipeline;
+pub mod raster;
 pub mod scene;
+
+/// Everything that can stop a render, with a message that says where and why.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Scene(#[from] scene::SceneError),
+    #[error(transparent)]
+    Mesh(#[from] mesh::MeshError),
+    /// The image's buffers do not fit.
+    #[error("{0}")]
+    Memory(String),
+    /// The output file cannot be written.
+    #[error("{0}")]
+    Output(String),
+}

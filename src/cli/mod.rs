@@ -3,6 +3,7 @@
 //! as one line on stderr and exit code 2.
 
 mod color;
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -21,6 +22,8 @@ enum Command {
     /// Convert colors between models and interpolate in a model.
     #[command(subcommand)]
     Color(color::ColorCommand),
+    /// Render a scene file or a bare mesh to PNG.
+    Render(render::RenderArgs),
 }
 
 /// A failure that ends the command: printed as `lumina: error: …`.
@@ -73,6 +76,7 @@ pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Color(cmd) => color::run(cmd),
+        Command::Render(args) => render::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

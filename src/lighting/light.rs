@@ -7,11 +7,20 @@ use glam::Vec3;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
     /// At infinity; `direction` is the unit vector the light travels along.
-    Directional { direction: Vec3 },
-    Point { position: Vec3 },
+    Directional {
+        direction: Vec3,
+    },
+    Point {
+        position: Vec3,
+    },
     /// A point light limited to a cone around `direction` (unit), with
     /// `cos_cutoff` the cosine of the cone's half-angle.
-    Spot { position: Vec3, direction: Vec3, cos_cutoff: f32, exponent: f32 },
+    Spot {
+        position: Vec3,
+        direction: Vec3,
+        cos_cutoff: f32,
+        exponent: f32,
+    },
 }
 
 /// One light (GL_LIGHTi), world space.

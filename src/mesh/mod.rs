@@ -18,6 +18,7 @@ mod text;
 
 pub use error::MeshError;
 pub use normals::{NormalWeighting, computed_normals};
+pub use read::io_reason;
 
 use crate::lighting::MaterialPatch;
 use glam::DVec3;

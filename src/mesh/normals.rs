@@ -20,7 +20,11 @@ pub enum NormalWeighting {
 /// coordinates), normalized. Degenerate triangles contribute nothing, and a
 /// vertex whose sum is zero gets a zero normal (lit by ambient and emission
 /// only).
-pub fn computed_normals(positions: &[DVec3], triangles: &[[u32; 3]], weighting: NormalWeighting) -> Vec<DVec3> {
+pub fn computed_normals(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    weighting: NormalWeighting,
+) -> Vec<DVec3> {
     let mut sum = vec![DVec3::ZERO; positions.len()];
     for t in triangles {
         let p = t.map(|i| positions[i as usize]);

@@ -30,7 +30,11 @@ pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
         (&file).take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)
     };
     result.map_err(|e| {
-        let what = if gz { "cannot inflate gzip data" } else { "cannot read" };
+        let what = if gz {
+            "cannot inflate gzip data"
+        } else {
+            "cannot read"
+        };
         MeshError::at(path, format!("{what}: {}", io_reason(&e)))
     })?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
@@ -44,7 +48,7 @@ fn too_large() -> String {
 }
 
 /// The OS's reason without Rust's "(os error 2)" suffix.
-pub(crate) fn io_reason(e: &std::io::Error) -> String {
+pub fn io_reason(e: &std::io::Error) -> String {
     let s = e.to_string();
     match s.find(" (os error") {
         Some(i) => s[..i].to_string(),

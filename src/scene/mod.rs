@@ -51,7 +51,13 @@ pub struct ImageSettings {
 
 impl Default for ImageSettings {
     fn default() -> Self {
-        ImageSettings { width: 640, height: 480, background: Color::BLACK, gamma: Gamma::Linear, samples: 1 }
+        ImageSettings {
+            width: 640,
+            height: 480,
+            background: Color::BLACK,
+            gamma: Gamma::Linear,
+            samples: 1,
+        }
     }
 }
 

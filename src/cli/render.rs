@@ -1,0 +1,213 @@
+//! `lumina render SCENE.toml|MESH -o OUT.png`.
+
+use super::{CliError, warn};
+use crate::pipeline::Frame;
+use crate::scene::{Gamma, MAX_SAMPLES, MAX_SIZE, Scene, Shading, parse_scene};
+use crate::{Error, mesh, output};
+use clap::{Args, ValueEnum};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub(super) struct RenderArgs {
+    /// A scene file (.toml) or a bare mesh (.obj, .ply, .stl, .ply.gz,
+    /// .stl.gz: auto camera, headlight, default material).
+    input: PathBuf,
+    /// The PNG to write.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    /// Override the image size.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+    /// Override every object's shading model.
+    #[arg(long, value_enum)]
+    shading: Option<ShadingArg>,
+    /// Override the supersampling per axis (1..=8).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SAMPLES)))]
+    samples: Option<u32>,
+    /// Override the output encoding.
+    #[arg(long, value_enum)]
+    gamma: Option<GammaArg>,
+    /// Time N frames after one warm-up (loading excluded) and print
+    /// `frame_ms median=… min=… max=… triangles=… pixels=…`.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    bench: Option<u32>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    threads: Option<u32>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum GammaArg {
+    Linear,
+    Srgb,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{s}' is not WIDTHxHEIGHT with each side in 1..={MAX_SIZE}");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let side = |v: &str| {
+        v.parse::<u32>()
+            .ok()
+            .filter(|v| (1..=MAX_SIZE).contains(v))
+            .ok_or_else(bad)
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+impl From<Error> for CliError {
+    fn from(e: Error) -> Self {
+        CliError::msg(e.to_string())
+    }
+}
+
+pub(super) fn run(args: RenderArgs) -> Result<(), CliError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        builder = builder.num_threads(n as usize);
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| CliError::msg(format!("cannot start worker threads: {e}")))?;
+    pool.install(|| render(&args))
+}
+
+fn render(args: &RenderArgs) -> Result<(), CliError> {
+    let mut scene = load_scene(&args.input)?;
+    apply_overrides(&mut scene, args);
+    let folder = args
+        .output
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !folder.is_dir() {
+        return Err(CliError::msg(format!(
+            "{}: the output folder does not exist",
+            args.output.display()
+        )));
+    }
+    for w in &scene.warnings {
+        warn(w);
+    }
+    let meshes = load_meshes(&scene)?;
+    let frame = Frame::new(&scene, &meshes)?;
+    frame.check_memory(available_memory())?;
+    if let Some(n) = args.bench {
+        bench(&frame, n)?;
+    }
+    let image = frame.render()?;
+    output::write_png(&args.output, &image)?;
+    Ok(())
+}
+
+fn load_scene(input: &Path) -> Result<Scene, CliError> {
+    let is_toml = input
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if !is_toml {
+        if mesh::MeshFormat::of(input).is_none() {
+            return Err(CliError::msg(format!(
+                "{}: not a scene (.toml) or a mesh (.obj, .ply, .stl, .ply.gz, .stl.gz)",
+                input.display()
+            )));
+        }
+        return Ok(Scene::for_mesh(input));
+    }
+    let bytes = std::fs::read(input).map_err(|e| {
+        CliError::msg(format!(
+            "{}: cannot read scene file: {}",
+            input.display(),
+            mesh::io_reason(&e)
+        ))
+    })?;
+    let text = String::from_utf8(bytes)
+        .map_err(|_| CliError::msg(format!("{}: not UTF-8 text", input.display())))?;
+    Ok(parse_scene(input, &text).map_err(Error::from)?)
+}
+
+fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
+    if let Some((w, h)) = args.size {
+        scene.image.width = w;
+        scene.image.height = h;
+    }
+    if let Some(s) = args.samples {
+        scene.image.samples = s;
+    }
+    if let Some(g) = args.gamma {
+        scene.image.gamma = match g {
+            GammaArg::Linear => Gamma::Linear,
+            GammaArg::Srgb => Gamma::Srgb,
+        };
+    }
+    if let Some(s) = args.shading {
+        let shading = match s {
+            ShadingArg::Flat => Shading::Flat,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        };
+        scene.objects.iter_mut().for_each(|o| o.shading = shading);
+    }
+}
+
+/// Each mesh file once, however many objects use it.
+fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>, CliError> {
+    let mut meshes = HashMap::new();
+    for object in &scene.objects {
+        if meshes.contains_key(&object.mesh) {
+            continue;
+        }
+        let mut warnings = Vec::new();
+        let m = mesh::load(&object.mesh, &mut warnings).map_err(Error::from)?;
+        warnings.iter().for_each(warn);
+        meshes.insert(object.mesh.clone(), m);
+    }
+    Ok(meshes)
+}
+
+/// One warm-up frame, then `n` timed frames; prints the oracle's format.
+fn bench(frame: &Frame, n: u32) -> Result<(), CliError> {
+    frame.draw()?;
+    let mut ms = Vec::with_capacity(n as usize);
+    for _ in 0..n {
+        let t0 = Instant::now();
+        std::hint::black_box(frame.draw()?);
+        ms.push(t0.elapsed().as_secs_f64() * 1000.0);
+    }
+    ms.sort_by(f64::total_cmp);
+    let median = if ms.len() % 2 == 1 {
+        ms[ms.len() / 2]
+    } else {
+        (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0
+    };
+    let (w, h) = frame.sample_grid();
+    println!(
+        "frame_ms median={median:.3} min={:.3} max={:.3} threads={} triangles={} pixels={}",
+        ms[0],
+        ms[ms.len() - 1],
+        rayon::current_num_threads(),
+        frame.triangles(),
+        u64::from(w) * u64::from(h)
+    );
+    Ok(())
+}
+
+/// Memory the kernel says is available (Linux `MemAvailable`), or, where
+/// that cannot be read, 8 GiB as a conservative bound.
+fn available_memory() -> u64 {
+    let fallback = 8 << 30;
+    let Ok(info) = std::fs::read_to_string("/proc/meminfo") else {
+        return fallback;
+    };
+    info.lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        .map_or(fallback, |kb| kb * 1024)
+}

@@ -1,0 +1,117 @@
+//! The framebuffer (linear color and depth per sample) and its resolve to
+//! an 8-bit image: clamp, box filter, gamma, round to nearest.
+
+use crate::color::srgb_encode;
+use crate::lighting::Color;
+use crate::scene::Gamma;
+
+/// Bytes per sample: an f32 RGB color and an f32 depth.
+pub const BYTES_PER_SAMPLE: u64 = 16;
+
+/// Color and depth per sample, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Framebuffer {
+    pub width: u32,
+    pub height: u32,
+    pub color: Vec<Color>,
+    /// Window depth, cleared to 1 (the far plane); a fragment is kept when
+    /// its depth is less than what is stored.
+    pub depth: Vec<f32>,
+}
+
+/// An 8-bit RGB image, rows top to bottom.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+impl Framebuffer {
+    /// A cleared framebuffer, or an error if its memory cannot be had.
+    pub fn new(width: u32, height: u32, background: Color) -> Result<Framebuffer, String> {
+        let n = width as usize * height as usize;
+        let mut color = Vec::new();
+        let mut depth = Vec::new();
+        color
+            .try_reserve_exact(n)
+            .and_then(|_| depth.try_reserve_exact(n))
+            .map_err(|_| format!("cannot allocate a {width}×{height} framebuffer"))?;
+        color.resize(n, background);
+        depth.resize(n, 1.0);
+        Ok(Framebuffer {
+            width,
+            height,
+            color,
+            depth,
+        })
+    }
+
+    /// The image: each pixel the average of its `samples × samples` clamped
+    /// linear samples, encoded and rounded to 8 bits (`floor(255 v + 0.5)`).
+    pub fn resolve(&self, samples: u32, gamma: Gamma) -> Image {
+        let (w, h, s) = (
+            self.width / samples,
+            self.height / samples,
+            samples as usize,
+        );
+        let mut rgb = Vec::with_capacity(w as usize * h as usize * 3);
+        let scale = 1.0 / (s * s) as f64;
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                let mut sum = [0.0f64; 3];
+                for sy in 0..s {
+                    let row = (y * s + sy) * self.width as usize;
+                    for sx in 0..s {
+                        let c = self.color[row + x * s + sx].clamp01();
+                        sum[0] += f64::from(c.r);
+                        sum[1] += f64::from(c.g);
+                        sum[2] += f64::from(c.b);
+                    }
+                }
+                rgb.extend(sum.map(|v| quantize(v * scale, gamma)));
+            }
+        }
+        Image {
+            width: w,
+            height: h,
+            rgb,
+        }
+    }
+}
+
+/// One channel in 0..1 to 8 bits.
+pub fn quantize(v: f64, gamma: Gamma) -> u8 {
+    let v = v.clamp(0.0, 1.0);
+    let v = match gamma {
+        Gamma::Linear => v,
+        Gamma::Srgb => srgb_encode(v),
+    };
+    (255.0 * v + 0.5).floor() as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resolve_averages_clamped_samples() {
+        let mut fb = Framebuffer::new(2, 2, Color::BLACK).unwrap();
+        fb.color = vec![
+            Color::splat(2.0),
+            Color::splat(0.0),
+            Color::splat(0.5),
+            Color::splat(0.5),
+        ];
+        let img = fb.resolve(2, Gamma::Linear);
+        // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
+        assert_eq!(img.rgb, vec![128, 128, 128]);
+    }
+
+    #[test]
+    fn srgb_encoding() {
+        assert_eq!(quantize(0.5, Gamma::Srgb), 188);
+        assert_eq!(quantize(0.0, Gamma::Srgb), 0);
+        assert_eq!(quantize(1.0, Gamma::Srgb), 255);
+    }
+}

@@ -1,0 +1,53 @@
+//! Writing the image: PNG (8-bit RGB) through a temporary file in the same
+//! folder, renamed into place, so a failed or interrupted write never
+//! leaves a partial file under the output's name.
+
+use crate::Error;
+use crate::framebuffer::Image;
+use crate::mesh::io_reason;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The temporary name beside `path` that a write goes through.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Encodes `image` as PNG to `path`, atomically.
+pub fn write_png(path: &Path, image: &Image) -> Result<(), Error> {
+    let tmp = temporary_path(path);
+    let fail = |what: &str, e: String| Error::Output(format!("{}: {what}: {e}", path.display()));
+    let result = (|| {
+        let file = File::create(&tmp).map_err(|e| fail("cannot create", io_reason(&e)))?;
+        let mut writer = BufWriter::new(file);
+        encode(&mut writer, image).map_err(|e| fail("cannot write PNG", e.to_string()))?;
+        let file = writer
+            .into_inner()
+            .map_err(|e| fail("cannot write", io_reason(e.error())))?;
+        file.sync_all()
+            .map_err(|e| fail("cannot write", io_reason(&e)))?;
+        std::fs::rename(&tmp, path)
+            .map_err(|e| fail("cannot rename the finished file into place", io_reason(&e)))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// PNG bytes of `image`. Fast compression: the images are renders, and the
+/// encoder must not dominate the time of a render.
+pub fn encode(w: impl Write, image: &Image) -> Result<(), png::EncodingError> {
+    let mut encoder = png::Encoder::new(w, image.width, image.height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(&image.rgb)?;
+    writer.finish()
+}

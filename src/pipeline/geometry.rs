@@ -1,0 +1,194 @@
+//! Meshes placed in the world: one vertex table per object, in world
+//! space, with the object's materials resolved. This is what a GPU driver
+//! would upload once; the frame ([`super::Frame`]) reads it.
+
+use crate::lighting::{Material, MaterialPatch};
+use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
+use crate::scene::{Cull, Interpolation, NormalsMode, Object, Scene, Shading};
+use glam::{DMat3, DVec3, Vec3};
+use std::collections::HashMap;
+
+/// One object's geometry in world space.
+#[derive(Clone, Debug)]
+pub struct ObjectGeometry {
+    /// Per vertex: a unique (position, normal, material) of the mesh.
+    pub positions: Vec<Vec3>,
+    /// Unit normals, or zero where the adjacent faces cancel out.
+    pub normals: Vec<Vec3>,
+    /// Per vertex, its index into `materials` (Gouraud lights vertices).
+    pub vertex_materials: Vec<u32>,
+    pub triangles: Vec<[u32; 3]>,
+    pub triangle_materials: Vec<u32>,
+    pub materials: Vec<Material>,
+    pub shading: Shading,
+    pub interpolation: Interpolation,
+    pub cull: Cull,
+    /// World bounding box of every vertex of the file, referenced or not.
+    pub bounds: (DVec3, DVec3),
+}
+
+/// Where a triangle corner's normal comes from.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum NormalSource {
+    Computed(u32),
+    File(u32),
+}
+
+impl ObjectGeometry {
+    pub fn new(object: &Object, mesh: &Mesh, scene: &Scene) -> Self {
+        let file = mesh
+            .normals
+            .as_ref()
+            .filter(|_| scene.normals == NormalsMode::Auto);
+        let needs_computed =
+            file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
+        let computed = if needs_computed {
+            computed_normals(&mesh.positions, &mesh.triangles, scene.normal_weighting)
+        } else {
+            vec![]
+        };
+        let materials = object_materials(&mesh.materials, &object.material);
+        let default_material = (materials.len() - 1) as u32;
+        let material_of = |t: usize| match mesh.triangle_materials[t] {
+            NO_MATERIAL => default_material,
+            m => m,
+        };
+
+        // A vertex is a unique (position, normal source, material): shared
+        // by the triangles that agree on all three, so each is transformed
+        // and lit once.
+        let mut keys: Vec<(u32, NormalSource, u32)> = Vec::new();
+        let mut index: HashMap<(u32, NormalSource, u32), u32> = HashMap::new();
+        let per_position = file.is_none() && materials.len() == 1;
+        let triangles: Vec<[u32; 3]> = if per_position {
+            keys = (0..mesh.positions.len() as u32)
+                .map(|p| (p, NormalSource::Computed(p), 0))
+                .collect();
+            mesh.triangles.clone()
+        } else {
+            (0..mesh.triangles.len())
+                .map(|t| {
+                    let m = material_of(t);
+                    std::array::from_fn(|k| {
+                        let p = mesh.triangles[t][k];
+                        let n = match file.map(|f| f.corners[t][k]) {
+                            Some(n) if n != NO_NORMAL => NormalSource::File(n),
+                            _ => NormalSource::Computed(p),
+                        };
+                        *index.entry((p, n, m)).or_insert_with(|| {
+                            keys.push((p, n, m));
+                            (keys.len() - 1) as u32
+                        })
+                    })
+                })
+                .collect()
+        };
+
+        let m = object.world_from_object;
+        let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
+        let normal = |n: DVec3| {
+            (normal_matrix * n.normalize_or_zero())
+                .normalize_or_zero()
+                .as_vec3()
+        };
+        let positions = keys
+            .iter()
+            .map(|&(p, _, _)| m.transform_point3(mesh.positions[p as usize]).as_vec3())
+            .collect();
+        let normals = keys
+            .iter()
+            .map(|&(_, n, _)| match n {
+                NormalSource::Computed(p) => normal(computed[p as usize]),
+                NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
+            })
+            .collect();
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for p in &mesh.positions {
+            let w = m.transform_point3(*p);
+            lo = lo.min(w);
+            hi = hi.max(w);
+        }
+        ObjectGeometry {
+            positions,
+            normals,
+            vertex_materials: keys.iter().map(|k| k.2).collect(),
+            triangles,
+            triangle_materials: (0..mesh.triangles.len()).map(material_of).collect(),
+            materials,
+            shading: object.shading,
+            interpolation: object.interpolation,
+            cull: object.cull,
+            bounds: (lo, hi),
+        }
+    }
+}
+
+/// The mesh's materials with the scene's override laid over each, and last
+/// the defaults with the override, for triangles without a material.
+fn object_materials(mesh: &[MaterialPatch], scene: &MaterialPatch) -> Vec<Material> {
+    mesh.iter()
+        .map(|patch| scene.over(patch.over(Material::default())))
+        .chain([scene.over(Material::default())])
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::FileNormals;
+    use crate::scene::Scene;
+    use glam::{DMat4, DQuat};
+    use std::path::Path;
+
+    fn quad() -> Mesh {
+        Mesh {
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            triangle_materials: vec![NO_MATERIAL; 2],
+            ..Mesh::default()
+        }
+    }
+
+    #[test]
+    fn shared_positions_share_a_vertex() {
+        let scene = Scene::for_mesh(Path::new("q.obj"));
+        let g = ObjectGeometry::new(&scene.objects[0], &quad(), &scene);
+        assert_eq!(g.positions.len(), 4);
+        assert_eq!(g.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+        assert!(g.normals.iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
+    }
+
+    #[test]
+    fn corners_with_different_normals_split_a_vertex() {
+        let mut mesh = quad();
+        mesh.normals = Some(FileNormals {
+            normals: vec![DVec3::Z, DVec3::new(0.0, 0.0, 2.0)],
+            corners: vec![[0, 0, 0], [1, NO_NORMAL, 1]],
+        });
+        let scene = Scene::for_mesh(Path::new("q.obj"));
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
+        // Vertex 0 appears with file normal 0 and with file normal 1.
+        assert_eq!(g.positions.len(), 5);
+    }
+
+    #[test]
+    fn normals_use_the_inverse_transpose() {
+        let mut scene = Scene::for_mesh(Path::new("q.obj"));
+        // Shear-free but non-uniform: a plane tilted 45° and squashed in x.
+        let m = DMat4::from_scale_rotation_translation(
+            DVec3::new(1.0, 1.0, 1.0),
+            DQuat::from_rotation_y(0.0),
+            DVec3::ZERO,
+        ) * DMat4::from_scale(DVec3::new(0.5, 1.0, 1.0));
+        scene.objects[0].world_from_object = m;
+        let mut mesh = quad();
+        mesh.normals = Some(FileNormals {
+            normals: vec![DVec3::new(1.0, 0.0, 1.0)],
+            corners: vec![[0; 3]; 2],
+        });
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
+        // (1,0,1) through diag(2,1,1) = (2,0,1), normalized.
+        let want = Vec3::new(2.0, 0.0, 1.0).normalize();
+        assert!((g.normals[0] - want).length() < 1e-6, "{:?}", g.normals[0]);
+    }
+}

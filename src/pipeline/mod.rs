@@ -1,0 +1,192 @@
+//! The pipeline, in the order data flows through it:
+//!
+//! ```text
+//! scene + meshes ─▶ geometry (world-space vertex tables, materials)
+//!                 ─▶ vertex stage (clip coordinates; Gouraud: lit vertices)
+//!                 ─▶ clip (near, far, guard band)
+//!                 ─▶ triangle setup (fixed point, edge functions, facing, cull)
+//!                 ─▶ rasterize (coverage, depth test, interpolation)
+//!                 ─▶ shade (flat / Gouraud / Phong fragment shader)
+//!                 ─▶ framebuffer ─▶ resolve ─▶ image
+//! ```
+//!
+//! Objects and their triangles are drawn in file order, so depth ties go to
+//! the first drawn.
+
+pub mod clip;
+pub mod geometry;
+pub mod setup;
+pub mod shader;
+pub mod vertex;
+
+use crate::Error;
+use crate::framebuffer::{BYTES_PER_SAMPLE, Framebuffer, Image};
+use crate::lighting::{Environment, Light, Viewer};
+use crate::mesh::Mesh;
+use crate::raster::reference;
+use crate::scene::{Camera, Cull, ImageSettings, Interpolation, Scene, Shading};
+use geometry::ObjectGeometry;
+use glam::{DVec3, Mat4};
+use shader::{Flat, FragmentShader, Gouraud, Phong};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// A scene ready to draw: geometry in world space, the camera resolved, the
+/// lights and light model gathered. Drawing it again draws the same frame.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub objects: Vec<ObjectGeometry>,
+    pub camera: Camera,
+    pub env: Environment,
+    pub image: ImageSettings,
+    clip_from_world: Mat4,
+}
+
+impl Frame {
+    /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
+    pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
+        let objects: Vec<ObjectGeometry> = scene
+            .objects
+            .iter()
+            .map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene))
+            .collect();
+        let lo = objects
+            .iter()
+            .fold(DVec3::INFINITY, |a, o| a.min(o.bounds.0));
+        let hi = objects
+            .iter()
+            .fold(DVec3::NEG_INFINITY, |a, o| a.max(o.bounds.1));
+        let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
+        let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
+        let lights = if scene.lights.is_empty() {
+            vec![Light::headlight(camera.forward.as_vec3())]
+        } else {
+            scene.lights.clone()
+        };
+        let viewer = if scene.lighting.local_viewer {
+            Viewer::Local {
+                eye: camera.eye.as_vec3(),
+            }
+        } else {
+            Viewer::Infinite {
+                toward_viewer: (-camera.forward).as_vec3(),
+            }
+        };
+        Ok(Frame {
+            objects,
+            clip_from_world: camera.clip_from_world().as_mat4(),
+            camera,
+            env: Environment {
+                model: scene.lighting,
+                lights,
+                viewer,
+            },
+            image: scene.image,
+        })
+    }
+
+    pub fn triangles(&self) -> usize {
+        self.objects.iter().map(|o| o.triangles.len()).sum()
+    }
+
+    /// The size of the sample grid: the image times the supersampling.
+    pub fn sample_grid(&self) -> (u32, u32) {
+        (
+            self.image.width * self.image.samples,
+            self.image.height * self.image.samples,
+        )
+    }
+
+    /// Checks that the frame's buffers fit in `available` bytes.
+    pub fn check_memory(&self, available: u64) -> Result<(), Error> {
+        let (w, h) = self.sample_grid();
+        let need = u64::from(w) * u64::from(h) * BYTES_PER_SAMPLE
+            + u64::from(self.image.width) * u64::from(self.image.height) * 3;
+        if need > available {
+            return Err(Error::Memory(format!(
+                "a {}×{} image with samples = {} needs {:.1} GiB of buffers, more than the {:.1} GiB available",
+                self.image.width,
+                self.image.height,
+                self.image.samples,
+                need as f64 / f64::from(1 << 30),
+                available as f64 / f64::from(1 << 30)
+            )));
+        }
+        Ok(())
+    }
+
+    /// Draws every object into a new framebuffer.
+    pub fn draw(&self) -> Result<Framebuffer, Error> {
+        let (w, h) = self.sample_grid();
+        let mut fb = Framebuffer::new(w, h, self.image.background).map_err(Error::Memory)?;
+        for g in &self.objects {
+            let clip = vertex::clip_positions(g, self.clip_from_world);
+            match g.shading {
+                Shading::Flat => draw_object(
+                    g,
+                    &clip,
+                    &mut fb,
+                    Flat {
+                        geometry: g,
+                        env: &self.env,
+                        color: Default::default(),
+                    },
+                ),
+                Shading::Gouraud => {
+                    let colors = vertex::gouraud_colors(g, &self.env);
+                    let shader = Gouraud {
+                        geometry: g,
+                        colors: &colors,
+                        corners: Default::default(),
+                        side: 0,
+                    };
+                    draw_object(g, &clip, &mut fb, shader);
+                }
+                Shading::Phong => {
+                    let shader = Phong {
+                        geometry: g,
+                        env: &self.env,
+                        corners: [0; 3],
+                        material: 0,
+                        front: true,
+                    };
+                    draw_object(g, &clip, &mut fb, shader);
+                }
+            }
+        }
+        Ok(fb)
+    }
+
+    /// Draws and resolves the frame to an 8-bit image.
+    pub fn render(&self) -> Result<Image, Error> {
+        Ok(self.draw()?.resolve(self.image.samples, self.image.gamma))
+    }
+}
+
+/// Clip, set up, cull and rasterize each triangle of one object, in order.
+fn draw_object(
+    g: &ObjectGeometry,
+    clip: &[glam::Vec4],
+    fb: &mut Framebuffer,
+    mut shader: impl FragmentShader,
+) {
+    let perspective = g.interpolation == Interpolation::Perspective;
+    let (w, h) = (fb.width, fb.height);
+    for (t, tri) in g.triangles.iter().enumerate() {
+        let v = tri.map(|i| clip[i as usize]);
+        clip::clip_triangle(v, !perspective, (w, h), |piece| {
+            let Some(s) = setup::setup(piece, w, h, perspective) else {
+                return;
+            };
+            let culled = match g.cull {
+                Cull::None => false,
+                Cull::Back => !s.front,
+                Cull::Front => s.front,
+            };
+            if !culled {
+                shader.begin(t, s.front);
+                reference::draw(&s, fb, |bary| shader.fragment(bary));
+            }
+        });
+    }
+}

@@ -1,0 +1,236 @@
+//! Triangle setup: window coordinates snapped to fixed point, the three
+//! edge functions with the top-left fill rule, facing, and the per-vertex
+//! values the rasterizer interpolates. Both rasterizers consume this one
+//! contract, so their coverage is the same by construction.
+
+use super::clip::ClipVertex;
+use glam::Vec3;
+
+/// Sub-pixel precision: window coordinates are snapped to 1/256 pixel, as
+/// llvmpipe does (FIXED_ORDER 8).
+pub const SUBPIXEL_BITS: u32 = 8;
+pub const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+
+/// An edge function `E(p) = (b - a) × (p - a)` of the edge from `a` to `b`,
+/// positive inside the triangle, in fixed-point units².
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// E at the centre of pixel (0, 0).
+    pub origin: i64,
+    /// Change of E from one pixel to the next in x, and in y.
+    pub step_x: i64,
+    pub step_y: i64,
+    /// 0 on a top or left edge, 1 elsewhere: a pixel centre is covered when
+    /// `E >= bias` for all three edges, so a centre exactly on an edge
+    /// belongs to exactly one of the two triangles sharing it.
+    pub bias: i64,
+}
+
+impl Edge {
+    fn new(a: [i64; 2], b: [i64; 2]) -> Edge {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        // E(p) = dx (p.y - a.y) - dy (p.x - a.x), interior where E grows:
+        // a left edge runs upward (dy < 0, y down), a top edge rightward.
+        let top_left = dy < 0 || (dy == 0 && dx > 0);
+        Edge {
+            origin: dx * (HALF - a[1]) - dy * (HALF - a[0]),
+            step_x: -dy * ONE,
+            step_y: dx * ONE,
+            bias: if top_left { 0 } else { 1 },
+        }
+    }
+
+    /// E at the centre of pixel (x, y).
+    #[inline]
+    pub fn at(&self, x: i64, y: i64) -> i64 {
+        self.origin + self.step_x * x + self.step_y * y
+    }
+}
+
+/// A triangle ready to rasterize, in the sample grid of the framebuffer
+/// (image coordinates: x right, y down, pixel centres at +0.5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SetupTriangle {
+    /// Edge k is opposite vertex k, so `E_k / area` is vertex k's
+    /// barycentric weight.
+    pub edges: [Edge; 3],
+    /// Twice the area, in fixed-point units², > 0.
+    pub area: i64,
+    /// Inclusive pixel bounds, clipped to the viewport.
+    pub x0: i64,
+    pub y0: i64,
+    pub x1: i64,
+    pub y1: i64,
+    /// Window depth in 0..1 per vertex.
+    pub z: [f32; 3],
+    /// 1/w per vertex for perspective-correct interpolation, or 1 for
+    /// interpolation linear in screen space.
+    pub inv_w: [f32; 3],
+    /// Each vertex's barycentric coordinates in the original triangle.
+    pub bary: [Vec3; 3],
+    /// Counter-clockwise on screen.
+    pub front: bool,
+}
+
+/// Window coordinates of a clip-space vertex (GL viewport transform with y
+/// flipped so row 0 is the top), snapped to fixed point.
+pub fn snap(c: glam::Vec4, width: u32, height: u32) -> ([i64; 2], f32) {
+    let (hw, hh) = (width as f32 * 0.5, height as f32 * 0.5);
+    let inv_w = 1.0 / c.w;
+    let x = (c.x * inv_w) * hw + hw;
+    let y = -(c.y * inv_w) * hh + hh;
+    let z = (c.z * inv_w) * 0.5 + 0.5;
+    let fixed = |v: f32| (v * ONE as f32).round() as i64;
+    ([fixed(x), fixed(y)], z)
+}
+
+/// Sets up a clipped triangle; `None` if it has no area after snapping or
+/// lies outside the viewport.
+pub fn setup(
+    v: [ClipVertex; 3],
+    width: u32,
+    height: u32,
+    perspective: bool,
+) -> Option<SetupTriangle> {
+    let snapped = v.map(|c| snap(c.clip, width, height));
+    let mut p = snapped.map(|s| s.0);
+    let mut z = snapped.map(|s| s.1);
+    let mut inv_w = v.map(|c| if perspective { 1.0 / c.clip.w } else { 1.0 });
+    let mut bary = v.map(|c| c.bary);
+    let cross = |p: &[[i64; 2]; 3]| {
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
+    };
+    let mut area = cross(&p);
+    if area == 0 {
+        return None;
+    }
+    // With y down, a counter-clockwise triangle has a negative cross product.
+    let front = area < 0;
+    if front {
+        p.swap(1, 2);
+        z.swap(1, 2);
+        inv_w.swap(1, 2);
+        bary.swap(1, 2);
+        area = -area;
+    }
+    let (min_x, max_x) = (p.iter().map(|q| q[0]).min()?, p.iter().map(|q| q[0]).max()?);
+    let (min_y, max_y) = (p.iter().map(|q| q[1]).min()?, p.iter().map(|q| q[1]).max()?);
+    // First and last pixel whose centre lies within the bounds.
+    let first = |lo: i64| (lo - HALF).div_euclid(ONE) + i64::from((lo - HALF).rem_euclid(ONE) != 0);
+    let last = |hi: i64| (hi - HALF).div_euclid(ONE);
+    let x0 = first(min_x).max(0);
+    let y0 = first(min_y).max(0);
+    let x1 = last(max_x).min(i64::from(width) - 1);
+    let y1 = last(max_y).min(i64::from(height) - 1);
+    if x0 > x1 || y0 > y1 {
+        return None;
+    }
+    Some(SetupTriangle {
+        edges: [
+            Edge::new(p[1], p[2]),
+            Edge::new(p[2], p[0]),
+            Edge::new(p[0], p[1]),
+        ],
+        area,
+        x0,
+        y0,
+        x1,
+        y1,
+        z,
+        inv_w,
+        bary,
+        front,
+    })
+}
+
+impl SetupTriangle {
+    /// Whether the centre of pixel (x, y) is covered: the definition both
+    /// rasterizers implement.
+    pub fn covers(&self, x: i64, y: i64) -> bool {
+        self.edges.iter().all(|e| e.at(x, y) >= e.bias)
+    }
+
+    /// The columns of row `y` whose centres are covered, `x0..=x1` (empty if
+    /// `x0 > x1`): each edge bounds the row on one side, exactly, by integer
+    /// division.
+    pub fn span(&self, y: i64) -> (i64, i64) {
+        let (mut lo, mut hi) = (self.x0, self.x1);
+        for e in &self.edges {
+            // Solve e.at(x, y) >= bias for x: origin' + step_x · x >= bias.
+            let need = e.bias - (e.origin + e.step_y * y);
+            match e.step_x {
+                0 if need > 0 => return (1, 0),
+                0 => {}
+                s if s > 0 => lo = lo.max(ceil_div(need, s)),
+                s => hi = hi.min((-need).div_euclid(-s)),
+            }
+        }
+        (lo, hi)
+    }
+}
+
+fn ceil_div(a: i64, b: i64) -> i64 {
+    -(-a).div_euclid(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec4;
+
+    /// A clip vertex at window position (x, y) of a 16×16 viewport.
+    fn at(x: f32, y: f32) -> ClipVertex {
+        ClipVertex {
+            clip: Vec4::new(x / 8.0 - 1.0, 1.0 - y / 8.0, 0.0, 1.0),
+            bary: Vec3::ZERO,
+        }
+    }
+
+    #[test]
+    fn spans_equal_the_coverage_definition() {
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 10_000) as f32 / 10_000.0 * 20.0 - 2.0
+        };
+        for _ in 0..2000 {
+            let Some(t) = setup(
+                [at(rnd(), rnd()), at(rnd(), rnd()), at(rnd(), rnd())],
+                16,
+                16,
+                false,
+            ) else {
+                continue;
+            };
+            for y in t.y0..=t.y1 {
+                let (lo, hi) = t.span(y);
+                for x in t.x0..=t.x1 {
+                    assert_eq!(
+                        t.covers(x, y),
+                        (lo..=hi).contains(&x),
+                        "{t:?} at ({x}, {y})"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn winding_gives_facing() {
+        // Counter-clockwise on screen: top-left, bottom-left, top-right.
+        let ccw = setup([at(1.0, 1.0), at(1.0, 9.0), at(9.0, 1.0)], 16, 16, false).unwrap();
+        assert!(ccw.front);
+        let cw = setup([at(1.0, 1.0), at(9.0, 1.0), at(1.0, 9.0)], 16, 16, false).unwrap();
+        assert!(!cw.front);
+        assert_eq!(ccw.area, cw.area);
+    }
+
+    #[test]
+    fn degenerate_and_offscreen_are_dropped() {
+        assert!(setup([at(1.0, 1.0), at(5.0, 5.0), at(9.0, 9.0)], 16, 16, false).is_none());
+        assert!(setup([at(20.0, 1.0), at(30.0, 1.0), at(20.0, 9.0)], 16, 16, false).is_none());
+    }
+}

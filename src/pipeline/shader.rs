@@ -1,0 +1,96 @@
+//! The three shading models, as fragment shaders over the original
+//! triangle's barycentric coordinates. They differ only in where they call
+//! [`shade`]: per triangle, per vertex, or per pixel.
+
+use super::geometry::ObjectGeometry;
+use crate::lighting::{Color, Environment, shade};
+use glam::Vec3;
+
+/// What the rasterizer calls: `begin` once per (clipped) triangle, then
+/// `fragment` for each covered pixel that passes the depth test.
+pub trait FragmentShader {
+    fn begin(&mut self, triangle: usize, front: bool);
+    fn fragment(&self, bary: Vec3) -> Color;
+}
+
+/// The two-sided rule: a back-facing fragment is lit with the negated
+/// normal, if the light model is two-sided.
+fn facing_normal(n: Vec3, front: bool, env: &Environment) -> Vec3 {
+    if front || !env.model.two_sided { n } else { -n }
+}
+
+/// Flat: the equation once per triangle, at its centroid, with its
+/// geometric normal normalize((v1 − v0) × (v2 − v0)).
+pub struct Flat<'a> {
+    pub geometry: &'a ObjectGeometry,
+    pub env: &'a Environment,
+    pub color: Color,
+}
+
+impl FragmentShader for Flat<'_> {
+    fn begin(&mut self, triangle: usize, front: bool) {
+        let g = self.geometry;
+        let [a, b, c] = g.triangles[triangle].map(|i| g.positions[i as usize]);
+        let centroid = (a + b + c) / 3.0;
+        let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, self.env);
+        let material = &g.materials[g.triangle_materials[triangle] as usize];
+        self.color = shade(centroid, normal, material, self.env);
+    }
+
+    fn fragment(&self, _bary: Vec3) -> Color {
+        self.color
+    }
+}
+
+/// Gouraud: vertex colors (lit by the vertex stage, front and back)
+/// interpolated across the triangle.
+pub struct Gouraud<'a> {
+    pub geometry: &'a ObjectGeometry,
+    /// Per vertex: the color lit with the normal, and with its negation.
+    pub colors: &'a [[Color; 2]],
+    pub corners: [[Color; 2]; 3],
+    pub side: usize,
+}
+
+impl FragmentShader for Gouraud<'_> {
+    fn begin(&mut self, triangle: usize, front: bool) {
+        self.corners = self.geometry.triangles[triangle].map(|i| self.colors[i as usize]);
+        self.side = usize::from(!front);
+    }
+
+    fn fragment(&self, b: Vec3) -> Color {
+        let s = self.side;
+        self.corners[0][s] * b.x + self.corners[1][s] * b.y + self.corners[2][s] * b.z
+    }
+}
+
+/// Phong: position and normal interpolated, the normal renormalized, the
+/// equation evaluated per pixel.
+pub struct Phong<'a> {
+    pub geometry: &'a ObjectGeometry,
+    pub env: &'a Environment,
+    pub corners: [u32; 3],
+    pub material: usize,
+    pub front: bool,
+}
+
+impl FragmentShader for Phong<'_> {
+    fn begin(&mut self, triangle: usize, front: bool) {
+        self.corners = self.geometry.triangles[triangle];
+        self.material = self.geometry.triangle_materials[triangle] as usize;
+        self.front = front;
+    }
+
+    fn fragment(&self, b: Vec3) -> Color {
+        let g = self.geometry;
+        let [i, j, k] = self.corners.map(|c| c as usize);
+        let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
+        let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
+        shade(
+            p,
+            facing_normal(n, self.front, self.env),
+            &g.materials[self.material],
+            self.env,
+        )
+    }
+}
