@@ -54,3 +54,72 @@ impl Run {
         assert!(!self.stderr.contains("panicked"), "{}", self.stderr);
     }
 }
+
+/// A UV sphere of radius 1 as OBJ text, poles on ±z, with analytic vertex
+/// normals (`vn`), triangles wound counter-clockwise seen from outside.
+pub fn sphere_obj(stacks: usize, slices: usize) -> String {
+    use std::f64::consts::PI;
+    let mut s = String::new();
+    for i in 0..=stacks {
+        let theta = PI * i as f64 / stacks as f64;
+        for j in 0..slices {
+            let phi = 2.0 * PI * j as f64 / slices as f64;
+            let (x, y, z) = (
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            );
+            s += &format!("v {x} {y} {z}\nvn {x} {y} {z}\n");
+        }
+    }
+    let idx = |i: usize, j: usize| i * slices + (j % slices) + 1;
+    for i in 0..stacks {
+        for j in 0..slices {
+            let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
+            if i != 0 {
+                s += &format!("f {a}//{a} {b}//{b} {d}//{d}\n");
+            }
+            if i != stacks - 1 {
+                s += &format!("f {b}//{b} {c}//{c} {d}//{d}\n");
+            }
+        }
+    }
+    s
+}
+
+/// A square of side 2·`half` in the plane z = 0, facing +z.
+pub fn square_obj(half: f64) -> String {
+    format!(
+        "v {m} {m} 0\nv {h} {m} 0\nv {h} {h} 0\nv {m} {h} 0\nf 1 2 3 4\n",
+        m = -half,
+        h = half
+    )
+}
+
+/// A folder with the given files in it.
+pub fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    dir
+}
+
+/// Loads and draws `scene.toml` of `dir` through the library, returning the
+/// linear framebuffer.
+pub fn draw(dir: &std::path::Path) -> lumina::framebuffer::Framebuffer {
+    let path = dir.join("scene.toml");
+    let scene =
+        lumina::scene::parse_scene(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut meshes = std::collections::HashMap::new();
+    for o in &scene.objects {
+        meshes.insert(
+            o.mesh.clone(),
+            lumina::mesh::load(&o.mesh, &mut vec![]).unwrap(),
+        );
+    }
+    lumina::pipeline::Frame::new(&scene, &meshes)
+        .unwrap()
+        .draw()
+        .unwrap()
+}
