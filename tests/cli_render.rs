@@ -100,12 +100,14 @@ fn bench_prints_the_oracle_format() {
     }
 }
 
-/// Each case: the files of the folder, the extra arguments, and a piece of
-/// the message.
+/// One bad-input case: what it is, the files of the folder, the extra
+/// arguments, and a piece of the message.
+type Case<'a> = (&'a str, Vec<(&'a str, String)>, Vec<&'a str>, &'a str);
+
 #[test]
 fn bad_inputs_exit_2_and_write_nothing() {
     let sphere = sphere_obj(6, 8);
-    let cases: Vec<(&str, Vec<(&str, String)>, Vec<&str>, &str)> = vec![
+    let cases: Vec<Case> = vec![
         ("missing scene", vec![], vec![], "cannot read scene file"),
         ("toml syntax", vec![("scene.toml", "[image\nwidth = 3\n".into())], vec![], "scene.toml:1:"),
         ("unknown key", vec![("scene.toml", scene("[render]\nshadng = \"flat\"", "s.obj")), ("s.obj", sphere.clone())], vec![], "scene.toml:5: unknown field `shadng`"),

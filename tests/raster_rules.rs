@@ -163,7 +163,7 @@ fn clipped_pieces_cover_what_the_visible_part_covers() {
     assert!(pieces.len() > 1);
     let count = coverage(&pieces);
     assert!(count.iter().all(|&c| c <= 1));
-    assert!(count.iter().any(|&c| c == 1));
+    assert!(count.contains(&1));
 }
 
 /// A floor that runs from in front of the camera to behind it.
