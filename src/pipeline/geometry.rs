@@ -167,8 +167,9 @@ mod tests {
         });
         let scene = Scene::for_mesh(Path::new("q.obj"));
         let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
-        // Vertex 0 appears with file normal 0 and with file normal 1.
-        assert_eq!(g.positions.len(), 5);
+        // Vertex 0 appears with file normals 0 and 1, vertex 2 with file
+        // normal 0 and its computed normal: 4 positions, 6 vertices.
+        assert_eq!(g.positions.len(), 6);
     }
 
     #[test]
