@@ -33,6 +33,9 @@ pub(super) struct RenderArgs {
     /// `frame_ms median=… min=… max=… triangles=… pixels=…`.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     bench: Option<u32>,
+    /// Print the time each stage took to stderr.
+    #[arg(long)]
+    timings: bool,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
@@ -97,15 +100,42 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     for w in &scene.warnings {
         warn(w);
     }
+    let mut clock = Stopwatch::new(args.timings);
     let meshes = load_meshes(&scene)?;
+    clock.lap("load meshes");
     let frame = Frame::new(&scene, &meshes)?;
     frame.check_memory(available_memory())?;
+    clock.lap("place geometry");
     if let Some(n) = args.bench {
         bench(&frame, n)?;
+        clock.lap("bench");
     }
-    let image = frame.render()?;
+    let framebuffer = frame.draw()?;
+    clock.lap("draw");
+    let image = framebuffer.resolve(frame.image.samples, frame.image.gamma);
+    clock.lap("resolve");
     output::write_png(&args.output, &image)?;
+    clock.lap("write PNG");
     Ok(())
+}
+
+/// Stage timings for `--timings`.
+struct Stopwatch {
+    on: bool,
+    last: Instant,
+}
+
+impl Stopwatch {
+    fn new(on: bool) -> Self {
+        Stopwatch { on, last: Instant::now() }
+    }
+
+    fn lap(&mut self, stage: &str) {
+        if self.on {
+            eprintln!("lumina: {stage}: {:.1} ms", self.last.elapsed().as_secs_f64() * 1000.0);
+        }
+        self.last = Instant::now();
+    }
 }
 
 fn load_scene(input: &Path) -> Result<Scene, CliError> {
