@@ -127,12 +127,18 @@ struct Stopwatch {
 
 impl Stopwatch {
     fn new(on: bool) -> Self {
-        Stopwatch { on, last: Instant::now() }
+        Stopwatch {
+            on,
+            last: Instant::now(),
+        }
     }
 
     fn lap(&mut self, stage: &str) {
         if self.on {
-            eprintln!("lumina: {stage}: {:.1} ms", self.last.elapsed().as_secs_f64() * 1000.0);
+            eprintln!(
+                "lumina: {stage}: {:.1} ms",
+                self.last.elapsed().as_secs_f64() * 1000.0
+            );
         }
         self.last = Instant::now();
     }
