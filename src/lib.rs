@@ -16,6 +16,7 @@ pub mod output;
 pub mod pipeline;
 pub mod raster;
 pub mod scene;
+pub mod wide;
 
 /// Everything that can stop a render, with a message that says where and why.
 #[derive(Debug, thiserror::Error)]

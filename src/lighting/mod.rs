@@ -9,8 +9,10 @@ mod color;
 mod equation;
 mod light;
 mod material;
+mod wide;
 
 pub use color::Color;
 pub use equation::{Environment, Viewer, shade};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
 pub use material::{Material, MaterialPatch};
+pub use wide::{ColorX8, MaterialX8, shade_x8};

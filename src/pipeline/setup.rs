@@ -73,35 +73,66 @@ pub struct SetupTriangle {
     pub front: bool,
 }
 
-/// Window coordinates of a clip-space vertex (GL viewport transform with y
-/// flipped so row 0 is the top), snapped to fixed point.
-pub fn snap(c: glam::Vec4, width: u32, height: u32) -> ([i64; 2], f32) {
-    let (hw, hh) = (width as f32 * 0.5, height as f32 * 0.5);
-    let inv_w = 1.0 / c.w;
-    let x = (c.x * inv_w) * hw + hw;
-    let y = -(c.y * inv_w) * hh + hh;
-    let z = (c.z * inv_w) * 0.5 + 0.5;
-    let fixed = |v: f32| (v * ONE as f32).round() as i64;
-    ([fixed(x), fixed(y)], z)
+/// A vertex in window coordinates: position snapped to fixed point (image
+/// coordinates, y down), depth in 0..1, and 1/w.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WinVertex {
+    pub x: i32,
+    pub y: i32,
+    pub z: f32,
+    pub inv_w: f32,
+}
+
+impl WinVertex {
+    /// The GL viewport transform of a clip-space vertex (y flipped so row 0
+    /// is the top), snapped to fixed point. The vertex must lie within the
+    /// guard band and in front of the eye (as clipping ensures).
+    #[inline]
+    pub fn new(c: glam::Vec4, width: u32, height: u32) -> WinVertex {
+        let (hw, hh) = (width as f32 * 0.5, height as f32 * 0.5);
+        let inv_w = 1.0 / c.w;
+        let x = (c.x * inv_w) * hw + hw;
+        let y = -(c.y * inv_w) * hh + hh;
+        let z = (c.z * inv_w) * 0.5 + 0.5;
+        let fixed = |v: f32| (v * ONE as f32).round() as i32;
+        WinVertex {
+            x: fixed(x),
+            y: fixed(y),
+            z,
+            inv_w,
+        }
+    }
 }
 
 /// Sets up a clipped triangle; `None` if it has no area after snapping or
-/// lies outside the viewport.
+/// covers no pixel of the viewport's bounds. `perspective` selects
+/// perspective-correct interpolation (else linear in screen space).
 pub fn setup(
     v: [ClipVertex; 3],
     width: u32,
     height: u32,
     perspective: bool,
 ) -> Option<SetupTriangle> {
-    let snapped = v.map(|c| snap(c.clip, width, height));
-    let mut p = snapped.map(|s| s.0);
-    let mut z = snapped.map(|s| s.1);
-    let mut inv_w = v.map(|c| if perspective { 1.0 / c.clip.w } else { 1.0 });
-    let mut bary = v.map(|c| c.bary);
-    let cross = |p: &[[i64; 2]; 3]| {
-        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])
-    };
-    let mut area = cross(&p);
+    let win = v.map(|c| WinVertex::new(c.clip, width, height));
+    setup_window(win, v.map(|c| c.bary), width, height, perspective)
+}
+
+/// [`setup`] from window vertices, with each vertex's barycentric
+/// coordinates in the original triangle.
+#[inline]
+pub fn setup_window(
+    win: [WinVertex; 3],
+    bary: [Vec3; 3],
+    width: u32,
+    height: u32,
+    perspective: bool,
+) -> Option<SetupTriangle> {
+    let mut p = win.map(|w| [i64::from(w.x), i64::from(w.y)]);
+    let mut z = win.map(|w| w.z);
+    let mut inv_w = win.map(|w| if perspective { w.inv_w } else { 1.0 });
+    let mut bary = bary;
+    let mut area =
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
     if area == 0 {
         return None;
     }
@@ -114,10 +145,12 @@ pub fn setup(
         bary.swap(1, 2);
         area = -area;
     }
-    let (min_x, max_x) = (p.iter().map(|q| q[0]).min()?, p.iter().map(|q| q[0]).max()?);
-    let (min_y, max_y) = (p.iter().map(|q| q[1]).min()?, p.iter().map(|q| q[1]).max()?);
+    let min_x = p[0][0].min(p[1][0]).min(p[2][0]);
+    let max_x = p[0][0].max(p[1][0]).max(p[2][0]);
+    let min_y = p[0][1].min(p[1][1]).min(p[2][1]);
+    let max_y = p[0][1].max(p[1][1]).max(p[2][1]);
     // First and last pixel whose centre lies within the bounds.
-    let first = |lo: i64| (lo - HALF).div_euclid(ONE) + i64::from((lo - HALF).rem_euclid(ONE) != 0);
+    let first = |lo: i64| (lo - HALF + ONE - 1).div_euclid(ONE);
     let last = |hi: i64| (hi - HALF).div_euclid(ONE);
     let x0 = first(min_x).max(0);
     let y0 = first(min_y).max(0);
@@ -149,6 +182,33 @@ impl SetupTriangle {
     /// rasterizers implement.
     pub fn covers(&self, x: i64, y: i64) -> bool {
         self.edges.iter().all(|e| e.at(x, y) >= e.bias)
+    }
+
+    /// The depth of the fragment whose edge functions are `e`: linear in
+    /// screen space. Both rasterizers call this, so depth tests agree.
+    #[inline]
+    pub fn depth(&self, e: [i64; 3]) -> f32 {
+        let area = self.area as f64;
+        let l = e.map(|v| v as f64 / area);
+        (l[0] * f64::from(self.z[0]) + l[1] * f64::from(self.z[1]) + l[2] * f64::from(self.z[2]))
+            as f32
+    }
+
+    /// The fragment's barycentric coordinates in the original triangle:
+    /// the screen-space weights `E_k / area`, divided by each vertex's w
+    /// for perspective-correct interpolation (`inv_w` is 1 for linear
+    /// interpolation in screen space), renormalized, and applied to the
+    /// vertices' own barycentric coordinates.
+    #[inline]
+    pub fn barycentrics(&self, e: [i64; 3]) -> Vec3 {
+        let area = self.area as f64;
+        let q = [0, 1, 2].map(|k| e[k] as f64 / area * f64::from(self.inv_w[k]));
+        let sum = q[0] + q[1] + q[2];
+        ((self.bary[0].as_dvec3() * q[0]
+            + self.bary[1].as_dvec3() * q[1]
+            + self.bary[2].as_dvec3() * q[2])
+            / sum)
+            .as_vec3()
     }
 
     /// The columns of row `y` whose centres are covered, `x0..=x1` (empty if
