@@ -30,10 +30,43 @@ pub struct ClipVertex {
 
 /// A plane `dot(plane, clip) >= 0` and whether it bounds the view volume
 /// (near, far) or only the guard band.
-#[derive(Clone, Copy)]
-struct Plane {
-    eq: Vec4,
-    guard: bool,
+#[derive(Clone, Copy, Debug)]
+pub struct Plane {
+    pub eq: Vec4,
+    pub guard: bool,
+}
+
+/// The clip planes for a viewport (in samples): near, far, then the guard
+/// band's left, right, bottom and top.
+pub fn planes(viewport: (u32, u32)) -> [Plane; 6] {
+    let gx = GUARD_BAND_PX / viewport.0 as f32;
+    let gy = GUARD_BAND_PX / viewport.1 as f32;
+    [
+        Plane {
+            eq: Vec4::new(0.0, 0.0, 1.0, 1.0),
+            guard: false,
+        },
+        Plane {
+            eq: Vec4::new(0.0, 0.0, -1.0, 1.0),
+            guard: false,
+        },
+        Plane {
+            eq: Vec4::new(1.0, 0.0, 0.0, gx),
+            guard: true,
+        },
+        Plane {
+            eq: Vec4::new(-1.0, 0.0, 0.0, gx),
+            guard: true,
+        },
+        Plane {
+            eq: Vec4::new(0.0, 1.0, 0.0, gy),
+            guard: true,
+        },
+        Plane {
+            eq: Vec4::new(0.0, -1.0, 0.0, gy),
+            guard: true,
+        },
+    ]
 }
 
 /// Clips a triangle and hands the pieces to `emit` as triangles, in the

@@ -23,7 +23,7 @@ use crate::Error;
 use crate::framebuffer::{BYTES_PER_SAMPLE, Framebuffer, Image};
 use crate::lighting::{Environment, Light, Viewer};
 use crate::mesh::Mesh;
-use crate::raster::reference;
+use crate::raster::{Rasterizer, reference, tiled};
 use crate::scene::{Camera, Cull, ImageSettings, Interpolation, Scene, Shading};
 use geometry::ObjectGeometry;
 use glam::{DVec3, Mat4};
@@ -115,17 +115,33 @@ impl Frame {
         Ok(())
     }
 
-    /// Draws every object into a new framebuffer.
+    /// Draws every object into a new framebuffer with the fast rasterizer.
     pub fn draw(&self) -> Result<Framebuffer, Error> {
+        self.draw_with(Rasterizer::Tiled)
+    }
+
+    /// Draws every object into a new framebuffer with the given rasterizer.
+    pub fn draw_with(&self, rasterizer: Rasterizer) -> Result<Framebuffer, Error> {
         let (w, h) = self.sample_grid();
         let mut fb = Framebuffer::new(w, h, self.image.background).map_err(Error::Memory)?;
+        match rasterizer {
+            Rasterizer::Reference => self.draw_reference(&mut fb),
+            Rasterizer::Tiled => {
+                tiled::draw(&self.objects, &self.env, self.clip_from_world, &mut fb)
+            }
+        }
+        Ok(fb)
+    }
+
+    /// The reference path: each object, each triangle, in order.
+    fn draw_reference(&self, fb: &mut Framebuffer) {
         for g in &self.objects {
             let clip = vertex::clip_positions(g, self.clip_from_world);
             match g.shading {
                 Shading::Flat => draw_object(
                     g,
                     &clip,
-                    &mut fb,
+                    fb,
                     Flat {
                         geometry: g,
                         env: &self.env,
@@ -140,7 +156,7 @@ impl Frame {
                         corners: Default::default(),
                         side: 0,
                     };
-                    draw_object(g, &clip, &mut fb, shader);
+                    draw_object(g, &clip, fb, shader);
                 }
                 Shading::Phong => {
                     let shader = Phong {
@@ -150,16 +166,22 @@ impl Frame {
                         material: 0,
                         front: true,
                     };
-                    draw_object(g, &clip, &mut fb, shader);
+                    draw_object(g, &clip, fb, shader);
                 }
             }
         }
-        Ok(fb)
     }
 
-    /// Draws and resolves the frame to an 8-bit image.
+    /// Draws (with the fast rasterizer) and resolves the frame to an 8-bit
+    /// image.
     pub fn render(&self) -> Result<Image, Error> {
-        Ok(self.draw()?.resolve(self.image.samples, self.image.gamma))
+        self.render_with(Rasterizer::Tiled)
+    }
+
+    pub fn render_with(&self, rasterizer: Rasterizer) -> Result<Image, Error> {
+        Ok(self
+            .draw_with(rasterizer)?
+            .resolve(self.image.samples, self.image.gamma))
     }
 }
 

@@ -3,7 +3,9 @@
 //! lit colors of both sides.
 
 use super::geometry::ObjectGeometry;
-use crate::lighting::{Color, Environment, shade};
+use super::setup::WinVertex;
+use crate::lighting::{Color, Environment, MaterialX8, shade, shade_x8};
+use crate::wide::{LANES, Vec3x8};
 use glam::{Mat4, Vec4};
 use rayon::prelude::*;
 
@@ -32,4 +34,81 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
             [front, back]
         })
         .collect()
+}
+
+/// Bits of [`WindowVertex::outside`]: one per clip plane the vertex is
+/// outside of (near, far, the four guard-band planes), and one for a
+/// non-finite position. The planes are those of [`super::clip`], tested the
+/// same way, so a triangle whose three vertices are all inside is exactly a
+/// triangle that clipping would pass through untouched.
+pub const OUTSIDE_NAN: u8 = 1 << 6;
+
+/// A vertex ready for triangle setup, with its clip outcode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindowVertex {
+    pub win: WinVertex,
+    pub outside: u8,
+}
+
+/// Each vertex's window position and outcode.
+pub fn window_vertices(clip: &[Vec4], width: u32, height: u32) -> Vec<WindowVertex> {
+    let planes = super::clip::planes((width, height));
+    clip.par_iter()
+        .map(|&c| {
+            if !c.is_finite() {
+                return WindowVertex {
+                    win: WinVertex {
+                        x: 0,
+                        y: 0,
+                        z: 0.0,
+                        inv_w: 0.0,
+                    },
+                    outside: OUTSIDE_NAN,
+                };
+            }
+            let mut outside = 0;
+            for (k, plane) in planes.iter().enumerate() {
+                if plane.eq.dot(c) < 0.0 {
+                    outside |= 1 << k;
+                }
+            }
+            let win = if outside == 0 {
+                WinVertex::new(c, width, height)
+            } else {
+                WinVertex {
+                    x: 0,
+                    y: 0,
+                    z: 0.0,
+                    inv_w: 0.0,
+                }
+            };
+            WindowVertex { win, outside }
+        })
+        .collect()
+}
+
+/// [`gouraud_colors`] eight vertices at a time, with the lighting equation
+/// on eight lanes: the fast path's vertex lighting.
+pub fn gouraud_colors_x8(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> {
+    let n = g.positions.len();
+    let mut out = vec![[Color::BLACK; 2]; n];
+    out.par_chunks_mut(LANES)
+        .enumerate()
+        .for_each(|(chunk, colors)| {
+            let base = chunk * LANES;
+            let lane = |i: usize| (base + i).min(n - 1);
+            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| g.positions[lane(i)]));
+            let normal = Vec3x8::from_lanes(&std::array::from_fn(|i| g.normals[lane(i)]));
+            let m = MaterialX8::from_lanes(|i| g.materials[g.vertex_materials[lane(i)] as usize]);
+            let front = shade_x8(p, normal, &m, env);
+            let back = if env.model.two_sided {
+                shade_x8(p, -normal, &m, env)
+            } else {
+                front
+            };
+            for (i, c) in colors.iter_mut().enumerate() {
+                *c = [front.lane(i), back.lane(i)];
+            }
+        });
+    out
 }

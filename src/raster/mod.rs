@@ -2,3 +2,14 @@
 //! test, and the interpolation of what the fragment shader reads.
 
 pub mod reference;
+pub mod tiled;
+
+/// Which rasterizer draws a frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Rasterizer {
+    /// The lecture's scanline algorithm, one triangle after another.
+    Reference,
+    /// Tiled, multithreaded, deferred shading on eight lanes.
+    #[default]
+    Tiled,
+}

@@ -1,0 +1,126 @@
+//! Deferred shading of one tile: every visible sample once, the lighting
+//! equation on eight samples at a time.
+
+use super::tile::{NONE, Scratch};
+use super::{ObjectVertices, TILE};
+use crate::lighting::{Color, Environment, Material, MaterialX8, shade_x8};
+use crate::scene::Shading;
+use crate::wide::{LANES, Vec3x8};
+use glam::Vec3;
+
+/// Samples waiting to be lit together.
+struct Batch<'a> {
+    count: usize,
+    target: [usize; LANES],
+    p: [Vec3; LANES],
+    n: [Vec3; LANES],
+    material: [&'a Material; LANES],
+}
+
+impl<'a> Batch<'a> {
+    fn push(
+        &mut self,
+        target: usize,
+        p: Vec3,
+        n: Vec3,
+        material: &'a Material,
+        env: &Environment,
+        color: &mut [Color],
+    ) {
+        let k = self.count;
+        self.target[k] = target;
+        self.p[k] = p;
+        self.n[k] = n;
+        self.material[k] = material;
+        self.count += 1;
+        if self.count == LANES {
+            self.flush(env, color);
+        }
+    }
+
+    fn flush(&mut self, env: &Environment, color: &mut [Color]) {
+        if self.count == 0 {
+            return;
+        }
+        // Unused lanes repeat the first sample and are not written.
+        let lane = |i: usize| if i < self.count { i } else { 0 };
+        let p = Vec3x8::from_lanes(&std::array::from_fn(|i| self.p[lane(i)]));
+        let n = Vec3x8::from_lanes(&std::array::from_fn(|i| self.n[lane(i)]));
+        let m = MaterialX8::from_lanes(|i| *self.material[lane(i)]);
+        let lit = shade_x8(p, n, &m, env);
+        for i in 0..self.count {
+            color[self.target[i]] = lit.lane(i);
+        }
+        self.count = 0;
+    }
+}
+
+/// The two-sided rule, as the reference shaders apply it.
+fn facing(n: Vec3, front: bool, env: &Environment) -> Vec3 {
+    if front || !env.model.two_sided { n } else { -n }
+}
+
+/// Shades the visible samples of tile `t` into its band of the framebuffer
+/// (`color` and `depth` start at the tile's first row, `width` samples per
+/// row).
+pub(super) fn shade_tile(
+    scratch: &Scratch,
+    objects: &[ObjectVertices],
+    env: &Environment,
+    t: super::bin::TileRect,
+    width: usize,
+    color: &mut [Color],
+    depth: &mut [f32],
+) {
+    if scratch.drawn.is_empty() {
+        return;
+    }
+    let placeholder = Material::default();
+    let mut batch = Batch {
+        count: 0,
+        target: [0; LANES],
+        p: [Vec3::ZERO; LANES],
+        n: [Vec3::ZERO; LANES],
+        material: [&placeholder; LANES],
+    };
+    for y in t.y0..t.y1 {
+        let row = (y - t.y0) as usize;
+        for x in t.x0..t.x1 {
+            let local = row * TILE + (x - t.x0) as usize;
+            let id = scratch.visible[local];
+            if id == NONE {
+                continue;
+            }
+            let target = row * width + x as usize;
+            depth[target] = scratch.depth[local];
+            let d = &scratch.drawn[id as usize];
+            let obj = &objects[d.object as usize];
+            let g = obj.geometry;
+            let tri = g.triangles[d.triangle as usize];
+            let material = &g.materials[g.triangle_materials[d.triangle as usize] as usize];
+            let front = d.setup.front;
+            match g.shading {
+                Shading::Flat => {
+                    let [a, b, c] = tri.map(|i| g.positions[i as usize]);
+                    let n = facing((b - a).cross(c - a).normalize_or_zero(), front, env);
+                    batch.push(target, (a + b + c) / 3.0, n, material, env, color);
+                }
+                Shading::Gouraud => {
+                    let b = d.setup.barycentrics(d.setup.edges.map(|e| e.at(x, y)));
+                    let side = usize::from(!front);
+                    let [c0, c1, c2] = tri.map(|i| obj.colors[i as usize][side]);
+                    color[target] = c0 * b.x + c1 * b.y + c2 * b.z;
+                }
+                Shading::Phong => {
+                    let b = d.setup.barycentrics(d.setup.edges.map(|e| e.at(x, y)));
+                    let [i, j, k] = tri.map(|v| v as usize);
+                    let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
+                    let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z)
+                        .normalize_or_zero();
+                    batch.push(target, p, facing(n, front, env), material, env, color);
+                }
+            }
+        }
+    }
+    batch.flush(env, color);
+}
