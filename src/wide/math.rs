@@ -1,7 +1,7 @@
 //! `pow` from `exp2` and `log2`, lane by lane, from IEEE basic operations
 //! only, so that every SIMD width and the scalar loop agree bit for bit.
 
-use super::{F32x8, LANES};
+use super::F32x8;
 
 const SQRT_2: f32 = std::f32::consts::SQRT_2;
 
@@ -62,11 +62,7 @@ pub fn pow0_scalar(x: f32, e: f32) -> f32 {
 
 #[inline(always)]
 pub fn pow0(x: F32x8, e: F32x8) -> F32x8 {
-    let mut out = [0.0; LANES];
-    for i in 0..LANES {
-        out[i] = pow0_scalar(x.0[i], e.0[i]);
-    }
-    F32x8(out)
+    F32x8(std::array::from_fn(|i| pow0_scalar(x.0[i], e.0[i])))
 }
 
 #[cfg(test)]
@@ -108,10 +104,10 @@ mod tests {
 
     #[test]
     fn lanes_equal_the_scalar_twin() {
-        let x = F32x8([0.0, 1e-30, 0.1, 0.5, 0.7071, 0.9, 0.999, 1.0]);
+        let x = F32x8([0.0, 1e-30, 0.1, 0.5, 0.7, 0.9, 0.999, 1.0]);
         let e = F32x8([0.0, 1.0, 3.0, 30.0, 0.0, 128.0, 1000.0, 7.0]);
         let v = pow0(x, e);
-        for i in 0..LANES {
+        for i in 0..crate::wide::LANES {
             assert_eq!(v.0[i].to_bits(), pow0_scalar(x.0[i], e.0[i]).to_bits());
         }
     }

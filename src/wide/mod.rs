@@ -127,12 +127,9 @@ impl M32x8 {
     /// `a` where the mask is set, else `b`.
     #[inline(always)]
     pub fn select(self, a: F32x8, b: F32x8) -> F32x8 {
-        let mut out = [0f32; LANES];
-        for i in 0..LANES {
-            out[i] =
-                f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]));
-        }
-        F32x8(out)
+        F32x8(std::array::from_fn(|i| {
+            f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]))
+        }))
     }
 
     #[inline(always)]

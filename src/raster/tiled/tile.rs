@@ -105,8 +105,8 @@ fn rasterize_triangle(scratch: &mut Scratch, s: &SetupTriangle, t: TileRect, id:
                     won = true;
                 }
             }
-            for k in 0..3 {
-                e[k] += s.edges[k].step_x;
+            for (v, edge) in e.iter_mut().zip(&s.edges) {
+                *v += edge.step_x;
             }
         }
     }
