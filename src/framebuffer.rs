@@ -39,22 +39,13 @@ impl Framebuffer {
             .map_err(|_| format!("cannot allocate a {width}×{height} framebuffer"))?;
         color.resize(n, background);
         depth.resize(n, 1.0);
-        Ok(Framebuffer {
-            width,
-            height,
-            color,
-            depth,
-        })
+        Ok(Framebuffer { width, height, color, depth })
     }
 
     /// The image: each pixel the average of its `samples × samples` clamped
     /// linear samples, encoded and rounded to 8 bits (`floor(255 v + 0.5)`).
     pub fn resolve(&self, samples: u32, gamma: Gamma) -> Image {
-        let (w, h, s) = (
-            self.width / samples,
-            self.height / samples,
-            samples as usize,
-        );
+        let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
         let mut rgb = Vec::with_capacity(w as usize * h as usize * 3);
         let scale = 1.0 / (s * s) as f64;
         for y in 0..h as usize {
@@ -72,11 +63,7 @@ impl Framebuffer {
                 rgb.extend(sum.map(|v| quantize(v * scale, gamma)));
             }
         }
-        Image {
-            width: w,
-            height: h,
-            rgb,
-        }
+        Image { width: w, height: h, rgb }
     }
 }
 
@@ -97,12 +84,7 @@ mod tests {
     #[test]
     fn resolve_averages_clamped_samples() {
         let mut fb = Framebuffer::new(2, 2, Color::BLACK).unwrap();
-        fb.color = vec![
-            Color::splat(2.0),
-            Color::splat(0.0),
-            Color::splat(0.5),
-            Color::splat(0.5),
-        ];
+        fb.color = vec![Color::splat(2.0), Color::splat(0.0), Color::splat(0.5), Color::splat(0.5)];
         let img = fb.resolve(2, Gamma::Linear);
         // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
         assert_eq!(img.rgb, vec![128, 128, 128]);

@@ -11,10 +11,7 @@ use std::path::{Path, PathBuf};
 
 /// The temporary name beside `path` that a write goes through.
 pub fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
@@ -26,13 +23,9 @@ pub fn write_png(path: &Path, image: &Image) -> Result<(), Error> {
         let file = File::create(&tmp).map_err(|e| fail("cannot create", io_reason(&e)))?;
         let mut writer = BufWriter::new(file);
         encode(&mut writer, image).map_err(|e| fail("cannot write PNG", e.to_string()))?;
-        let file = writer
-            .into_inner()
-            .map_err(|e| fail("cannot write", io_reason(e.error())))?;
-        file.sync_all()
-            .map_err(|e| fail("cannot write", io_reason(&e)))?;
-        std::fs::rename(&tmp, path)
-            .map_err(|e| fail("cannot rename the finished file into place", io_reason(&e)))
+        let file = writer.into_inner().map_err(|e| fail("cannot write", io_reason(e.error())))?;
+        file.sync_all().map_err(|e| fail("cannot write", io_reason(&e)))?;
+        std::fs::rename(&tmp, path).map_err(|e| fail("cannot rename the finished file into place", io_reason(&e)))
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

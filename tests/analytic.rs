@@ -37,10 +37,7 @@ fn centre(shading: &str, lights: &str, lighting: &str, material: &str) -> [f32; 
 
 fn assert_close(got: [f32; 3], want: V) {
     for k in 0..3 {
-        assert!(
-            (f64::from(got[k]) - want[k]).abs() < 1e-5,
-            "got {got:?}, the equation gives {want:?}"
-        );
+        assert!((f64::from(got[k]) - want[k]).abs() < 1e-5, "got {got:?}, the equation gives {want:?}");
     }
 }
 
@@ -64,8 +61,7 @@ fn dim_equation(global: f64, l: V, reach: f64, la: f64, light: f64, spec: f64) -
     let ndl = dot(N, l).max(0.0);
     let f = if dot(N, l) > 0.0 { 1.0 } else { 0.0 };
     std::array::from_fn(|c| {
-        (KE[c] + KA[c] * global + reach * (KA[c] * la + light * (ndl * KD[c] + f * spec * KS[c])))
-            .min(1.0)
+        (KE[c] + KA[c] * global + reach * (KA[c] * la + light * (ndl * KD[c] + f * spec * KS[c]))).min(1.0)
     })
 }
 
@@ -95,15 +91,7 @@ fn point_light_with_attenuation() {
     let want = equation(0.1, l, att, 0.25, blinn(l));
     let lights = "[[light]]\ntype = \"point\"\nposition = [1, 1, 3]\nambient = [0.25, 0.25, 0.25]\nattenuation = [1, 0.1, 0.05]\n";
     for shading in ["gouraud", "phong"] {
-        assert_close(
-            centre(
-                shading,
-                lights,
-                "global_ambient = [0.1, 0.1, 0.1]",
-                MATERIAL,
-            ),
-            want,
-        );
+        assert_close(centre(shading, lights, "global_ambient = [0.1, 0.1, 0.1]", MATERIAL), want);
     }
 }
 
@@ -113,10 +101,7 @@ fn clamped_attenuation_never_brightens() {
     let lights = "[[light]]\ntype = \"point\"\nposition = [0, 0, 3]\nattenuation = [0.25, 0.25, 0]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [0.5, 0.5, 0.5]\n";
     let l = [0.0, 0.0, 1.0];
     let clamped = dim_equation(0.2, l, 1.0, 0.0, 0.5, 1.0);
-    assert_close(
-        centre("phong", lights, "clamp_attenuation = true", MATERIAL),
-        clamped,
-    );
+    assert_close(centre("phong", lights, "clamp_attenuation = true", MATERIAL), clamped);
     let free = dim_equation(0.2, l, 1.0 / 0.75, 0.0, 0.5, 1.0);
     assert_close(centre("phong", lights, "", MATERIAL), free);
     assert!(free[0] > clamped[0] + 0.1, "the test tells clamping apart");
@@ -127,26 +112,18 @@ fn spot_light_inside_and_outside_its_cone() {
     // On the axis of the cone: c = 1, so spot = 1 whatever the exponent.
     let inside = "[[light]]\ntype = \"spot\"\nposition = [0, 0, 3]\ndirection = [0, 0, -1]\ncutoff = 30\nexponent = 4\nambient = [0.2, 0.2, 0.2]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [0.5, 0.5, 0.5]\n";
     let l = [0.0, 0.0, 1.0];
-    assert_close(
-        centre("phong", inside, "", MATERIAL),
-        dim_equation(0.2, l, 1.0, 0.2, 0.5, 1.0),
-    );
+    assert_close(centre("phong", inside, "", MATERIAL), dim_equation(0.2, l, 1.0, 0.2, 0.5, 1.0));
     // Off axis by 45°, outside a 30° cone: only emission and global ambient
     // remain (the light's own ambient is cut off with the rest).
     let outside = "[[light]]\ntype = \"spot\"\nposition = [2, 0, 3]\ndirection = [0, 0, -1]\ncutoff = 30\nambient = [0.2, 0.2, 0.2]\n";
-    assert_close(
-        centre("phong", outside, "", MATERIAL),
-        std::array::from_fn(|c| KE[c] + KA[c] * 0.2),
-    );
+    assert_close(centre("phong", outside, "", MATERIAL), std::array::from_fn(|c| KE[c] + KA[c] * 0.2));
     // Inside the cone but off axis, the exponent shapes the falloff: c^e.
-    let near_axis = "[[light]]\ntype = \"spot\"\nposition = [0.5, 0, 3]\ndirection = [0, 0, -1]\ncutoff = 30\nexponent = 8\n";
+    let near_axis =
+        "[[light]]\ntype = \"spot\"\nposition = [0.5, 0, 3]\ndirection = [0, 0, -1]\ncutoff = 30\nexponent = 8\n";
     let to = sub([0.5, 0.0, 3.0], P);
     let l = norm(to);
     let c = dot([-l[0], -l[1], -l[2]], [0.0, 0.0, -1.0]);
-    assert_close(
-        centre("phong", near_axis, "", MATERIAL),
-        equation(0.2, l, c.powf(8.0), 0.0, blinn(l)),
-    );
+    assert_close(centre("phong", near_axis, "", MATERIAL), equation(0.2, l, c.powf(8.0), 0.0, blinn(l)));
 }
 
 #[test]
@@ -154,45 +131,30 @@ fn blinn_and_phong_specular_differ_as_the_formulas_say() {
     let lights = "[[light]]\ntype = \"directional\"\ndirection = [-1, 0, -1]\n";
     let l = norm([1.0, 0.0, 1.0]);
     let blinn_want = equation(0.2, l, 1.0, 0.0, blinn(l));
-    assert_close(
-        centre("phong", lights, "specular = \"blinn\"", MATERIAL),
-        blinn_want,
-    );
+    assert_close(centre("phong", lights, "specular = \"blinn\"", MATERIAL), blinn_want);
     // r = 2(n·l)n − l, and r·v with v = +z.
     let ndl = dot(N, l);
-    let r = [
-        2.0 * ndl * N[0] - l[0],
-        2.0 * ndl * N[1] - l[1],
-        2.0 * ndl * N[2] - l[2],
-    ];
+    let r = [2.0 * ndl * N[0] - l[0], 2.0 * ndl * N[1] - l[1], 2.0 * ndl * N[2] - l[2]];
     let phong_want = equation(0.2, l, 1.0, 0.0, dot(r, V_EYE).max(0.0).powf(20.0));
-    assert_close(
-        centre("phong", lights, "specular = \"phong\"", MATERIAL),
-        phong_want,
-    );
-    assert!(
-        (blinn_want[2] - phong_want[2]).abs() > 0.05,
-        "the test tells the models apart"
-    );
+    assert_close(centre("phong", lights, "specular = \"phong\"", MATERIAL), phong_want);
+    assert!((blinn_want[2] - phong_want[2]).abs() > 0.05, "the test tells the models apart");
 }
 
 #[test]
 fn several_lights_sum() {
-    let a = "[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\ndiffuse = [0.2, 0.2, 0.2]\nspecular = [0, 0, 0]\n";
-    let b = "[[light]]\ntype = \"directional\"\ndirection = [0, -1, -1]\ndiffuse = [0.3, 0.3, 0.3]\nspecular = [0, 0, 0]\n";
+    let a =
+        "[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\ndiffuse = [0.2, 0.2, 0.2]\nspecular = [0, 0, 0]\n";
+    let b =
+        "[[light]]\ntype = \"directional\"\ndirection = [0, -1, -1]\ndiffuse = [0.3, 0.3, 0.3]\nspecular = [0, 0, 0]\n";
     let l2 = norm([0.0, 1.0, 1.0]);
-    let want: V =
-        std::array::from_fn(|c| KE[c] + KA[c] * 0.2 + KD[c] * 0.2 + dot(N, l2) * KD[c] * 0.3);
+    let want: V = std::array::from_fn(|c| KE[c] + KA[c] * 0.2 + KD[c] * 0.2 + dot(N, l2) * KD[c] * 0.3);
     assert_close(centre("phong", &format!("{a}{b}"), "", MATERIAL), want);
 }
 
 #[test]
 fn headlight_when_there_are_no_lights() {
     // Along the view axis: n·l = 1 and h = n.
-    assert_close(
-        centre("phong", "", "", MATERIAL),
-        equation(0.2, [0.0, 0.0, 1.0], 1.0, 0.0, 1.0),
-    );
+    assert_close(centre("phong", "", "", MATERIAL), equation(0.2, [0.0, 0.0, 1.0], 1.0, 0.0, 1.0));
 }
 
 #[test]

@@ -16,26 +16,13 @@ fn scene(extra: &str, mesh: &str) -> String {
 fn render(dir: &Path, extra: &[&str]) -> common::Run {
     let scene = dir.join("scene.toml");
     let out = dir.join("out.png");
-    lumina(
-        &[
-            &[
-                "render",
-                scene.to_str().unwrap(),
-                "-o",
-                out.to_str().unwrap(),
-            ][..],
-            extra,
-        ]
-        .concat(),
-    )
+    lumina(&[&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()][..], extra].concat())
 }
 
 /// The folder holds nothing but the inputs: no out.png, no temporary file.
 fn assert_nothing_written(dir: &Path, inputs: &[&str]) {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     names.sort();
     let mut want: Vec<String> = inputs.iter().map(|s| s.to_string()).collect();
     want.sort();
@@ -52,10 +39,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 
 #[test]
 fn renders_a_scene_to_png() {
-    let dir = folder(&[
-        ("scene.toml", &scene(LIGHT, "s.obj")),
-        ("s.obj", &sphere_obj(8, 12)),
-    ]);
+    let dir = folder(&[("scene.toml", &scene(LIGHT, "s.obj")), ("s.obj", &sphere_obj(8, 12))]);
     let r = render(dir.path(), &[]);
     assert_eq!((r.code, r.stderr.as_str()), (0, ""));
     assert_eq!(png_size(&dir.path().join("out.png")), (32, 24));
@@ -87,10 +71,7 @@ fn renders_a_bare_mesh_with_overrides() {
 
 #[test]
 fn bench_prints_the_oracle_format() {
-    let dir = folder(&[
-        ("scene.toml", &scene(LIGHT, "s.obj")),
-        ("s.obj", &sphere_obj(8, 12)),
-    ]);
+    let dir = folder(&[("scene.toml", &scene(LIGHT, "s.obj")), ("s.obj", &sphere_obj(8, 12))]);
     let r = render(dir.path(), &["--bench", "3", "--threads", "1"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     let line = r.stdout.trim();
@@ -110,35 +91,142 @@ fn bad_inputs_exit_2_and_write_nothing() {
     let cases: Vec<Case> = vec![
         ("missing scene", vec![], vec![], "cannot read scene file"),
         ("toml syntax", vec![("scene.toml", "[image\nwidth = 3\n".into())], vec![], "scene.toml:1:"),
-        ("unknown key", vec![("scene.toml", scene("[render]\nshadng = \"flat\"", "s.obj")), ("s.obj", sphere.clone())], vec![], "scene.toml:5: unknown field `shadng`"),
-        ("wrong type", vec![("scene.toml", scene("[lighting]\ntwo_sided = \"yes\"", "s.obj")), ("s.obj", sphere.clone())], vec![], "scene.toml:5: invalid type"),
-        ("out of range", vec![("scene.toml", "[image]\nsamples = 9\n[[object]]\nmesh = \"s.obj\"\n".into()), ("s.obj", sphere.clone())], vec![], "scene.toml:2: [image] samples: out of range 1..=8, got 9"),
-        ("negative color", vec![("scene.toml", scene("[image]\nbackground = [0, -1, 0]", "s.obj").replace("[image]\nwidth = 32\nheight = 24\n", "")), ("s.obj", sphere.clone())], vec![], "background: color components must be >= 0"),
-        ("zero direction", vec![("scene.toml", scene("[[light]]\ntype = \"directional\"\ndirection = [0, 0, 0]", "s.obj")), ("s.obj", sphere.clone())], vec![], "direction: must not be a zero vector"),
-        ("zero attenuation", vec![("scene.toml", scene("[[light]]\ntype = \"point\"\nposition = [0, 0, 0]\nattenuation = [0, 0, 0]", "s.obj")), ("s.obj", sphere.clone())], vec![], "attenuation: must not be all zero"),
+        (
+            "unknown key",
+            vec![("scene.toml", scene("[render]\nshadng = \"flat\"", "s.obj")), ("s.obj", sphere.clone())],
+            vec![],
+            "scene.toml:5: unknown field `shadng`",
+        ),
+        (
+            "wrong type",
+            vec![("scene.toml", scene("[lighting]\ntwo_sided = \"yes\"", "s.obj")), ("s.obj", sphere.clone())],
+            vec![],
+            "scene.toml:5: invalid type",
+        ),
+        (
+            "out of range",
+            vec![
+                ("scene.toml", "[image]\nsamples = 9\n[[object]]\nmesh = \"s.obj\"\n".into()),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "scene.toml:2: [image] samples: out of range 1..=8, got 9",
+        ),
+        (
+            "negative color",
+            vec![
+                (
+                    "scene.toml",
+                    scene("[image]\nbackground = [0, -1, 0]", "s.obj")
+                        .replace("[image]\nwidth = 32\nheight = 24\n", ""),
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "background: color components must be >= 0",
+        ),
+        (
+            "zero direction",
+            vec![
+                ("scene.toml", scene("[[light]]\ntype = \"directional\"\ndirection = [0, 0, 0]", "s.obj")),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "direction: must not be a zero vector",
+        ),
+        (
+            "zero attenuation",
+            vec![
+                (
+                    "scene.toml",
+                    scene("[[light]]\ntype = \"point\"\nposition = [0, 0, 0]\nattenuation = [0, 0, 0]", "s.obj"),
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "attenuation: must not be all zero",
+        ),
         ("missing mesh", vec![("scene.toml", scene(LIGHT, "nope.obj"))], vec![], "nope.obj: cannot open mesh file"),
-        ("no triangles", vec![("scene.toml", scene(LIGHT, "e.obj")), ("e.obj", "v 0 0 0\nv 1 0 0\n".into())], vec![], "e.obj: the mesh has no triangles"),
-        ("index out of range", vec![("scene.toml", scene(LIGHT, "b.obj")), ("b.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n".into())], vec![], "b.obj:4: vertex index out of range"),
-        ("non-finite coordinate", vec![("scene.toml", scene(LIGHT, "n.obj")), ("n.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n".into())], vec![], "n.obj:2: 'v' needs 3 finite numbers"),
-        ("unsupported mesh", vec![("scene.toml", scene(LIGHT, "m.off")), ("m.off", "OFF\n".into())], vec![], "m.off: unsupported mesh type"),
-        ("missing mtllib", vec![("scene.toml", scene(LIGHT, "m.obj")), ("m.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into())], vec![], "gone.mtl: cannot open material library"),
-        ("too big for memory", vec![("scene.toml", "[image]\nwidth = 16384\nheight = 16384\nsamples = 8\n[[object]]\nmesh = \"s.obj\"\n".into()), ("s.obj", sphere.clone())], vec![], "more than the"),
+        (
+            "no triangles",
+            vec![("scene.toml", scene(LIGHT, "e.obj")), ("e.obj", "v 0 0 0\nv 1 0 0\n".into())],
+            vec![],
+            "e.obj: the mesh has no triangles",
+        ),
+        (
+            "index out of range",
+            vec![("scene.toml", scene(LIGHT, "b.obj")), ("b.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n".into())],
+            vec![],
+            "b.obj:4: vertex index out of range",
+        ),
+        (
+            "non-finite coordinate",
+            vec![("scene.toml", scene(LIGHT, "n.obj")), ("n.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n".into())],
+            vec![],
+            "n.obj:2: 'v' needs 3 finite numbers",
+        ),
+        (
+            "unsupported mesh",
+            vec![("scene.toml", scene(LIGHT, "m.off")), ("m.off", "OFF\n".into())],
+            vec![],
+            "m.off: unsupported mesh type",
+        ),
+        (
+            "missing mtllib",
+            vec![
+                ("scene.toml", scene(LIGHT, "m.obj")),
+                ("m.obj", "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".into()),
+            ],
+            vec![],
+            "gone.mtl: cannot open material library",
+        ),
+        (
+            "too big for memory",
+            vec![
+                (
+                    "scene.toml",
+                    "[image]\nwidth = 16384\nheight = 16384\nsamples = 8\n[[object]]\nmesh = \"s.obj\"\n".into(),
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "more than the",
+        ),
         ("no objects", vec![("scene.toml", "[image]\nwidth = 8\n".into())], vec![], "the scene has no [[object]]"),
-        ("camera up parallel", vec![("scene.toml", scene("[camera]\nposition = [0, 5, 0]\ntarget = [0, 0, 0]", "s.obj")), ("s.obj", sphere.clone())], vec![], "parallel to the view direction"),
-        ("bad --size", vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())], vec!["--size", "0x10"], "--size"),
-        ("bad --samples", vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())], vec!["--samples", "9"], "--samples"),
-        ("bad --shading", vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())], vec!["--shading", "smooth"], "--shading"),
+        (
+            "camera up parallel",
+            vec![
+                ("scene.toml", scene("[camera]\nposition = [0, 5, 0]\ntarget = [0, 0, 0]", "s.obj")),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "parallel to the view direction",
+        ),
+        (
+            "bad --size",
+            vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())],
+            vec!["--size", "0x10"],
+            "--size",
+        ),
+        (
+            "bad --samples",
+            vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())],
+            vec!["--samples", "9"],
+            "--samples",
+        ),
+        (
+            "bad --shading",
+            vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())],
+            vec!["--shading", "smooth"],
+            "--shading",
+        ),
     ];
     for (what, files, extra, needle) in cases {
         let files: Vec<(&str, &str)> = files.iter().map(|(n, t)| (*n, t.as_str())).collect();
         let dir = folder(&files);
         let r = render(dir.path(), &extra);
         assert_eq!(r.code, 2, "{what}: {}", r.stderr);
-        assert!(
-            r.stderr.contains(needle),
-            "{what}: want {needle:?} in {:?}",
-            r.stderr
-        );
+        assert!(r.stderr.contains(needle), "{what}: want {needle:?} in {:?}", r.stderr);
         assert!(!r.stderr.contains("panicked"), "{what}: {}", r.stderr);
         assert!(r.stdout.is_empty(), "{what}");
         let inputs: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
@@ -148,33 +236,18 @@ fn bad_inputs_exit_2_and_write_nothing() {
 
 #[test]
 fn missing_output_folder_is_an_error() {
-    let dir = folder(&[
-        ("scene.toml", &scene(LIGHT, "s.obj")),
-        ("s.obj", &sphere_obj(6, 8)),
-    ]);
+    let dir = folder(&[("scene.toml", &scene(LIGHT, "s.obj")), ("s.obj", &sphere_obj(6, 8))]);
     let scene = dir.path().join("scene.toml");
     let out = dir.path().join("no/such/out.png");
-    let r = lumina(&[
-        "render",
-        scene.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let r = lumina(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.contains("the output folder does not exist"),
-        "{}",
-        r.stderr
-    );
+    assert!(r.stderr.contains("the output folder does not exist"), "{}", r.stderr);
 }
 
 #[test]
 fn inapplicable_light_keys_warn_but_render() {
     let light = "[[light]]\ntype = \"point\"\nposition = [0, 0, 5]\ncutoff = 20\n";
-    let dir = folder(&[
-        ("scene.toml", &scene(light, "s.obj")),
-        ("s.obj", &sphere_obj(6, 8)),
-    ]);
+    let dir = folder(&[("scene.toml", &scene(light, "s.obj")), ("s.obj", &sphere_obj(6, 8))]);
     let r = render(dir.path(), &[]);
     assert_eq!(r.code, 0);
     assert!(

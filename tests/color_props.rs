@@ -7,12 +7,7 @@ use lumina::color::{HueMethod, Model, Rgb, mix};
 use proptest::prelude::*;
 
 fn tolerance(a: Model, b: Model) -> f64 {
-    let exact = |m: Model| {
-        matches!(
-            m,
-            Model::Rgb | Model::Cmy | Model::Yiq | Model::Hsv | Model::Hls
-        )
-    };
+    let exact = |m: Model| matches!(m, Model::Rgb | Model::Cmy | Model::Yiq | Model::Hsv | Model::Hls);
     if exact(a) && exact(b) { 1e-12 } else { 1e-9 }
 }
 

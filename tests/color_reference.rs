@@ -14,20 +14,13 @@ fn rows() -> impl Iterator<Item = (&'static str, [f64; 3], [f64; 3])> {
         let mut words = line.split_whitespace();
         let kind = words.next().unwrap();
         let nums: Vec<f64> = words.map(|w| w.parse().unwrap()).collect();
-        (
-            kind,
-            [nums[0], nums[1], nums[2]],
-            [nums[3], nums[4], nums[5]],
-        )
+        (kind, [nums[0], nums[1], nums[2]], [nums[3], nums[4], nums[5]])
     })
 }
 
 fn assert_close(kind: &str, input: [f64; 3], got: [f64; 3], want: [f64; 3]) {
     for i in 0..3 {
-        assert!(
-            (got[i] - want[i]).abs() <= 1e-12,
-            "{kind} {input:?}: got {got:?}, colorsys {want:?}"
-        );
+        assert!((got[i] - want[i]).abs() <= 1e-12, "{kind} {input:?}: got {got:?}, colorsys {want:?}");
     }
 }
 

@@ -28,10 +28,7 @@ fn render(mut scene: Scene, width: u32, height: u32) -> Image {
     scene.image.height = height;
     let mut meshes = HashMap::new();
     for o in &scene.objects {
-        meshes.insert(
-            o.mesh.clone(),
-            lumina::mesh::load(&o.mesh, &mut vec![]).unwrap(),
-        );
+        meshes.insert(o.mesh.clone(), lumina::mesh::load(&o.mesh, &mut vec![]).unwrap());
     }
     Frame::new(&scene, &meshes).unwrap().render().unwrap()
 }
@@ -47,11 +44,7 @@ fn read_png(path: &Path) -> Option<Image> {
     let mut rgb = vec![0; reader.output_buffer_size()?];
     let info = reader.next_frame(&mut rgb).ok()?;
     rgb.truncate(info.buffer_size());
-    Some(Image {
-        width: info.width,
-        height: info.height,
-        rgb,
-    })
+    Some(Image { width: info.width, height: info.height, rgb })
 }
 
 fn write_png(path: &Path, image: &Image) {
@@ -65,13 +58,9 @@ fn assert_golden(name: &str, actual: &Image) {
         write_png(&golden, actual);
         return;
     }
-    let expected = read_png(&golden)
-        .unwrap_or_else(|| panic!("{}: missing; bless with LUMINA_BLESS=1", golden.display()));
-    assert_eq!(
-        (actual.width, actual.height),
-        (expected.width, expected.height),
-        "{name}: size"
-    );
+    let expected =
+        read_png(&golden).unwrap_or_else(|| panic!("{}: missing; bless with LUMINA_BLESS=1", golden.display()));
+    assert_eq!((actual.width, actual.height), (expected.width, expected.height), "{name}: size");
     let mut bad = 0;
     let mut diff = Vec::with_capacity(actual.rgb.len());
     for (a, e) in actual.rgb.chunks(3).zip(expected.rgb.chunks(3)) {
@@ -85,17 +74,9 @@ fn assert_golden(name: &str, actual: &Image) {
         write_png(&out.join(format!("{name}.actual.png")), actual);
         write_png(
             &out.join(format!("{name}.diff.png")),
-            &Image {
-                width: actual.width,
-                height: actual.height,
-                rgb: diff,
-            },
+            &Image { width: actual.width, height: actual.height, rgb: diff },
         );
-        panic!(
-            "{name}: {bad} pixels differ by more than {MAX_ABS} ({:.3} %); see {}",
-            fraction * 100.0,
-            out.display()
-        );
+        panic!("{name}: {bad} pixels differ by more than {MAX_ABS} ({:.3} %); see {}", fraction * 100.0, out.display());
     }
 }
 
@@ -114,9 +95,6 @@ fn dragon_each_shading_model() {
     for shading in Shading::ALL {
         let mut scene = example("dragon.toml");
         scene.objects.iter_mut().for_each(|o| o.shading = shading);
-        assert_golden(
-            &format!("dragon_{}", shading.name()),
-            &render(scene, 120, 90),
-        );
+        assert_golden(&format!("dragon_{}", shading.name()), &render(scene, 120, 90));
     }
 }

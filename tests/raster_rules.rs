@@ -12,10 +12,7 @@ const H: u32 = 48;
 
 /// A clip-space vertex at window position (x, y), y down, at w = 1.
 fn win(x: f32, y: f32) -> ClipVertex {
-    ClipVertex {
-        clip: Vec4::new(2.0 * x / W as f32 - 1.0, 1.0 - 2.0 * y / H as f32, 0.0, 1.0),
-        bary: Vec3::ZERO,
-    }
+    ClipVertex { clip: Vec4::new(2.0 * x / W as f32 - 1.0, 1.0 - 2.0 * y / H as f32, 0.0, 1.0), bary: Vec3::ZERO }
 }
 
 /// How many times each pixel is covered by the triangles.
@@ -38,10 +35,7 @@ fn coverage(tris: &[[ClipVertex; 3]]) -> Vec<u32> {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f32 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 40) as f32 / (1u64 << 24) as f32
     }
 }
@@ -58,48 +52,23 @@ fn a_mesh_covering_the_screen_covers_each_pixel_exactly_once() {
     for (i, row) in grid.iter_mut().enumerate() {
         for (j, p) in row.iter_mut().enumerate() {
             let jitter = |r: f32| {
-                if i == 0 || j == 0 || i == n || j == n {
-                    0.0
-                } else {
-                    ((r * 32.0).floor() - 16.0) / 8.0
-                }
+                if i == 0 || j == 0 || i == n || j == n { 0.0 } else { ((r * 32.0).floor() - 16.0) / 8.0 }
             };
-            *p = (
-                -4.0 + 9.0 * j as f32 + jitter(rng.next()),
-                -4.0 + 7.0 * i as f32 + jitter(rng.next()),
-            );
+            *p = (-4.0 + 9.0 * j as f32 + jitter(rng.next()), -4.0 + 7.0 * i as f32 + jitter(rng.next()));
         }
     }
     let mut tris = vec![];
     for i in 0..n {
         for j in 0..n {
-            let [a, b, c, d] = [
-                grid[i][j],
-                grid[i][j + 1],
-                grid[i + 1][j + 1],
-                grid[i + 1][j],
-            ]
-            .map(|(x, y)| win(x, y));
-            let (t1, t2) = if rng.next() < 0.5 {
-                ([a, b, c], [a, c, d])
-            } else {
-                ([a, b, d], [b, c, d])
-            };
+            let [a, b, c, d] = [grid[i][j], grid[i][j + 1], grid[i + 1][j + 1], grid[i + 1][j]].map(|(x, y)| win(x, y));
+            let (t1, t2) = if rng.next() < 0.5 { ([a, b, c], [a, c, d]) } else { ([a, b, d], [b, c, d]) };
             tris.push(t1);
             // Winding does not change coverage.
-            tris.push(if rng.next() < 0.5 {
-                t2
-            } else {
-                [t2[0], t2[2], t2[1]]
-            });
+            tris.push(if rng.next() < 0.5 { t2 } else { [t2[0], t2[2], t2[1]] });
         }
     }
     let count = coverage(&tris);
-    assert!(
-        count.iter().all(|&c| c == 1),
-        "coverage counts: {:?}",
-        count.iter().filter(|&&c| c != 1).count()
-    );
+    assert!(count.iter().all(|&c| c == 1), "coverage counts: {:?}", count.iter().filter(|&&c| c != 1).count());
 }
 
 #[test]
@@ -140,17 +109,10 @@ fn slivers_cover_exactly_the_centres_inside_them() {
     let count = coverage(&[needle]);
     for y in 0..H as i64 {
         for x in 0..W as i64 {
-            assert_eq!(
-                count[(y * i64::from(W) + x) as usize] == 1,
-                s.covers(x, y),
-                "({x}, {y})"
-            );
+            assert_eq!(count[(y * i64::from(W) + x) as usize] == 1, s.covers(x, y), "({x}, {y})");
         }
     }
-    assert!(
-        count.iter().sum::<u32>() > 20,
-        "the needle crosses the row-10 centres"
-    );
+    assert!(count.iter().sum::<u32>() > 20, "the needle crosses the row-10 centres");
 }
 
 #[test]

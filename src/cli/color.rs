@@ -72,8 +72,7 @@ fn convert(args: ConvertArgs) -> Result<(), CliError> {
         read_stdin_colors(args.from)?
     } else {
         let words: Vec<&str> = args.components.iter().map(String::as_str).collect();
-        let c = parse_components(&words, args.from)
-            .map_err(|e| CliError::msg(format!("command line: {e}")))?;
+        let c = parse_components(&words, args.from).map_err(|e| CliError::msg(format!("command line: {e}")))?;
         vec![("the command-line color".to_string(), c)]
     };
     let mut out = io::stdout().lock();
@@ -89,16 +88,12 @@ fn read_stdin_colors(model: Model) -> Result<Vec<(String, [f64; 3])>, CliError> 
     let mut colors = Vec::new();
     for (i, line) in io::stdin().lock().lines().enumerate() {
         let line_no = i + 1;
-        let line =
-            line.map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
+        let line = line.map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
         let text = line.trim();
         if text.is_empty() || text.starts_with('#') {
             continue;
         }
-        let words: Vec<&str> = text
-            .split(|c: char| c == ',' || c.is_whitespace())
-            .filter(|w| !w.is_empty())
-            .collect();
+        let words: Vec<&str> = text.split(|c: char| c == ',' || c.is_whitespace()).filter(|w| !w.is_empty()).collect();
         let c = parse_components(&words, model)
             .map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
         colors.push((format!("standard input line {line_no}"), c));
@@ -109,11 +104,7 @@ fn read_stdin_colors(model: Model) -> Result<Vec<(String, [f64; 3])>, CliError> 
 /// Three numbers, range-checked for `model`.
 fn parse_components(words: &[&str], model: Model) -> Result<[f64; 3], String> {
     if words.len() != 3 {
-        return Err(format!(
-            "expected 3 numbers ({model} components), got {}: '{}'",
-            words.len(),
-            words.join(" ")
-        ));
+        return Err(format!("expected 3 numbers ({model} components), got {}: '{}'", words.len(), words.join(" ")));
     }
     let mut c = [0.0; 3];
     for (x, w) in c.iter_mut().zip(words) {
@@ -144,9 +135,7 @@ fn mix_cmd(args: MixArgs) -> Result<(), CliError> {
     let c2 = parse_literal(&args.c2)?.to_rgb();
     let ts: Vec<f64> = match (args.steps, &args.t) {
         (Some(n), _) if n < 2 => {
-            return Err(CliError::msg(format!(
-                "--steps must be at least 2, got {n}"
-            )));
+            return Err(CliError::msg(format!("--steps must be at least 2, got {n}")));
         }
         (Some(n), _) => (0..n).map(|i| i as f64 / (n - 1) as f64).collect(),
         (None, Some(t)) => vec![parse_t(t)?],
@@ -159,11 +148,7 @@ fn mix_cmd(args: MixArgs) -> Result<(), CliError> {
         let raw = args.space.to_rgb(coords);
         let rgb = gamut(raw, args.clamp, &label);
         // A clamped result is another color: print it in the model too.
-        let coords = if rgb == raw {
-            coords
-        } else {
-            args.space.from_rgb(rgb)
-        };
+        let coords = if rgb == raw { coords } else { args.space.from_rgb(rgb) };
         writeln!(out, "{} {}", args.space, format_triple(coords))?;
         writeln!(out, "rgb {}", format_triple(rgb.to_array()))?;
     }
@@ -171,9 +156,7 @@ fn mix_cmd(args: MixArgs) -> Result<(), CliError> {
 }
 
 fn parse_t(text: &str) -> Result<f64, CliError> {
-    let t: f64 = text
-        .parse()
-        .map_err(|_| CliError::msg(format!("--t: '{text}' is not a number")))?;
+    let t: f64 = text.parse().map_err(|_| CliError::msg(format!("--t: '{text}' is not a number")))?;
     if !(0.0..=1.0).contains(&t) {
         return Err(CliError::msg(format!("--t: {text} is outside 0..1")));
     }

@@ -52,11 +52,7 @@ impl fmt::Display for CliError {
 
 impl From<io::Error> for CliError {
     fn from(e: io::Error) -> Self {
-        if e.kind() == io::ErrorKind::BrokenPipe {
-            CliError::BrokenPipe
-        } else {
-            CliError::msg(e.to_string())
-        }
+        if e.kind() == io::ErrorKind::BrokenPipe { CliError::BrokenPipe } else { CliError::msg(e.to_string()) }
     }
 }
 

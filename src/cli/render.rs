@@ -57,12 +57,7 @@ enum GammaArg {
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("'{s}' is not WIDTHxHEIGHT with each side in 1..={MAX_SIZE}");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let side = |v: &str| {
-        v.parse::<u32>()
-            .ok()
-            .filter(|v| (1..=MAX_SIZE).contains(v))
-            .ok_or_else(bad)
-    };
+    let side = |v: &str| v.parse::<u32>().ok().filter(|v| (1..=MAX_SIZE).contains(v)).ok_or_else(bad);
     Ok((side(w)?, side(h)?))
 }
 
@@ -77,25 +72,16 @@ pub(super) fn run(args: RenderArgs) -> Result<(), CliError> {
     if let Some(n) = args.threads {
         builder = builder.num_threads(n as usize);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| CliError::msg(format!("cannot start worker threads: {e}")))?;
+    let pool = builder.build().map_err(|e| CliError::msg(format!("cannot start worker threads: {e}")))?;
     pool.install(|| render(&args))
 }
 
 fn render(args: &RenderArgs) -> Result<(), CliError> {
     let mut scene = load_scene(&args.input)?;
     apply_overrides(&mut scene, args);
-    let folder = args
-        .output
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !folder.is_dir() {
-        return Err(CliError::msg(format!(
-            "{}: the output folder does not exist",
-            args.output.display()
-        )));
+        return Err(CliError::msg(format!("{}: the output folder does not exist", args.output.display())));
     }
     for w in &scene.warnings {
         warn(w);
@@ -127,27 +113,19 @@ struct Stopwatch {
 
 impl Stopwatch {
     fn new(on: bool) -> Self {
-        Stopwatch {
-            on,
-            last: Instant::now(),
-        }
+        Stopwatch { on, last: Instant::now() }
     }
 
     fn lap(&mut self, stage: &str) {
         if self.on {
-            eprintln!(
-                "lumina: {stage}: {:.1} ms",
-                self.last.elapsed().as_secs_f64() * 1000.0
-            );
+            eprintln!("lumina: {stage}: {:.1} ms", self.last.elapsed().as_secs_f64() * 1000.0);
         }
         self.last = Instant::now();
     }
 }
 
 fn load_scene(input: &Path) -> Result<Scene, CliError> {
-    let is_toml = input
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    let is_toml = input.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     if !is_toml {
         if mesh::MeshFormat::of(input).is_none() {
             return Err(CliError::msg(format!(
@@ -157,15 +135,9 @@ fn load_scene(input: &Path) -> Result<Scene, CliError> {
         }
         return Ok(Scene::for_mesh(input));
     }
-    let bytes = std::fs::read(input).map_err(|e| {
-        CliError::msg(format!(
-            "{}: cannot read scene file: {}",
-            input.display(),
-            mesh::io_reason(&e)
-        ))
-    })?;
-    let text = String::from_utf8(bytes)
-        .map_err(|_| CliError::msg(format!("{}: not UTF-8 text", input.display())))?;
+    let bytes = std::fs::read(input)
+        .map_err(|e| CliError::msg(format!("{}: cannot read scene file: {}", input.display(), mesh::io_reason(&e))))?;
+    let text = String::from_utf8(bytes).map_err(|_| CliError::msg(format!("{}: not UTF-8 text", input.display())))?;
     Ok(parse_scene(input, &text).map_err(Error::from)?)
 }
 
@@ -218,11 +190,7 @@ fn bench(frame: &Frame, n: u32) -> Result<(), CliError> {
         ms.push(t0.elapsed().as_secs_f64() * 1000.0);
     }
     ms.sort_by(f64::total_cmp);
-    let median = if ms.len() % 2 == 1 {
-        ms[ms.len() / 2]
-    } else {
-        (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0
-    };
+    let median = if ms.len() % 2 == 1 { ms[ms.len() / 2] } else { (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0 };
     let (w, h) = frame.sample_grid();
     println!(
         "frame_ms median={median:.3} min={:.3} max={:.3} threads={} triangles={} pixels={}",

@@ -12,22 +12,14 @@ use std::sync::LazyLock;
 #[must_use]
 pub fn srgb_decode(c: f64) -> f64 {
     let a = c.abs();
-    if a <= 0.04045 {
-        c / 12.92
-    } else {
-        c.signum() * ((a + 0.055) / 1.055).powf(2.4)
-    }
+    if a <= 0.04045 { c / 12.92 } else { c.signum() * ((a + 0.055) / 1.055).powf(2.4) }
 }
 
 /// The inverse of [`srgb_decode`]: linear light → encoded value.
 #[must_use]
 pub fn srgb_encode(c: f64) -> f64 {
     let a = c.abs();
-    if a <= 0.0031308 {
-        c * 12.92
-    } else {
-        c.signum() * (1.055 * a.powf(1.0 / 2.4) - 0.055)
-    }
+    if a <= 0.0031308 { c * 12.92 } else { c.signum() * (1.055 * a.powf(1.0 / 2.4) - 0.055) }
 }
 
 /// Linear-light sRGB (CSS `srgb-linear`).
@@ -101,18 +93,10 @@ const KAPPA: f64 = 24389.0 / 27.0;
 impl From<Xyz> for Lab {
     fn from(c: Xyz) -> Self {
         let f = |t: f64| {
-            if t > EPSILON {
-                t.cbrt()
-            } else {
-                (KAPPA * t + 16.0) / 116.0
-            }
+            if t > EPSILON { t.cbrt() } else { (KAPPA * t + 16.0) / 116.0 }
         };
         let [fx, fy, fz] = [c.x / D65[0], c.y / D65[1], c.z / D65[2]].map(f);
-        Lab {
-            l: 116.0 * fy - 16.0,
-            a: 500.0 * (fx - fy),
-            b: 200.0 * (fy - fz),
-        }
+        Lab { l: 116.0 * fy - 16.0, a: 500.0 * (fx - fy), b: 200.0 * (fy - fz) }
     }
 }
 
@@ -123,22 +107,10 @@ impl From<Lab> for Xyz {
         let fz = fy - c.b / 200.0;
         let inv = |f: f64| {
             let f3 = f * f * f;
-            if f3 > EPSILON {
-                f3
-            } else {
-                (116.0 * f - 16.0) / KAPPA
-            }
+            if f3 > EPSILON { f3 } else { (116.0 * f - 16.0) / KAPPA }
         };
-        let y = if c.l > KAPPA * EPSILON {
-            fy * fy * fy
-        } else {
-            c.l / KAPPA
-        };
-        Xyz {
-            x: inv(fx) * D65[0],
-            y: y * D65[1],
-            z: inv(fz) * D65[2],
-        }
+        let y = if c.l > KAPPA * EPSILON { fy * fy * fy } else { c.l / KAPPA };
+        Xyz { x: inv(fx) * D65[0], y: y * D65[1], z: inv(fz) * D65[2] }
     }
 }
 

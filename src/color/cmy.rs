@@ -12,11 +12,7 @@ pub struct Cmy {
 
 impl From<Rgb> for Cmy {
     fn from(rgb: Rgb) -> Self {
-        Cmy {
-            c: 1.0 - rgb.r,
-            m: 1.0 - rgb.g,
-            y: 1.0 - rgb.b,
-        }
+        Cmy { c: 1.0 - rgb.r, m: 1.0 - rgb.g, y: 1.0 - rgb.b }
     }
 }
 
@@ -33,19 +29,8 @@ mod tests {
     #[test]
     fn primaries_swap_with_secondaries() {
         let red = Rgb::new(1.0, 0.0, 0.0);
-        assert_eq!(
-            Cmy::from(red),
-            Cmy {
-                c: 0.0,
-                m: 1.0,
-                y: 1.0
-            }
-        );
-        let white = Cmy {
-            c: 0.0,
-            m: 0.0,
-            y: 0.0,
-        };
+        assert_eq!(Cmy::from(red), Cmy { c: 0.0, m: 1.0, y: 1.0 });
+        let white = Cmy { c: 0.0, m: 0.0, y: 0.0 };
         assert_eq!(Rgb::from(white), Rgb::WHITE);
     }
 }

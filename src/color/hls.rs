@@ -26,16 +26,8 @@ impl From<Rgb> for Hls {
         }
         // `2 - max - min`, not `2 - sum`: the two round differently and
         // colorsys (gh-106498) uses this form.
-        let s = if l <= 0.5 {
-            range / sum
-        } else {
-            range / (2.0 - max - min)
-        };
-        Hls {
-            h: hexcone_hue(rgb.to_array(), max, range) * 360.0,
-            l,
-            s,
-        }
+        let s = if l <= 0.5 { range / sum } else { range / (2.0 - max - min) };
+        Hls { h: hexcone_hue(rgb.to_array(), max, range) * 360.0, l, s }
     }
 }
 
@@ -44,18 +36,10 @@ impl From<Hls> for Rgb {
         if s == 0.0 {
             return Rgb::new(l, l, l);
         }
-        let m2 = if l <= 0.5 {
-            l * (1.0 + s)
-        } else {
-            l + s - l * s
-        };
+        let m2 = if l <= 0.5 { l * (1.0 + s) } else { l + s - l * s };
         let m1 = 2.0 * l - m2;
         let h = wrap_degrees(h) / 360.0;
-        Rgb::new(
-            channel(m1, m2, h + 1.0 / 3.0),
-            channel(m1, m2, h),
-            channel(m1, m2, h - 1.0 / 3.0),
-        )
+        Rgb::new(channel(m1, m2, h + 1.0 / 3.0), channel(m1, m2, h), channel(m1, m2, h - 1.0 / 3.0))
     }
 }
 
@@ -80,29 +64,8 @@ mod tests {
 
     #[test]
     fn pure_colors_sit_at_half_lightness() {
-        assert_eq!(
-            Hls::from(Rgb::new(0.0, 1.0, 0.0)),
-            Hls {
-                h: 120.0,
-                l: 0.5,
-                s: 1.0
-            }
-        );
-        assert_eq!(
-            Hls::from(Rgb::WHITE),
-            Hls {
-                h: 0.0,
-                l: 1.0,
-                s: 0.0
-            }
-        );
-        assert_eq!(
-            Rgb::from(Hls {
-                h: 0.0,
-                l: 0.5,
-                s: 1.0
-            }),
-            Rgb::new(1.0, 0.0, 0.0)
-        );
+        assert_eq!(Hls::from(Rgb::new(0.0, 1.0, 0.0)), Hls { h: 120.0, l: 0.5, s: 1.0 });
+        assert_eq!(Hls::from(Rgb::WHITE), Hls { h: 0.0, l: 1.0, s: 0.0 });
+        assert_eq!(Rgb::from(Hls { h: 0.0, l: 0.5, s: 1.0 }), Rgb::new(1.0, 0.0, 0.0));
     }
 }

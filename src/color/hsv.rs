@@ -20,17 +20,9 @@ impl From<Rgb> for Hsv {
         let min = rgb.r.min(rgb.g).min(rgb.b);
         let range = max - min;
         if range == 0.0 {
-            return Hsv {
-                h: 0.0,
-                s: 0.0,
-                v: max,
-            };
+            return Hsv { h: 0.0, s: 0.0, v: max };
         }
-        Hsv {
-            h: hexcone_hue(rgb.to_array(), max, range) * 360.0,
-            s: range / max,
-            v: max,
-        }
+        Hsv { h: hexcone_hue(rgb.to_array(), max, range) * 360.0, s: range / max, v: max }
     }
 }
 
@@ -64,38 +56,10 @@ mod tests {
     #[test]
     fn primaries_and_greys() {
         let yellow = Hsv::from(Rgb::new(1.0, 1.0, 0.0));
-        assert_eq!(
-            yellow,
-            Hsv {
-                h: 60.0,
-                s: 1.0,
-                v: 1.0
-            }
-        );
+        assert_eq!(yellow, Hsv { h: 60.0, s: 1.0, v: 1.0 });
         let grey = Hsv::from(Rgb::new(0.5, 0.5, 0.5));
-        assert_eq!(
-            grey,
-            Hsv {
-                h: 0.0,
-                s: 0.0,
-                v: 0.5
-            }
-        );
-        assert_eq!(
-            Rgb::from(Hsv {
-                h: 240.0,
-                s: 1.0,
-                v: 1.0
-            }),
-            Rgb::new(0.0, 0.0, 1.0)
-        );
-        assert_eq!(
-            Rgb::from(Hsv {
-                h: 600.0,
-                s: 1.0,
-                v: 1.0
-            }),
-            Rgb::new(0.0, 0.0, 1.0)
-        );
+        assert_eq!(grey, Hsv { h: 0.0, s: 0.0, v: 0.5 });
+        assert_eq!(Rgb::from(Hsv { h: 240.0, s: 1.0, v: 1.0 }), Rgb::new(0.0, 0.0, 1.0));
+        assert_eq!(Rgb::from(Hsv { h: 600.0, s: 1.0, v: 1.0 }), Rgb::new(0.0, 0.0, 1.0));
     }
 }

@@ -50,12 +50,8 @@ pub enum HueMethod {
 }
 
 impl HueMethod {
-    pub const ALL: [HueMethod; 4] = [
-        HueMethod::Shorter,
-        HueMethod::Longer,
-        HueMethod::Increasing,
-        HueMethod::Decreasing,
-    ];
+    pub const ALL: [HueMethod; 4] =
+        [HueMethod::Shorter, HueMethod::Longer, HueMethod::Increasing, HueMethod::Decreasing];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -114,11 +110,7 @@ impl FromStr for HueMethod {
         HueMethod::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                format!(
-                    "unknown hue method '{s}' (expected shorter, longer, increasing or decreasing)"
-                )
-            })
+            .ok_or_else(|| format!("unknown hue method '{s}' (expected shorter, longer, increasing or decreasing)"))
     }
 }
 

@@ -39,28 +39,17 @@ pub fn parse_literal(text: &str) -> Result<ColorLiteral, LiteralError> {
     if let Some(hex) = s.strip_prefix('#') {
         return parse_hex(hex).ok_or_else(|| LiteralError::Hex(text.to_string()));
     }
-    let (name, list) = s
-        .split_once(':')
-        .ok_or_else(|| LiteralError::Malformed(text.to_string()))?;
+    let (name, list) = s.split_once(':').ok_or_else(|| LiteralError::Malformed(text.to_string()))?;
     let model: Model = name.trim().parse().map_err(LiteralError::Model)?;
     let words: Vec<&str> = list.split(',').map(str::trim).collect();
     if words.len() != 3 {
-        return Err(LiteralError::Count {
-            text: text.to_string(),
-            count: words.len(),
-        });
+        return Err(LiteralError::Count { text: text.to_string(), count: words.len() });
     }
     let mut coords = [0.0; 3];
     for (c, word) in coords.iter_mut().zip(&words) {
-        *c = word.parse().map_err(|_| LiteralError::NotANumber {
-            text: text.to_string(),
-            word: word.to_string(),
-        })?;
+        *c = word.parse().map_err(|_| LiteralError::NotANumber { text: text.to_string(), word: word.to_string() })?;
     }
-    model.check(coords).map_err(|source| LiteralError::Range {
-        text: text.to_string(),
-        source,
-    })?;
+    model.check(coords).map_err(|source| LiteralError::Range { text: text.to_string(), source })?;
     Ok(ColorLiteral { model, coords })
 }
 
@@ -75,10 +64,7 @@ fn parse_hex(hex: &str) -> Option<ColorLiteral> {
         _ => return None,
     };
     let [r, g, b] = bytes;
-    Some(ColorLiteral {
-        model: Model::Rgb,
-        coords: [r?, g?, b?].map(|v| f64::from(v) / 255.0),
-    })
+    Some(ColorLiteral { model: Model::Rgb, coords: [r?, g?, b?].map(|v| f64::from(v) / 255.0) })
 }
 
 #[cfg(test)]
@@ -88,59 +74,26 @@ mod tests {
     #[test]
     fn model_literals() {
         let c = parse_literal("hsv:120,1,1").unwrap();
-        assert_eq!(
-            c,
-            ColorLiteral {
-                model: Model::Hsv,
-                coords: [120.0, 1.0, 1.0]
-            }
-        );
+        assert_eq!(c, ColorLiteral { model: Model::Hsv, coords: [120.0, 1.0, 1.0] });
         assert_eq!(c.to_rgb(), Rgb::new(0.0, 1.0, 0.0));
         assert!(parse_literal("lab: 50, -20, 30").is_ok());
     }
 
     #[test]
     fn hex_literals() {
-        assert_eq!(
-            parse_literal("#ff8000").unwrap().coords,
-            [1.0, 128.0 / 255.0, 0.0]
-        );
-        assert_eq!(
-            parse_literal("#f80").unwrap().coords,
-            [1.0, 136.0 / 255.0, 0.0]
-        );
+        assert_eq!(parse_literal("#ff8000").unwrap().coords, [1.0, 128.0 / 255.0, 0.0]);
+        assert_eq!(parse_literal("#f80").unwrap().coords, [1.0, 136.0 / 255.0, 0.0]);
         assert!(matches!(parse_literal("#ff80"), Err(LiteralError::Hex(_))));
-        assert!(matches!(
-            parse_literal("#gg0000"),
-            Err(LiteralError::Hex(_))
-        ));
+        assert!(matches!(parse_literal("#gg0000"), Err(LiteralError::Hex(_))));
     }
 
     #[test]
     fn bad_literals() {
-        assert!(matches!(
-            parse_literal("red"),
-            Err(LiteralError::Malformed(_))
-        ));
-        assert!(matches!(
-            parse_literal("rgba:1,0,0"),
-            Err(LiteralError::Model(_))
-        ));
-        assert!(matches!(
-            parse_literal("rgb:1,0"),
-            Err(LiteralError::Count { .. })
-        ));
-        assert!(matches!(
-            parse_literal("rgb:1,x,0"),
-            Err(LiteralError::NotANumber { .. })
-        ));
-        assert!(matches!(
-            parse_literal("rgb:1,nan,0"),
-            Err(LiteralError::Range { .. })
-        ));
-        assert!(matches!(
-            parse_literal("rgb:2,0,0"),
-            Err(LiteralError::Range { .. })
-        ));
+        assert!(matches!(parse_literal("red"), Err(LiteralError::Malformed(_))));
+        assert!(matches!(parse_literal("rgba:1,0,0"), Err(LiteralError::Model(_))));
+        assert!(matches!(parse_literal("rgb:1,0"), Err(LiteralError::Count { .. })));
+        assert!(matches!(parse_literal("rgb:1,x,0"), Err(LiteralError::NotANumber { .. })));
+        assert!(matches!(parse_literal("rgb:1,nan,0"), Err(LiteralError::Range { .. })));
+        assert!(matches!(parse_literal("rgb:2,0,0"), Err(LiteralError::Range { .. })));
     }
 }

@@ -33,10 +33,7 @@ mod tests {
     fn inverse_times_matrix_is_identity() {
         let m = [[2.0, 1.0, 0.5], [0.0, 3.0, 1.0], [1.0, 0.0, 4.0]];
         let inv = inverse(&m);
-        for (i, basis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-            .into_iter()
-            .enumerate()
-        {
+        for (i, basis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].into_iter().enumerate() {
             let back = mul(&m, mul(&inv, basis));
             for (k, x) in back.into_iter().enumerate() {
                 let want = if k == i { 1.0 } else { 0.0 };

@@ -53,14 +53,8 @@ mod tests {
     fn the_lectures_example() {
         let in_rgb = mix(RED, GREEN, 0.5, Model::Rgb, HueMethod::Shorter);
         assert_eq!(in_rgb, [0.5, 0.5, 0.0]);
-        assert_eq!(
-            Model::Hsv.from_rgb(Rgb::from_array(in_rgb)),
-            [60.0, 1.0, 0.5]
-        );
-        assert_eq!(
-            mix(RED, GREEN, 0.5, Model::Hsv, HueMethod::Shorter),
-            [60.0, 1.0, 1.0]
-        );
+        assert_eq!(Model::Hsv.from_rgb(Rgb::from_array(in_rgb)), [60.0, 1.0, 0.5]);
+        assert_eq!(mix(RED, GREEN, 0.5, Model::Hsv, HueMethod::Shorter), [60.0, 1.0, 1.0]);
     }
 
     #[test]

@@ -92,11 +92,7 @@ impl Model {
     pub fn hue_is_powerless(self, c: [f64; 3]) -> bool {
         match self {
             Model::Hsv => c[1].abs() < ACHROMATIC_THRESHOLD || c[2] == 0.0,
-            Model::Hls => {
-                c[2].abs() < ACHROMATIC_THRESHOLD
-                    || c[1] == 0.0
-                    || (1.0 - c[1]).abs() < ACHROMATIC_THRESHOLD
-            }
+            Model::Hls => c[2].abs() < ACHROMATIC_THRESHOLD || c[1] == 0.0 || (1.0 - c[1]).abs() < ACHROMATIC_THRESHOLD,
             Model::Oklch => c[1].abs() < ACHROMATIC_THRESHOLD,
             _ => false,
         }
@@ -119,12 +115,7 @@ impl Model {
             } else {
                 continue;
             };
-            return Err(RangeError {
-                model: self,
-                component: self.components()[i],
-                value,
-                reason,
-            });
+            return Err(RangeError { model: self, component: self.components()[i], value, reason });
         }
         Ok(())
     }
@@ -142,9 +133,7 @@ impl Model {
             Model::Xyz => LinearRgb::from(Xyz { x: a, y: b, z: c }).into(),
             Model::Lab => LinearRgb::from(Xyz::from(Lab { l: a, a: b, b: c })).into(),
             Model::Oklab => LinearRgb::from(Xyz::from(Oklab { l: a, a: b, b: c })).into(),
-            Model::Oklch => {
-                LinearRgb::from(Xyz::from(Oklab::from(Oklch { l: a, c: b, h: c }))).into()
-            }
+            Model::Oklch => LinearRgb::from(Xyz::from(Oklab::from(Oklch { l: a, c: b, h: c }))).into(),
         }
     }
 
@@ -210,16 +199,10 @@ impl FromStr for Model {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Model::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<_> = Model::ALL.iter().map(|m| m.name()).collect();
-                format!(
-                    "unknown color model '{s}' (expected one of {})",
-                    names.join(", ")
-                )
-            })
+        Model::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Model::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown color model '{s}' (expected one of {})", names.join(", "))
+        })
     }
 }
 
@@ -232,12 +215,7 @@ mod tests {
         for m in Model::ALL {
             assert_eq!(m.name().parse::<Model>(), Ok(m));
         }
-        assert!(
-            "rgba"
-                .parse::<Model>()
-                .unwrap_err()
-                .contains("unknown color model 'rgba'")
-        );
+        assert!("rgba".parse::<Model>().unwrap_err().contains("unknown color model 'rgba'"));
     }
 
     #[test]

@@ -59,22 +59,14 @@ impl From<Oklab> for Xyz {
 
 impl From<Oklab> for Oklch {
     fn from(c: Oklab) -> Self {
-        Oklch {
-            l: c.l,
-            c: c.a.hypot(c.b),
-            h: wrap_degrees(c.b.atan2(c.a).to_degrees()),
-        }
+        Oklch { l: c.l, c: c.a.hypot(c.b), h: wrap_degrees(c.b.atan2(c.a).to_degrees()) }
     }
 }
 
 impl From<Oklch> for Oklab {
     fn from(c: Oklch) -> Self {
         let (sin, cos) = c.h.to_radians().sin_cos();
-        Oklab {
-            l: c.l,
-            a: c.c * cos,
-            b: c.c * sin,
-        }
+        Oklab { l: c.l, a: c.c * cos, b: c.c * sin }
     }
 }
 
@@ -86,9 +78,6 @@ mod tests {
     #[test]
     fn white_is_l1_without_chroma() {
         let w = Oklab::from(Xyz::from(LinearRgb::from(Rgb::WHITE)));
-        assert!(
-            (w.l - 1.0).abs() < 1e-6 && w.a.abs() < 1e-6 && w.b.abs() < 1e-6,
-            "{w:?}"
-        );
+        assert!((w.l - 1.0).abs() < 1e-6 && w.a.abs() < 1e-6 && w.b.abs() < 1e-6, "{w:?}");
     }
 }

@@ -32,9 +32,7 @@ impl Rgb {
     /// the cube's faces).
     #[must_use]
     pub fn in_gamut(self, eps: f64) -> bool {
-        self.to_array()
-            .iter()
-            .all(|&c| (-eps..=1.0 + eps).contains(&c))
+        self.to_array().iter().all(|&c| (-eps..=1.0 + eps).contains(&c))
     }
 
     /// Every component clamped to 0..=1. The only place lumina clamps a

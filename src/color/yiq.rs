@@ -25,11 +25,7 @@ pub struct Yiq {
 impl From<Rgb> for Yiq {
     fn from(Rgb { r, g, b }: Rgb) -> Self {
         let y = 0.30 * r + 0.59 * g + 0.11 * b;
-        Yiq {
-            y,
-            i: 0.74 * (r - y) - 0.27 * (b - y),
-            q: 0.48 * (r - y) + 0.41 * (b - y),
-        }
+        Yiq { y, i: 0.74 * (r - y) - 0.27 * (b - y), q: 0.48 * (r - y) + 0.41 * (b - y) }
     }
 }
 

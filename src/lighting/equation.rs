@@ -70,12 +70,9 @@ fn incidence(light: &Light, p: Vec3, clamp_attenuation: bool) -> (Vec3, f32) {
     let (position, spot) = match light.kind {
         LightKind::Directional { direction } => return (-direction, 1.0),
         LightKind::Point { position } => (position, None),
-        LightKind::Spot {
-            position,
-            direction,
-            cos_cutoff,
-            exponent,
-        } => (position, Some((direction, cos_cutoff, exponent))),
+        LightKind::Spot { position, direction, cos_cutoff, exponent } => {
+            (position, Some((direction, cos_cutoff, exponent)))
+        }
     };
     let to_light = position - p;
     let d = to_light.length();
@@ -97,23 +94,12 @@ fn attenuation([kc, kl, kq]: [f32; 3], d: f32, clamp: bool) -> f32 {
 
 /// 0 outside the cone (c < cos cutoff), else c^exponent.
 fn spot_factor(c: f32, cos_cutoff: f32, exponent: f32) -> f32 {
-    if c < cos_cutoff {
-        0.0
-    } else {
-        pow0(c, exponent)
-    }
+    if c < cos_cutoff { 0.0 } else { pow0(c, exponent) }
 }
 
 /// The specular factor: (n·h)^s with Blinn's half vector, or (r·v)^s with
 /// Phong's reflection of l about n.
-fn specular_term(
-    n: Vec3,
-    l: Vec3,
-    v: Vec3,
-    n_dot_l: f32,
-    shininess: f32,
-    model: SpecularModel,
-) -> f32 {
+fn specular_term(n: Vec3, l: Vec3, v: Vec3, n_dot_l: f32, shininess: f32, model: SpecularModel) -> f32 {
     let cosine = match model {
         SpecularModel::Blinn => {
             let h = l + v;
@@ -142,33 +128,19 @@ mod tests {
 
     fn env(lights: Vec<Light>) -> Environment {
         Environment {
-            model: LightingModel {
-                global_ambient: Color::BLACK,
-                ..LightingModel::default()
-            },
+            model: LightingModel { global_ambient: Color::BLACK, ..LightingModel::default() },
             lights,
-            viewer: Viewer::Infinite {
-                toward_viewer: Vec3::Z,
-            },
+            viewer: Viewer::Infinite { toward_viewer: Vec3::Z },
         }
     }
 
     fn matte() -> Material {
-        Material {
-            ambient: Color::BLACK,
-            specular: Color::BLACK,
-            diffuse: Color::splat(0.5),
-            ..Material::default()
-        }
+        Material { ambient: Color::BLACK, specular: Color::BLACK, diffuse: Color::splat(0.5), ..Material::default() }
     }
 
     #[test]
     fn lambert_at_sixty_degrees() {
-        let dir = Vec3::new(
-            0.0,
-            -(60f32.to_radians().sin()),
-            -(60f32.to_radians().cos()),
-        );
+        let dir = Vec3::new(0.0, -(60f32.to_radians().sin()), -(60f32.to_radians().cos()));
         let e = env(vec![Light::headlight(dir)]);
         let c = shade(Vec3::ZERO, Vec3::Z, &matte(), &e);
         assert!((c.r - 0.25).abs() < 1e-6, "{c:?}");
@@ -177,9 +149,7 @@ mod tests {
     #[test]
     fn point_light_attenuation() {
         let mut light = Light::headlight(Vec3::Z);
-        light.kind = LightKind::Point {
-            position: Vec3::new(0.0, 0.0, 2.0),
-        };
+        light.kind = LightKind::Point { position: Vec3::new(0.0, 0.0, 2.0) };
         light.attenuation = [0.5, 0.25, 0.125];
         let c = shade(Vec3::ZERO, Vec3::Z, &matte(), &env(vec![light]));
         // att = 1 / (0.5 + 0.5 + 0.5) = 2/3; n·l = 1.
@@ -196,16 +166,9 @@ mod tests {
         let mut light = Light::headlight(Vec3::Z);
         light.ambient = Color::splat(1.0);
         let cos_cutoff = 30f32.to_radians().cos();
-        light.kind = LightKind::Spot {
-            position: Vec3::new(0.0, 0.0, 1.0),
-            direction: -Vec3::Z,
-            cos_cutoff,
-            exponent: 2.0,
-        };
-        let m = Material {
-            ambient: Color::splat(0.1),
-            ..matte()
-        };
+        light.kind =
+            LightKind::Spot { position: Vec3::new(0.0, 0.0, 1.0), direction: -Vec3::Z, cos_cutoff, exponent: 2.0 };
+        let m = Material { ambient: Color::splat(0.1), ..matte() };
         let inside = shade(Vec3::ZERO, Vec3::Z, &m, &env(vec![light]));
         assert!((inside.r - (0.1 + 0.5)).abs() < 1e-6, "{inside:?}");
         // 45° off axis: outside the 30° cone, even the light's ambient is gone.

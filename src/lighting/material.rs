@@ -57,15 +57,8 @@ mod tests {
 
     #[test]
     fn patches_layer() {
-        let mtl = MaterialPatch {
-            diffuse: Some(Color::splat(0.5)),
-            shininess: Some(8.0),
-            ..Default::default()
-        };
-        let scene = MaterialPatch {
-            shininess: Some(64.0),
-            ..Default::default()
-        };
+        let mtl = MaterialPatch { diffuse: Some(Color::splat(0.5)), shininess: Some(8.0), ..Default::default() };
+        let scene = MaterialPatch { shininess: Some(64.0), ..Default::default() };
         let m = scene.over(mtl.over(Material::default()));
         assert_eq!(m.diffuse, Color::splat(0.5));
         assert_eq!(m.shininess, 64.0);

@@ -3,7 +3,7 @@
 //! shades with it; tests hold it to the scalar equation.
 
 use super::{Color, Environment, LightKind, Material, SpecularModel, Viewer};
-use crate::wide::{F32x8, Vec3x8};
+use crate::wide::{F32x8, LANES, Vec3x8};
 
 /// Eight colors.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,20 +16,18 @@ pub struct ColorX8 {
 impl ColorX8 {
     #[inline(always)]
     pub fn splat(c: Color) -> Self {
-        ColorX8 {
-            r: F32x8::splat(c.r),
-            g: F32x8::splat(c.g),
-            b: F32x8::splat(c.b),
-        }
+        ColorX8 { r: F32x8::splat(c.r), g: F32x8::splat(c.g), b: F32x8::splat(c.b) }
     }
 
     #[inline(always)]
-    pub fn from_lanes(c: impl Fn(usize) -> Color) -> Self {
-        ColorX8 {
-            r: F32x8::from_fn(|i| c(i).r),
-            g: F32x8::from_fn(|i| c(i).g),
-            b: F32x8::from_fn(|i| c(i).b),
+    pub fn from_lanes(c: &[Color; LANES]) -> Self {
+        let (mut r, mut g, mut b) = ([0f32; LANES], [0f32; LANES], [0f32; LANES]);
+        for i in 0..LANES {
+            r[i] = c[i].r;
+            g[i] = c[i].g;
+            b[i] = c[i].b;
         }
+        ColorX8 { r: F32x8(r), g: F32x8(g), b: F32x8(b) }
     }
 
     #[inline(always)]
@@ -39,29 +37,17 @@ impl ColorX8 {
 
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
-        ColorX8 {
-            r: self.r * o.r,
-            g: self.g * o.g,
-            b: self.b * o.b,
-        }
+        ColorX8 { r: self.r * o.r, g: self.g * o.g, b: self.b * o.b }
     }
 
     #[inline(always)]
     fn scale(self, k: F32x8) -> Self {
-        ColorX8 {
-            r: self.r * k,
-            g: self.g * k,
-            b: self.b * k,
-        }
+        ColorX8 { r: self.r * k, g: self.g * k, b: self.b * k }
     }
 
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        ColorX8 {
-            r: self.r + o.r,
-            g: self.g + o.g,
-            b: self.b + o.b,
-        }
+        ColorX8 { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b }
     }
 }
 
@@ -77,14 +63,28 @@ pub struct MaterialX8 {
 
 impl MaterialX8 {
     #[inline(always)]
-    pub fn from_lanes(m: impl Fn(usize) -> Material) -> Self {
-        let all: [Material; 8] = std::array::from_fn(m);
+    pub fn splat(m: &Material) -> Self {
         MaterialX8 {
-            emission: ColorX8::from_lanes(|i| all[i].emission),
-            ambient: ColorX8::from_lanes(|i| all[i].ambient),
-            diffuse: ColorX8::from_lanes(|i| all[i].diffuse),
-            specular: ColorX8::from_lanes(|i| all[i].specular),
-            shininess: F32x8::from_fn(|i| all[i].shininess),
+            emission: ColorX8::splat(m.emission),
+            ambient: ColorX8::splat(m.ambient),
+            diffuse: ColorX8::splat(m.diffuse),
+            specular: ColorX8::splat(m.specular),
+            shininess: F32x8::splat(m.shininess),
+        }
+    }
+
+    #[inline(always)]
+    pub fn from_lanes(m: &[&Material; LANES]) -> Self {
+        let mut shininess = [0f32; LANES];
+        for i in 0..LANES {
+            shininess[i] = m[i].shininess;
+        }
+        MaterialX8 {
+            emission: ColorX8::from_lanes(&m.map(|m| m.emission)),
+            ambient: ColorX8::from_lanes(&m.map(|m| m.ambient)),
+            diffuse: ColorX8::from_lanes(&m.map(|m| m.diffuse)),
+            specular: ColorX8::from_lanes(&m.map(|m| m.specular)),
+            shininess: F32x8(shininess),
         }
     }
 }
@@ -104,9 +104,7 @@ pub fn shade_x8(p: Vec3x8, n: Vec3x8, m: &MaterialX8, env: &Environment) -> Colo
         Viewer::Local { eye } => (Vec3x8::splat(eye) - p).normalize_or_zero(),
         Viewer::Infinite { toward_viewer } => Vec3x8::splat(toward_viewer),
     };
-    let mut color = m
-        .emission
-        .add(m.ambient.mul(ColorX8::splat(env.model.global_ambient)));
+    let mut color = m.emission.add(m.ambient.mul(ColorX8::splat(env.model.global_ambient)));
     for light in &env.lights {
         let (l, reach) = match light.kind {
             LightKind::Directional { direction } => (Vec3x8::splat(-direction), F32x8::ONE),
@@ -121,17 +119,9 @@ pub fn shade_x8(p: Vec3x8, n: Vec3x8, m: &MaterialX8, env: &Environment) -> Colo
                 if env.model.clamp_attenuation {
                     att = att.min(F32x8::ONE);
                 }
-                if let LightKind::Spot {
-                    direction,
-                    cos_cutoff,
-                    exponent,
-                    ..
-                } = light.kind
-                {
+                if let LightKind::Spot { direction, cos_cutoff, exponent, .. } = light.kind {
                     let c = (-l).dot(Vec3x8::splat(direction));
-                    let spot = c
-                        .lt(F32x8::splat(cos_cutoff))
-                        .select(zero, c.pow0(F32x8::splat(exponent)));
+                    let spot = c.lt(F32x8::splat(cos_cutoff)).select(zero, c.pow0(F32x8::splat(exponent)));
                     att = att * spot;
                 }
                 (l, att)
@@ -151,19 +141,11 @@ pub fn shade_x8(p: Vec3x8, n: Vec3x8, m: &MaterialX8, env: &Environment) -> Colo
         let term = m
             .ambient
             .mul(ColorX8::splat(light.ambient))
-            .add(
-                m.diffuse
-                    .mul(ColorX8::splat(light.diffuse))
-                    .scale(n_dot_l.max(zero)),
-            )
+            .add(m.diffuse.mul(ColorX8::splat(light.diffuse)).scale(n_dot_l.max(zero)))
             .add(m.specular.mul(ColorX8::splat(light.specular)).scale(spec));
         color = color.add(term.scale(reach));
     }
-    ColorX8 {
-        r: color.r.clamp01(),
-        g: color.g.clamp01(),
-        b: color.b.clamp01(),
-    }
+    ColorX8 { r: color.r.clamp01(), g: color.g.clamp01(), b: color.b.clamp01() }
 }
 
 #[cfg(test)]
@@ -174,9 +156,7 @@ mod tests {
 
     fn lights() -> Vec<Light> {
         let mut point = Light::headlight(Vec3::Z);
-        point.kind = LightKind::Point {
-            position: Vec3::new(0.5, 1.0, 2.0),
-        };
+        point.kind = LightKind::Point { position: Vec3::new(0.5, 1.0, 2.0) };
         point.attenuation = [0.5, 0.3, 0.1];
         point.ambient = Color::new(0.1, 0.05, 0.0);
         let mut spot = Light::headlight(Vec3::Z);
@@ -186,11 +166,7 @@ mod tests {
             cos_cutoff: 25f32.to_radians().cos(),
             exponent: 10.0,
         };
-        vec![
-            Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()),
-            point,
-            spot,
-        ]
+        vec![Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()), point, spot]
     }
 
     #[test]
@@ -204,32 +180,18 @@ mod tests {
             for local_viewer in [false, true] {
                 for clamp_attenuation in [false, true] {
                     let env = Environment {
-                        model: LightingModel {
-                            specular,
-                            local_viewer,
-                            clamp_attenuation,
-                            ..LightingModel::default()
-                        },
+                        model: LightingModel { specular, local_viewer, clamp_attenuation, ..LightingModel::default() },
                         lights: lights(),
                         viewer: if local_viewer {
-                            Viewer::Local {
-                                eye: Vec3::new(0.0, 0.0, 3.0),
-                            }
+                            Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) }
                         } else {
-                            Viewer::Infinite {
-                                toward_viewer: Vec3::Z,
-                            }
+                            Viewer::Infinite { toward_viewer: Vec3::Z }
                         },
                     };
                     for _ in 0..200 {
-                        let ps: [Vec3; 8] =
-                            std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
+                        let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
                         let ns: [Vec3; 8] = std::array::from_fn(|i| {
-                            if i == 7 {
-                                Vec3::ZERO
-                            } else {
-                                Vec3::new(rnd(), rnd(), rnd()).normalize()
-                            }
+                            if i == 7 { Vec3::ZERO } else { Vec3::new(rnd(), rnd(), rnd()).normalize() }
                         });
                         let mats: [Material; 8] = std::array::from_fn(|i| Material {
                             shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
@@ -239,17 +201,14 @@ mod tests {
                         let out = shade_x8(
                             Vec3x8::from_lanes(&ps),
                             Vec3x8::from_lanes(&ns),
-                            &MaterialX8::from_lanes(|i| mats[i]),
+                            &MaterialX8::from_lanes(&std::array::from_fn(|i| &mats[i])),
                             &env,
                         );
                         for i in 0..8 {
                             let want = shade(ps[i], ns[i], &mats[i], &env).to_array();
                             let got = out.lane(i).to_array();
                             for c in 0..3 {
-                                assert!(
-                                    (want[c] - got[c]).abs() < 2e-5,
-                                    "lane {i}: {got:?} vs {want:?}"
-                                );
+                                assert!((want[c] - got[c]).abs() < 2e-5, "lane {i}: {got:?} vs {want:?}");
                             }
                         }
                     }

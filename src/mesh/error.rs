@@ -18,25 +18,15 @@ pub enum Location {
 
 impl MeshError {
     pub fn at(path: &Path, reason: impl Into<String>) -> Self {
-        MeshError {
-            path: path.to_path_buf(),
-            location: None,
-            reason: reason.into(),
-        }
+        MeshError { path: path.to_path_buf(), location: None, reason: reason.into() }
     }
 
     pub fn at_line(path: &Path, line: usize, reason: impl Into<String>) -> Self {
-        MeshError {
-            location: Some(Location::Line(line)),
-            ..MeshError::at(path, reason)
-        }
+        MeshError { location: Some(Location::Line(line)), ..MeshError::at(path, reason) }
     }
 
     pub fn at_byte(path: &Path, offset: usize, reason: impl Into<String>) -> Self {
-        MeshError {
-            location: Some(Location::Byte(offset)),
-            ..MeshError::at(path, reason)
-        }
+        MeshError { location: Some(Location::Byte(offset)), ..MeshError::at(path, reason) }
     }
 }
 

@@ -83,10 +83,7 @@ impl MeshFormat {
 /// onto `warnings`.
 pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
     let Some((format, gz)) = MeshFormat::of(path) else {
-        return Err(MeshError::at(
-            path,
-            "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)",
-        ));
+        return Err(MeshError::at(path, "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)"));
     };
     let bytes = read::read_file(path, gz)?;
     let mesh = match format {
@@ -106,17 +103,11 @@ impl Mesh {
             return Err(MeshError::at(path, "the mesh has no triangles"));
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
-            return Err(MeshError::at(
-                path,
-                format!("vertex {} has a non-finite coordinate", i + 1),
-            ));
+            return Err(MeshError::at(path, format!("vertex {} has a non-finite coordinate", i + 1)));
         }
         if let Some(n) = &self.normals {
             if let Some(i) = n.normals.iter().position(|p| !p.is_finite()) {
-                return Err(MeshError::at(
-                    path,
-                    format!("normal {} has a non-finite component", i + 1),
-                ));
+                return Err(MeshError::at(path, format!("normal {} has a non-finite component", i + 1)));
             }
         }
         Ok(())

@@ -7,19 +7,12 @@ use std::collections::HashMap;
 use std::path::Path;
 
 pub(super) fn parse_file(path: &Path) -> Result<HashMap<String, MaterialPatch>, MeshError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        MeshError::at(
-            path,
-            format!("cannot open material library: {}", io_reason(&e)),
-        )
-    })?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| MeshError::at(path, format!("cannot open material library: {}", io_reason(&e))))?;
     parse(path, &bytes)
 }
 
-pub(super) fn parse(
-    path: &Path,
-    bytes: &[u8],
-) -> Result<HashMap<String, MaterialPatch>, MeshError> {
+pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<HashMap<String, MaterialPatch>, MeshError> {
     let mut out: HashMap<String, MaterialPatch> = HashMap::new();
     let mut current: Option<String> = None;
     for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
@@ -55,11 +48,7 @@ pub(super) fn parse(
             continue;
         }
         // `Kd 0.5` with one value is a grey.
-        let rgb = if values.len() >= 3 {
-            [values[0], values[1], values[2]]
-        } else {
-            [values[0]; 3]
-        };
+        let rgb = if values.len() >= 3 { [values[0], values[1], values[2]] } else { [values[0]; 3] };
         if rgb.iter().any(|&c| c < 0.0) {
             return Err(fail(format!("{op} components must be >= 0")));
         }
@@ -80,11 +69,8 @@ mod tests {
 
     #[test]
     fn reads_the_lighting_terms() {
-        let lib = parse(
-            Path::new("m.mtl"),
-            b"newmtl a\nKa 0.1 0.2 0.3\nKd 0.5\nNs 10\nmap_Kd x.png\nnewmtl b\n",
-        )
-        .unwrap();
+        let lib =
+            parse(Path::new("m.mtl"), b"newmtl a\nKa 0.1 0.2 0.3\nKd 0.5\nNs 10\nmap_Kd x.png\nnewmtl b\n").unwrap();
         let a = lib["a"];
         assert_eq!(a.ambient, Some(Color::new(0.1, 0.2, 0.3)));
         assert_eq!(a.diffuse, Some(Color::new(0.5, 0.5, 0.5)));

@@ -20,11 +20,7 @@ pub enum NormalWeighting {
 /// coordinates), normalized. Degenerate triangles contribute nothing, and a
 /// vertex whose sum is zero gets a zero normal (lit by ambient and emission
 /// only).
-pub fn computed_normals(
-    positions: &[DVec3],
-    triangles: &[[u32; 3]],
-    weighting: NormalWeighting,
-) -> Vec<DVec3> {
+pub fn computed_normals(positions: &[DVec3], triangles: &[[u32; 3]], weighting: NormalWeighting) -> Vec<DVec3> {
     let mut sum = vec![DVec3::ZERO; positions.len()];
     for t in triangles {
         let p = t.map(|i| positions[i as usize]);
@@ -56,12 +52,7 @@ mod tests {
     /// A corner where a big and a small triangle meet at a right angle:
     /// each weighting gives a different normal.
     fn corner() -> (Vec<DVec3>, Vec<[u32; 3]>) {
-        let p = vec![
-            DVec3::ZERO,
-            DVec3::new(2.0, 0.0, 0.0),
-            DVec3::new(0.0, 2.0, 0.0),
-            DVec3::new(0.0, 0.0, 1.0),
-        ];
+        let p = vec![DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0), DVec3::new(0.0, 0.0, 1.0)];
         (p, vec![[0, 1, 2], [0, 3, 1]])
     }
 

@@ -12,11 +12,7 @@ use glam::DVec3;
 use std::collections::HashMap;
 use std::path::Path;
 
-pub(super) fn parse(
-    path: &Path,
-    bytes: &[u8],
-    warnings: &mut Vec<String>,
-) -> Result<Mesh, MeshError> {
+pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
     let mut mesh = Mesh::default();
     let mut normals = Vec::new();
     let mut corner_normals: Vec<[u32; 3]> = Vec::new();
@@ -43,11 +39,7 @@ pub(super) fn parse(
                     return Err(fail(format!("'{op}' needs 3 finite numbers")));
                 }
                 let p = DVec3::new(xyz[0], xyz[1], xyz[2]);
-                if op == "v" {
-                    mesh.positions.push(p)
-                } else {
-                    normals.push(p)
-                }
+                if op == "v" { mesh.positions.push(p) } else { normals.push(p) }
             }
             "f" => {
                 corners.clear();
@@ -85,19 +77,14 @@ pub(super) fn parse(
 
     for name in &used {
         let patch = library.get(name).copied().unwrap_or_else(|| {
-            warnings.push(format!(
-                "{}: usemtl '{name}' is not defined in a .mtl file: using the defaults",
-                path.display()
-            ));
+            warnings
+                .push(format!("{}: usemtl '{name}' is not defined in a .mtl file: using the defaults", path.display()));
             MaterialPatch::default()
         });
         mesh.materials.push(patch);
     }
     if corner_normals.iter().flatten().any(|&n| n != NO_NORMAL) {
-        mesh.normals = Some(FileNormals {
-            normals,
-            corners: corner_normals,
-        });
+        mesh.normals = Some(FileNormals { normals, corners: corner_normals });
     }
     Ok(mesh)
 }
@@ -111,23 +98,15 @@ fn corner(word: &str, positions: usize, normals: usize) -> Result<(u32, u32), St
         return Err(format!("malformed face corner '{word}'"));
     }
     let resolve = |s: &str, count: usize, what: &str| -> Result<u32, String> {
-        let i: i64 = s
-            .parse()
-            .map_err(|_| format!("malformed face corner '{word}'"))?;
+        let i: i64 = s.parse().map_err(|_| format!("malformed face corner '{word}'"))?;
         let index = match i {
             0 => return Err(format!("index 0 in face corner '{word}'")),
             i if i > 0 => i - 1,
             i => count as i64 + i,
         };
         if index < 0 || index >= count as i64 {
-            let plural = if what == "vertex" {
-                "vertices"
-            } else {
-                "normals"
-            };
-            return Err(format!(
-                "{what} index out of range in '{word}' ({count} {plural} defined)"
-            ));
+            let plural = if what == "vertex" { "vertices" } else { "normals" };
+            return Err(format!("{what} index out of range in '{word}' ({count} {plural} defined)"));
         }
         Ok(index as u32)
     };
@@ -149,9 +128,7 @@ mod tests {
 
     #[test]
     fn quads_fan_and_normals_per_corner() {
-        let m =
-            parse_str("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3 -1//1 # quad\n")
-                .unwrap();
+        let m = parse_str("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3 -1//1 # quad\n").unwrap();
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         let n = m.normals.unwrap();
         assert_eq!(n.corners, vec![[0, 0, NO_NORMAL], [0, NO_NORMAL, 0]]);
@@ -160,10 +137,7 @@ mod tests {
     #[test]
     fn errors_name_the_line() {
         let e = parse_str("v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "t.obj:3: vertex index out of range in '3' (2 vertices defined)"
-        );
+        assert_eq!(e.to_string(), "t.obj:3: vertex index out of range in '3' (2 vertices defined)");
         let e = parse_str("v 0 0\n").unwrap_err();
         assert!(e.to_string().starts_with("t.obj:1: 'v' needs 3"), "{e}");
         let e = parse_str("v 0 0 nan\n").unwrap_err();
@@ -179,12 +153,7 @@ mod tests {
     #[test]
     fn undefined_material_warns_and_uses_defaults() {
         let mut w = vec![];
-        let m = parse(
-            Path::new("t.obj"),
-            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl nope\nf 1 2 3\n",
-            &mut w,
-        )
-        .unwrap();
+        let m = parse(Path::new("t.obj"), b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl nope\nf 1 2 3\n", &mut w).unwrap();
         assert_eq!(m.triangle_materials, vec![0]);
         assert_eq!(m.materials, vec![MaterialPatch::default()]);
         assert!(w[0].contains("usemtl 'nope'"), "{w:?}");

@@ -95,25 +95,13 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header, MeshError> {
         let line = String::from_utf8_lossy(&bytes[pos..pos + len]);
         pos += len + 1;
         let w: Vec<&str> = line.split_ascii_whitespace().collect();
-        let fail = || {
-            MeshError::at_line(
-                path,
-                line_no,
-                format!("malformed PLY header line '{}'", line.trim()),
-            )
-        };
+        let fail = || MeshError::at_line(path, line_no, format!("malformed PLY header line '{}'", line.trim()));
         match w.as_slice() {
             [] | ["ply"] => {}
             ["comment" | "obj_info", ..] => {}
             ["end_header"] => {
-                let format = format
-                    .ok_or_else(|| MeshError::at(path, "no format line in the PLY header"))?;
-                return Ok(Header {
-                    format,
-                    elements,
-                    body: pos,
-                    body_line: line_no + 1,
-                });
+                let format = format.ok_or_else(|| MeshError::at(path, "no format line in the PLY header"))?;
+                return Ok(Header { format, elements, body: pos, body_line: line_no + 1 });
             }
             ["format", f, _version] => {
                 format = Some(match *f {
@@ -121,11 +109,7 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header, MeshError> {
                     "binary_little_endian" => Format::Binary { big_endian: false },
                     "binary_big_endian" => Format::Binary { big_endian: true },
                     _ => {
-                        return Err(MeshError::at_line(
-                            path,
-                            line_no,
-                            format!("unknown PLY format '{f}'"),
-                        ));
+                        return Err(MeshError::at_line(path, line_no, format!("unknown PLY format '{f}'")));
                     }
                 });
             }
@@ -243,43 +227,22 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
     let header = parse_header(path, bytes)?;
     let body = &bytes[header.body..];
     match header.format {
-        Format::Ascii => read_body(
-            &header,
-            &mut Ascii {
-                path,
-                tokens: Tokens::new(body, header.body_line),
-                line: header.body_line,
-            },
-        ),
-        Format::Binary { big_endian } => read_body(
-            &header,
-            &mut Binary {
-                path,
-                bytes: body,
-                pos: 0,
-                big_endian,
-            },
-        ),
+        Format::Ascii => {
+            read_body(&header, &mut Ascii { path, tokens: Tokens::new(body, header.body_line), line: header.body_line })
+        }
+        Format::Binary { big_endian } => read_body(&header, &mut Binary { path, bytes: body, pos: 0, big_endian }),
     }
 }
 
 fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
-    let vertex_count = header
-        .elements
-        .iter()
-        .find(|e| e.name == "vertex")
-        .map_or(0, |e| e.count);
+    let vertex_count = header.elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count);
     let mut mesh = Mesh::default();
     let mut normals: Vec<DVec3> = Vec::new();
     let mut corners: Vec<u32> = Vec::new();
     for element in &header.elements {
         // Each record takes at least one byte per value (binary) or two
         // (a digit and a separator, ascii): a bound checked before allocating.
-        let min_record: usize = element
-            .properties
-            .iter()
-            .map(|p| p.list.unwrap_or(p.value).size().min(2))
-            .sum();
+        let min_record: usize = element.properties.iter().map(|p| p.list.unwrap_or(p.value).size().min(2)).sum();
         if element.count.saturating_mul(min_record.max(1) as u64) > r.remaining() as u64 + 1 {
             return Err(r.error(format!(
                 "element '{}' declares {} records, more than the {} bytes left can hold",
@@ -289,12 +252,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
             )));
         }
         let count = element.count as usize;
-        let find = |n: &str| {
-            element
-                .properties
-                .iter()
-                .position(|p| p.name == n && p.list.is_none())
-        };
+        let find = |n: &str| element.properties.iter().position(|p| p.name == n && p.list.is_none());
         match element.name.as_str() {
             "vertex" => {
                 let [Some(x), Some(y), Some(z)] = [find("x"), find("y"), find("z")] else {
@@ -311,8 +269,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
                 let mut values = vec![0.0; element.properties.len()];
                 for _ in 0..count {
                     read_record(element, r, &mut values, |_, _| Ok(()))?;
-                    mesh.positions
-                        .push(DVec3::new(values[x], values[y], values[z]));
+                    mesh.positions.push(DVec3::new(values[x], values[y], values[z]));
                     if let Some([a, b, c]) = normal {
                         normals.push(DVec3::new(values[a], values[b], values[c]));
                     }
@@ -322,9 +279,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
                 let list = element
                     .properties
                     .iter()
-                    .position(|p| {
-                        p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index")
-                    })
+                    .position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index"))
                     .ok_or_else(|| r.error("the face element has no vertex_indices list".into()))?;
                 mesh.triangles.reserve(count);
                 let mut values = vec![0.0; element.properties.len()];
@@ -402,11 +357,8 @@ mod tests {
 
     #[test]
     fn ascii_quad_fans_and_ignores_extra_properties() {
-        let m = parse(
-            Path::new("q.ply"),
-            ascii("0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0 0\n4 0 1 2 3\n").as_bytes(),
-        )
-        .unwrap();
+        let m =
+            parse(Path::new("q.ply"), ascii("0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0 0\n4 0 1 2 3\n").as_bytes()).unwrap();
         assert_eq!(m.positions.len(), 4);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert!(m.normals.is_none());
@@ -421,19 +373,11 @@ mod tests {
             )
             .into_bytes();
             for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
-                b.extend(if big {
-                    v.to_be_bytes()
-                } else {
-                    v.to_le_bytes()
-                });
+                b.extend(if big { v.to_be_bytes() } else { v.to_le_bytes() });
             }
             b.push(3);
             for i in [0u32, 1, 2] {
-                b.extend(if big {
-                    i.to_be_bytes()
-                } else {
-                    i.to_le_bytes()
-                });
+                b.extend(if big { i.to_be_bytes() } else { i.to_le_bytes() });
             }
             let m = parse(Path::new("b.ply"), &b).unwrap();
             assert_eq!(m.positions[1], DVec3::X);
@@ -443,45 +387,22 @@ mod tests {
 
     #[test]
     fn errors() {
-        let e = parse(
-            Path::new("q.ply"),
-            ascii("0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1 9\n").as_bytes(),
-        )
-        .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "q.ply:15: face 1: vertex index 9 out of range (4 vertices)"
-        );
-        let e = parse(
-            Path::new("q.ply"),
-            ascii("0 0 0 0\n1 0 x 0\n1 1 0 0\n0 1 0 0\n3 0 1 2\n").as_bytes(),
-        )
-        .unwrap_err();
+        let e =
+            parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1 9\n").as_bytes()).unwrap_err();
+        assert_eq!(e.to_string(), "q.ply:15: face 1: vertex index 9 out of range (4 vertices)");
+        let e =
+            parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 x 0\n1 1 0 0\n0 1 0 0\n3 0 1 2\n").as_bytes()).unwrap_err();
         assert_eq!(e.to_string(), "q.ply:12: 'x' is not a number");
         let e = parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 0 0\n").as_bytes()).unwrap_err();
         assert!(e.to_string().contains("declares 4 records"), "{e}");
-        let e = parse(
-            Path::new("q.ply"),
-            ascii("0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1").as_bytes(),
-        )
-        .unwrap_err();
+        let e = parse(Path::new("q.ply"), ascii("0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1").as_bytes()).unwrap_err();
         assert!(e.to_string().contains("unexpected end of data"), "{e}");
         let huge = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
         let e = parse(Path::new("h.ply"), huge.as_bytes()).unwrap_err();
-        assert!(
-            e.to_string().contains("declares 1000000000000 records"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("declares 1000000000000 records"), "{e}");
         let e = parse(Path::new("h.ply"), b"PLY\n").unwrap_err();
         assert!(e.to_string().contains("not a PLY file"), "{e}");
-        let e = parse(
-            Path::new("h.ply"),
-            b"ply\nformat ascii 1.0\nelement vertex\n",
-        )
-        .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "h.ply:3: malformed PLY header line 'element vertex'"
-        );
+        let e = parse(Path::new("h.ply"), b"ply\nformat ascii 1.0\nelement vertex\n").unwrap_err();
+        assert_eq!(e.to_string(), "h.ply:3: malformed PLY header line 'element vertex'");
     }
 }

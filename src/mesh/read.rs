@@ -17,9 +17,7 @@ pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
     let mut bytes = Vec::new();
     let result = if gz {
         // The gzip trailer holds the inflated size modulo 2^32: only a hint.
-        MultiGzDecoder::new(file)
-            .take(MAX_FILE_BYTES + 1)
-            .read_to_end(&mut bytes)
+        MultiGzDecoder::new(file).take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)
     } else {
         if size > MAX_FILE_BYTES {
             return Err(MeshError::at(path, too_large()));
@@ -30,11 +28,7 @@ pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
         (&file).take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)
     };
     result.map_err(|e| {
-        let what = if gz {
-            "cannot inflate gzip data"
-        } else {
-            "cannot read"
-        };
+        let what = if gz { "cannot inflate gzip data" } else { "cannot read" };
         MeshError::at(path, format!("{what}: {}", io_reason(&e)))
     })?;
     if bytes.len() as u64 > MAX_FILE_BYTES {

@@ -31,11 +31,7 @@ fn binary(bytes: &[u8], n: usize) -> Mesh {
         for corner in 0..3 {
             let at = 12 + 12 * corner;
             let f = |k: usize| {
-                f64::from(f32::from_le_bytes(
-                    record[at + 4 * k..at + 4 * k + 4]
-                        .try_into()
-                        .expect("4 bytes"),
-                ))
+                f64::from(f32::from_le_bytes(record[at + 4 * k..at + 4 * k + 4].try_into().expect("4 bytes")))
             };
             positions.push(DVec3::new(f(0), f(1), f(2)));
         }
@@ -63,10 +59,7 @@ fn ascii(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
     if positions.len() % 3 != 0 {
         return Err(MeshError::at(
             path,
-            format!(
-                "malformed ascii STL: {} vertices, not a multiple of 3",
-                positions.len()
-            ),
+            format!("malformed ascii STL: {} vertices, not a multiple of 3", positions.len()),
         ));
     }
     Ok(soup(positions))
@@ -75,16 +68,8 @@ fn ascii(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
 /// Every three positions make a triangle of their own.
 fn soup(positions: Vec<DVec3>) -> Mesh {
     let n = positions.len() / 3;
-    let triangles = (0..n as u32)
-        .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
-        .collect();
-    Mesh {
-        positions,
-        triangles,
-        normals: None,
-        triangle_materials: vec![NO_MATERIAL; n],
-        materials: vec![],
-    }
+    let triangles = (0..n as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    Mesh { positions, triangles, normals: None, triangle_materials: vec![NO_MATERIAL; n], materials: vec![] }
 }
 
 #[cfg(test)]

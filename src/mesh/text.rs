@@ -14,11 +14,7 @@ pub(super) struct Tokens<'a> {
 
 impl<'a> Tokens<'a> {
     pub(super) fn new(bytes: &'a [u8], first_line: usize) -> Self {
-        Tokens {
-            bytes,
-            pos: 0,
-            line: first_line,
-        }
+        Tokens { bytes, pos: 0, line: first_line }
     }
 
     /// The line the next token is on (or the last line, at the end).

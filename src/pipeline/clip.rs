@@ -12,10 +12,13 @@
 
 use glam::{Vec3, Vec4};
 
-/// Half the side of the guard band, in pixels, around the viewport origin.
-/// With 8 sub-pixel bits, coordinates stay below 2^26 and edge-function
-/// products below 2^54.
-pub const GUARD_BAND_PX: f32 = (1 << 18) as f32;
+/// The guard band's extent, in pixels: the band spans this much around the
+/// viewport's centre, which is at least the viewport itself (sample grids
+/// are at most 16384 × 8 = 2^17 wide). Window coordinates then stay within
+/// ±2^17 pixels, ±2^25 in fixed point, so edge-function products stay below
+/// 2^52 and every edge-function value is an integer that an f64 holds
+/// exactly (the fast rasterizer relies on that).
+pub const GUARD_BAND_PX: f32 = (1 << 17) as f32;
 
 /// The most vertices a triangle has after clipping against six planes.
 pub const MAX_CLIPPED: usize = 9;
@@ -42,30 +45,12 @@ pub fn planes(viewport: (u32, u32)) -> [Plane; 6] {
     let gx = GUARD_BAND_PX / viewport.0 as f32;
     let gy = GUARD_BAND_PX / viewport.1 as f32;
     [
-        Plane {
-            eq: Vec4::new(0.0, 0.0, 1.0, 1.0),
-            guard: false,
-        },
-        Plane {
-            eq: Vec4::new(0.0, 0.0, -1.0, 1.0),
-            guard: false,
-        },
-        Plane {
-            eq: Vec4::new(1.0, 0.0, 0.0, gx),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(-1.0, 0.0, 0.0, gx),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(0.0, 1.0, 0.0, gy),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(0.0, -1.0, 0.0, gy),
-            guard: true,
-        },
+        Plane { eq: Vec4::new(0.0, 0.0, 1.0, 1.0), guard: false },
+        Plane { eq: Vec4::new(0.0, 0.0, -1.0, 1.0), guard: false },
+        Plane { eq: Vec4::new(1.0, 0.0, 0.0, gx), guard: true },
+        Plane { eq: Vec4::new(-1.0, 0.0, 0.0, gx), guard: true },
+        Plane { eq: Vec4::new(0.0, 1.0, 0.0, gy), guard: true },
+        Plane { eq: Vec4::new(0.0, -1.0, 0.0, gy), guard: true },
     ]
 }
 
@@ -75,50 +60,21 @@ pub fn planes(viewport: (u32, u32)) -> [Plane; 6] {
 /// attributes of its *screen-space* position on the edge, so the guard band
 /// changes nothing. (On the near and far planes the attributes are linear in
 /// clip space, as the reference renderer's geometry shader makes them.)
-pub fn clip_triangle(
-    v: [Vec4; 3],
-    screen_linear: bool,
-    viewport: (u32, u32),
-    mut emit: impl FnMut([ClipVertex; 3]),
-) {
+pub fn clip_triangle(v: [Vec4; 3], screen_linear: bool, viewport: (u32, u32), mut emit: impl FnMut([ClipVertex; 3])) {
     let gx = GUARD_BAND_PX / viewport.0 as f32;
     let gy = GUARD_BAND_PX / viewport.1 as f32;
     let planes = [
-        Plane {
-            eq: Vec4::new(0.0, 0.0, 1.0, 1.0),
-            guard: false,
-        },
-        Plane {
-            eq: Vec4::new(0.0, 0.0, -1.0, 1.0),
-            guard: false,
-        },
-        Plane {
-            eq: Vec4::new(1.0, 0.0, 0.0, gx),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(-1.0, 0.0, 0.0, gx),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(0.0, 1.0, 0.0, gy),
-            guard: true,
-        },
-        Plane {
-            eq: Vec4::new(0.0, -1.0, 0.0, gy),
-            guard: true,
-        },
+        Plane { eq: Vec4::new(0.0, 0.0, 1.0, 1.0), guard: false },
+        Plane { eq: Vec4::new(0.0, 0.0, -1.0, 1.0), guard: false },
+        Plane { eq: Vec4::new(1.0, 0.0, 0.0, gx), guard: true },
+        Plane { eq: Vec4::new(-1.0, 0.0, 0.0, gx), guard: true },
+        Plane { eq: Vec4::new(0.0, 1.0, 0.0, gy), guard: true },
+        Plane { eq: Vec4::new(0.0, -1.0, 0.0, gy), guard: true },
     ];
     let corners = [Vec3::X, Vec3::Y, Vec3::Z];
-    let mut poly = [ClipVertex {
-        clip: Vec4::ZERO,
-        bary: Vec3::ZERO,
-    }; MAX_CLIPPED + 3];
+    let mut poly = [ClipVertex { clip: Vec4::ZERO, bary: Vec3::ZERO }; MAX_CLIPPED + 3];
     for k in 0..3 {
-        poly[k] = ClipVertex {
-            clip: v[k],
-            bary: corners[k],
-        };
+        poly[k] = ClipVertex { clip: v[k], bary: corners[k] };
     }
     let mut n = 3;
 
@@ -155,12 +111,7 @@ pub fn clip_triangle(
     }
 }
 
-fn clip_polygon(
-    poly: &mut [ClipVertex; MAX_CLIPPED + 3],
-    n: usize,
-    plane: Plane,
-    screen_linear: bool,
-) -> usize {
+fn clip_polygon(poly: &mut [ClipVertex; MAX_CLIPPED + 3], n: usize, plane: Plane, screen_linear: bool) -> usize {
     let input: Vec<ClipVertex> = poly[..n].to_vec();
     let mut out = 0;
     for i in 0..n {
@@ -174,15 +125,8 @@ fn clip_polygon(
             let t = da / (da - db);
             let clip = a.clip.lerp(b.clip, t);
             // Where the new vertex is on the edge in screen space.
-            let s = if screen_linear && plane.guard {
-                t * b.clip.w / clip.w
-            } else {
-                t
-            };
-            poly[out] = ClipVertex {
-                clip,
-                bary: a.bary.lerp(b.bary, s),
-            };
+            let s = if screen_linear && plane.guard { t * b.clip.w / clip.w } else { t };
+            poly[out] = ClipVertex { clip, bary: a.bary.lerp(b.bary, s) };
             out += 1;
         }
     }
@@ -201,11 +145,7 @@ mod tests {
 
     #[test]
     fn inside_passes_through_untouched() {
-        let v = [
-            Vec4::new(0.0, 0.0, 0.0, 1.0),
-            Vec4::new(0.5, 0.0, 0.0, 1.0),
-            Vec4::new(0.0, 0.5, 0.0, 1.0),
-        ];
+        let v = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(0.5, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.5, 0.0, 1.0)];
         let t = collect(v, false);
         assert_eq!(t.len(), 1);
         assert_eq!(t[0].map(|c| c.clip), v);
@@ -213,22 +153,14 @@ mod tests {
 
     #[test]
     fn behind_the_eye_is_dropped() {
-        let v = [
-            Vec4::new(0.0, 0.0, -2.0, 1.0),
-            Vec4::new(0.5, 0.0, -3.0, 1.0),
-            Vec4::new(0.0, 0.5, -1.5, 1.0),
-        ];
+        let v = [Vec4::new(0.0, 0.0, -2.0, 1.0), Vec4::new(0.5, 0.0, -3.0, 1.0), Vec4::new(0.0, 0.5, -1.5, 1.0)];
         assert!(collect(v, false).is_empty());
     }
 
     #[test]
     fn crossing_the_near_plane_makes_a_quad_on_it() {
         // One vertex behind the near plane (z < -w).
-        let v = [
-            Vec4::new(0.0, 0.0, 0.0, 1.0),
-            Vec4::new(1.0, 0.0, 0.0, 1.0),
-            Vec4::new(0.0, 0.0, -3.0, 1.0),
-        ];
+        let v = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.0, -3.0, 1.0)];
         let tris = collect(v, false);
         assert_eq!(tris.len(), 2);
         for t in &tris {
@@ -244,11 +176,7 @@ mod tests {
     #[test]
     fn guard_band_keeps_screen_linear_attributes() {
         // A vertex far outside the guard band, all at w = 2 except one.
-        let v = [
-            Vec4::new(0.0, 0.0, 0.0, 1.0),
-            Vec4::new(1e6, 0.0, 0.0, 4.0),
-            Vec4::new(0.0, 1.0, 0.0, 2.0),
-        ];
+        let v = [Vec4::new(0.0, 0.0, 0.0, 1.0), Vec4::new(1e6, 0.0, 0.0, 4.0), Vec4::new(0.0, 1.0, 0.0, 2.0)];
         for t in collect(v, true) {
             for c in t {
                 // Screen position of c from the original vertices, linearly in
@@ -256,10 +184,7 @@ mod tests {
                 let s: Vec<_> = v.iter().map(|p| p.truncate() / p.w).collect();
                 let want = s[0] * c.bary.x + s[1] * c.bary.y + s[2] * c.bary.z;
                 let got = c.clip.truncate() / c.clip.w;
-                assert!(
-                    (want.x - got.x).abs() < 1e-2 * got.x.abs().max(1.0),
-                    "{want} vs {got}"
-                );
+                assert!((want.x - got.x).abs() < 1e-2 * got.x.abs().max(1.0), "{want} vs {got}");
             }
         }
     }

@@ -36,12 +36,8 @@ enum NormalSource {
 
 impl ObjectGeometry {
     pub fn new(object: &Object, mesh: &Mesh, scene: &Scene) -> Self {
-        let file = mesh
-            .normals
-            .as_ref()
-            .filter(|_| scene.normals == NormalsMode::Auto);
-        let needs_computed =
-            file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
+        let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
+        let needs_computed = file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
         let computed = if needs_computed {
             computed_normals(&mesh.positions, &mesh.triangles, scene.normal_weighting)
         } else {
@@ -61,9 +57,7 @@ impl ObjectGeometry {
         let mut index: HashMap<(u32, NormalSource, u32), u32> = HashMap::new();
         let per_position = file.is_none() && materials.len() == 1;
         let triangles: Vec<[u32; 3]> = if per_position {
-            keys = (0..mesh.positions.len() as u32)
-                .map(|p| (p, NormalSource::Computed(p), 0))
-                .collect();
+            keys = (0..mesh.positions.len() as u32).map(|p| (p, NormalSource::Computed(p), 0)).collect();
             mesh.triangles.clone()
         } else {
             (0..mesh.triangles.len())
@@ -86,15 +80,9 @@ impl ObjectGeometry {
 
         let m = object.world_from_object;
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
-        let normal = |n: DVec3| {
-            (normal_matrix * n.normalize_or_zero())
-                .normalize_or_zero()
-                .as_vec3()
-        };
-        let positions = keys
-            .iter()
-            .map(|&(p, _, _)| m.transform_point3(mesh.positions[p as usize]).as_vec3())
-            .collect();
+        let normal = |n: DVec3| (normal_matrix * n.normalize_or_zero()).normalize_or_zero().as_vec3();
+        let positions =
+            keys.iter().map(|&(p, _, _)| m.transform_point3(mesh.positions[p as usize]).as_vec3()).collect();
         let normals = keys
             .iter()
             .map(|&(_, n, _)| match n {
@@ -176,17 +164,12 @@ mod tests {
     fn normals_use_the_inverse_transpose() {
         let mut scene = Scene::for_mesh(Path::new("q.obj"));
         // Shear-free but non-uniform: a plane tilted 45° and squashed in x.
-        let m = DMat4::from_scale_rotation_translation(
-            DVec3::new(1.0, 1.0, 1.0),
-            DQuat::from_rotation_y(0.0),
-            DVec3::ZERO,
-        ) * DMat4::from_scale(DVec3::new(0.5, 1.0, 1.0));
+        let m =
+            DMat4::from_scale_rotation_translation(DVec3::new(1.0, 1.0, 1.0), DQuat::from_rotation_y(0.0), DVec3::ZERO)
+                * DMat4::from_scale(DVec3::new(0.5, 1.0, 1.0));
         scene.objects[0].world_from_object = m;
         let mut mesh = quad();
-        mesh.normals = Some(FileNormals {
-            normals: vec![DVec3::new(1.0, 0.0, 1.0)],
-            corners: vec![[0; 3]; 2],
-        });
+        mesh.normals = Some(FileNormals { normals: vec![DVec3::new(1.0, 0.0, 1.0)], corners: vec![[0; 3]; 2] });
         let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
         // (1,0,1) through diag(2,1,1) = (2,0,1), normalized.
         let want = Vec3::new(2.0, 0.0, 1.0).normalize();

@@ -45,17 +45,10 @@ pub struct Frame {
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
     pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
-        let objects: Vec<ObjectGeometry> = scene
-            .objects
-            .iter()
-            .map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene))
-            .collect();
-        let lo = objects
-            .iter()
-            .fold(DVec3::INFINITY, |a, o| a.min(o.bounds.0));
-        let hi = objects
-            .iter()
-            .fold(DVec3::NEG_INFINITY, |a, o| a.max(o.bounds.1));
+        let objects: Vec<ObjectGeometry> =
+            scene.objects.iter().map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene)).collect();
+        let lo = objects.iter().fold(DVec3::INFINITY, |a, o| a.min(o.bounds.0));
+        let hi = objects.iter().fold(DVec3::NEG_INFINITY, |a, o| a.max(o.bounds.1));
         let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
         let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
         let lights = if scene.lights.is_empty() {
@@ -64,23 +57,15 @@ impl Frame {
             scene.lights.clone()
         };
         let viewer = if scene.lighting.local_viewer {
-            Viewer::Local {
-                eye: camera.eye.as_vec3(),
-            }
+            Viewer::Local { eye: camera.eye.as_vec3() }
         } else {
-            Viewer::Infinite {
-                toward_viewer: (-camera.forward).as_vec3(),
-            }
+            Viewer::Infinite { toward_viewer: (-camera.forward).as_vec3() }
         };
         Ok(Frame {
             objects,
             clip_from_world: camera.clip_from_world().as_mat4(),
             camera,
-            env: Environment {
-                model: scene.lighting,
-                lights,
-                viewer,
-            },
+            env: Environment { model: scene.lighting, lights, viewer },
             image: scene.image,
         })
     }
@@ -91,10 +76,7 @@ impl Frame {
 
     /// The size of the sample grid: the image times the supersampling.
     pub fn sample_grid(&self) -> (u32, u32) {
-        (
-            self.image.width * self.image.samples,
-            self.image.height * self.image.samples,
-        )
+        (self.image.width * self.image.samples, self.image.height * self.image.samples)
     }
 
     /// Checks that the frame's buffers fit in `available` bytes.
@@ -127,7 +109,7 @@ impl Frame {
         match rasterizer {
             Rasterizer::Reference => self.draw_reference(&mut fb),
             Rasterizer::Tiled => {
-                tiled::draw(&self.objects, &self.env, self.clip_from_world, &mut fb)
+                tiled::draw(&self.objects, &self.env, self.clip_from_world, &mut fb);
             }
         }
         Ok(fb)
@@ -138,34 +120,16 @@ impl Frame {
         for g in &self.objects {
             let clip = vertex::clip_positions(g, self.clip_from_world);
             match g.shading {
-                Shading::Flat => draw_object(
-                    g,
-                    &clip,
-                    fb,
-                    Flat {
-                        geometry: g,
-                        env: &self.env,
-                        color: Default::default(),
-                    },
-                ),
+                Shading::Flat => {
+                    draw_object(g, &clip, fb, Flat { geometry: g, env: &self.env, color: Default::default() })
+                }
                 Shading::Gouraud => {
                     let colors = vertex::gouraud_colors(g, &self.env);
-                    let shader = Gouraud {
-                        geometry: g,
-                        colors: &colors,
-                        corners: Default::default(),
-                        side: 0,
-                    };
+                    let shader = Gouraud { geometry: g, colors: &colors, corners: Default::default(), side: 0 };
                     draw_object(g, &clip, fb, shader);
                 }
                 Shading::Phong => {
-                    let shader = Phong {
-                        geometry: g,
-                        env: &self.env,
-                        corners: [0; 3],
-                        material: 0,
-                        front: true,
-                    };
+                    let shader = Phong { geometry: g, env: &self.env, corners: [0; 3], material: 0, front: true };
                     draw_object(g, &clip, fb, shader);
                 }
             }
@@ -179,19 +143,12 @@ impl Frame {
     }
 
     pub fn render_with(&self, rasterizer: Rasterizer) -> Result<Image, Error> {
-        Ok(self
-            .draw_with(rasterizer)?
-            .resolve(self.image.samples, self.image.gamma))
+        Ok(self.draw_with(rasterizer)?.resolve(self.image.samples, self.image.gamma))
     }
 }
 
 /// Clip, set up, cull and rasterize each triangle of one object, in order.
-fn draw_object(
-    g: &ObjectGeometry,
-    clip: &[glam::Vec4],
-    fb: &mut Framebuffer,
-    mut shader: impl FragmentShader,
-) {
+fn draw_object(g: &ObjectGeometry, clip: &[glam::Vec4], fb: &mut Framebuffer, mut shader: impl FragmentShader) {
     let perspective = g.interpolation == Interpolation::Perspective;
     let (w, h) = (fb.width, fb.height);
     for (t, tri) in g.triangles.iter().enumerate() {

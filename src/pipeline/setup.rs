@@ -62,15 +62,40 @@ pub struct SetupTriangle {
     pub y0: i64,
     pub x1: i64,
     pub y1: i64,
-    /// Window depth in 0..1 per vertex.
-    pub z: [f32; 3],
-    /// 1/w per vertex for perspective-correct interpolation, or 1 for
-    /// interpolation linear in screen space.
-    pub inv_w: [f32; 3],
-    /// Each vertex's barycentric coordinates in the original triangle.
-    pub bary: [Vec3; 3],
+    /// The depth plane in terms of the edge functions:
+    /// z = z0 + E_1 · dz[0] + E_2 · dz[1] (window depth, 0..1).
+    pub z0: f64,
+    pub dz: [f64; 2],
+    /// How edge functions become barycentric coordinates.
+    pub weights: Weights,
     /// Counter-clockwise on screen.
     pub front: bool,
+}
+
+/// What turns a fragment's edge functions into its barycentric coordinates
+/// in the original triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights {
+    /// Per vertex, (1/w) / area for perspective-correct interpolation, or
+    /// 1 / area for interpolation linear in screen space: `E_k · weight_k`
+    /// are the vertices' unnormalized interpolation weights.
+    pub weight: [f64; 3],
+    /// Each vertex's barycentric coordinates in the original triangle.
+    pub bary: [Vec3; 3],
+}
+
+impl Weights {
+    /// The screen-space weights `E_k / area`, divided by each vertex's w
+    /// for perspective-correct interpolation, renormalized, and applied to
+    /// the vertices' own barycentric coordinates. Both rasterizers call
+    /// this, so their fragments interpolate the same values.
+    #[inline(always)]
+    pub fn barycentrics(&self, e: [i64; 3]) -> Vec3 {
+        let q = [0, 1, 2].map(|k| e[k] as f64 * self.weight[k]);
+        let sum = q[0] + q[1] + q[2];
+        ((self.bary[0].as_dvec3() * q[0] + self.bary[1].as_dvec3() * q[1] + self.bary[2].as_dvec3() * q[2]) / sum)
+            .as_vec3()
+    }
 }
 
 /// A vertex in window coordinates: position snapped to fixed point (image
@@ -95,31 +120,98 @@ impl WinVertex {
         let y = -(c.y * inv_w) * hh + hh;
         let z = (c.z * inv_w) * 0.5 + 0.5;
         let fixed = |v: f32| (v * ONE as f32).round() as i32;
-        WinVertex {
-            x: fixed(x),
-            y: fixed(y),
-            z,
-            inv_w,
-        }
+        WinVertex { x: fixed(x), y: fixed(y), z, inv_w }
     }
 }
 
 /// Sets up a clipped triangle; `None` if it has no area after snapping or
 /// covers no pixel of the viewport's bounds. `perspective` selects
 /// perspective-correct interpolation (else linear in screen space).
-pub fn setup(
-    v: [ClipVertex; 3],
-    width: u32,
-    height: u32,
-    perspective: bool,
-) -> Option<SetupTriangle> {
+pub fn setup(v: [ClipVertex; 3], width: u32, height: u32, perspective: bool) -> Option<SetupTriangle> {
     let win = v.map(|c| WinVertex::new(c.clip, width, height));
     setup_window(win, v.map(|c| c.bary), width, height, perspective)
 }
 
+/// The integer part of setup: the corners in fixed point, ordered so that
+/// the area is positive, the facing, and the bounds of the pixel centres
+/// the triangle may cover. Binning needs only this.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Footprint {
+    pub corners: [[i64; 2]; 3],
+    /// Twice the area, in fixed-point units², > 0.
+    pub area: i64,
+    /// Counter-clockwise on screen (the corners were reordered).
+    pub front: bool,
+    /// Inclusive pixel bounds, clipped to the viewport.
+    pub x0: i64,
+    pub y0: i64,
+    pub x1: i64,
+    pub y1: i64,
+}
+
+impl Footprint {
+    /// `None` if the triangle has no area after snapping or its bounds hold
+    /// no pixel centre of the viewport.
+    #[inline(always)]
+    pub fn new(win: &[WinVertex; 3], width: u32, height: u32) -> Option<Footprint> {
+        let mut p = win.map(|w| [i64::from(w.x), i64::from(w.y)]);
+        let mut area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+        if area == 0 {
+            return None;
+        }
+        // With y down, a counter-clockwise triangle has a negative cross product.
+        let front = area < 0;
+        if front {
+            p.swap(1, 2);
+            area = -area;
+        }
+        let min_x = p[0][0].min(p[1][0]).min(p[2][0]);
+        let max_x = p[0][0].max(p[1][0]).max(p[2][0]);
+        let min_y = p[0][1].min(p[1][1]).min(p[2][1]);
+        let max_y = p[0][1].max(p[1][1]).max(p[2][1]);
+        // First and last pixel whose centre lies within the bounds.
+        let first = |lo: i64| (lo - HALF + ONE - 1).div_euclid(ONE);
+        let last = |hi: i64| (hi - HALF).div_euclid(ONE);
+        let x0 = first(min_x).max(0);
+        let y0 = first(min_y).max(0);
+        let x1 = last(max_x).min(i64::from(width) - 1);
+        let y1 = last(max_y).min(i64::from(height) - 1);
+        if x0 > x1 || y0 > y1 {
+            return None;
+        }
+        Some(Footprint { corners: p, area, front, x0, y0, x1, y1 })
+    }
+
+    /// The edge functions, edge k opposite corner k.
+    #[inline(always)]
+    pub fn edges(&self) -> [Edge; 3] {
+        let p = self.corners;
+        [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])]
+    }
+
+    /// Whether any pixel centre is covered. Exact; cheap when the bounds
+    /// are small (the common case of tiny triangles), and for larger bounds
+    /// answered `true` without looking.
+    #[inline]
+    pub fn may_cover_a_centre(&self) -> bool {
+        if (self.x1 - self.x0 + 1) * (self.y1 - self.y0 + 1) > 4 {
+            return true;
+        }
+        let e = self.edges();
+        for y in self.y0..=self.y1 {
+            for x in self.x0..=self.x1 {
+                if e[0].at(x, y) >= e[0].bias && e[1].at(x, y) >= e[1].bias && e[2].at(x, y) >= e[2].bias {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
 /// [`setup`] from window vertices, with each vertex's barycentric
 /// coordinates in the original triangle.
-#[inline]
+#[inline(always)]
 pub fn setup_window(
     win: [WinVertex; 3],
     bary: [Vec3; 3],
@@ -127,53 +219,27 @@ pub fn setup_window(
     height: u32,
     perspective: bool,
 ) -> Option<SetupTriangle> {
-    let mut p = win.map(|w| [i64::from(w.x), i64::from(w.y)]);
-    let mut z = win.map(|w| w.z);
+    let f = Footprint::new(&win, width, height)?;
+    let mut z = win.map(|w| f64::from(w.z));
     let mut inv_w = win.map(|w| if perspective { w.inv_w } else { 1.0 });
     let mut bary = bary;
-    let mut area =
-        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-    if area == 0 {
-        return None;
-    }
-    // With y down, a counter-clockwise triangle has a negative cross product.
-    let front = area < 0;
-    if front {
-        p.swap(1, 2);
+    if f.front {
         z.swap(1, 2);
         inv_w.swap(1, 2);
         bary.swap(1, 2);
-        area = -area;
     }
-    let min_x = p[0][0].min(p[1][0]).min(p[2][0]);
-    let max_x = p[0][0].max(p[1][0]).max(p[2][0]);
-    let min_y = p[0][1].min(p[1][1]).min(p[2][1]);
-    let max_y = p[0][1].max(p[1][1]).max(p[2][1]);
-    // First and last pixel whose centre lies within the bounds.
-    let first = |lo: i64| (lo - HALF + ONE - 1).div_euclid(ONE);
-    let last = |hi: i64| (hi - HALF).div_euclid(ONE);
-    let x0 = first(min_x).max(0);
-    let y0 = first(min_y).max(0);
-    let x1 = last(max_x).min(i64::from(width) - 1);
-    let y1 = last(max_y).min(i64::from(height) - 1);
-    if x0 > x1 || y0 > y1 {
-        return None;
-    }
+    let inv_area = 1.0 / f.area as f64;
     Some(SetupTriangle {
-        edges: [
-            Edge::new(p[1], p[2]),
-            Edge::new(p[2], p[0]),
-            Edge::new(p[0], p[1]),
-        ],
-        area,
-        x0,
-        y0,
-        x1,
-        y1,
-        z,
-        inv_w,
-        bary,
-        front,
+        edges: f.edges(),
+        area: f.area,
+        x0: f.x0,
+        y0: f.y0,
+        x1: f.x1,
+        y1: f.y1,
+        z0: z[0],
+        dz: [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area],
+        weights: Weights { weight: inv_w.map(|w| f64::from(w) * inv_area), bary },
+        front: f.front,
     })
 }
 
@@ -185,30 +251,26 @@ impl SetupTriangle {
     }
 
     /// The depth of the fragment whose edge functions are `e`: linear in
-    /// screen space. Both rasterizers call this, so depth tests agree.
-    #[inline]
+    /// screen space, from the exact integer edge functions, so it does not
+    /// depend on the order pixels are visited in. Both rasterizers call
+    /// this, so their depth tests agree.
+    #[inline(always)]
     pub fn depth(&self, e: [i64; 3]) -> f32 {
-        let area = self.area as f64;
-        let l = e.map(|v| v as f64 / area);
-        (l[0] * f64::from(self.z[0]) + l[1] * f64::from(self.z[1]) + l[2] * f64::from(self.z[2]))
-            as f32
+        self.depth_f64(e.map(|v| v as f64))
     }
 
-    /// The fragment's barycentric coordinates in the original triangle:
-    /// the screen-space weights `E_k / area`, divided by each vertex's w
-    /// for perspective-correct interpolation (`inv_w` is 1 for linear
-    /// interpolation in screen space), renormalized, and applied to the
-    /// vertices' own barycentric coordinates.
-    #[inline]
+    /// [`Self::depth`] from edge functions held in f64 (exactly, see
+    /// [`crate::pipeline::clip::GUARD_BAND_PX`]).
+    #[inline(always)]
+    pub fn depth_f64(&self, e: [f64; 3]) -> f32 {
+        (self.z0 + e[1] * self.dz[0] + e[2] * self.dz[1]) as f32
+    }
+
+    /// The fragment's barycentric coordinates in the original triangle
+    /// ([`Weights::barycentrics`]).
+    #[inline(always)]
     pub fn barycentrics(&self, e: [i64; 3]) -> Vec3 {
-        let area = self.area as f64;
-        let q = [0, 1, 2].map(|k| e[k] as f64 / area * f64::from(self.inv_w[k]));
-        let sum = q[0] + q[1] + q[2];
-        ((self.bary[0].as_dvec3() * q[0]
-            + self.bary[1].as_dvec3() * q[1]
-            + self.bary[2].as_dvec3() * q[2])
-            / sum)
-            .as_vec3()
+        self.weights.barycentrics(e)
     }
 
     /// The columns of row `y` whose centres are covered, `x0..=x1` (empty if
@@ -241,10 +303,7 @@ mod tests {
 
     /// A clip vertex at window position (x, y) of a 16×16 viewport.
     fn at(x: f32, y: f32) -> ClipVertex {
-        ClipVertex {
-            clip: Vec4::new(x / 8.0 - 1.0, 1.0 - y / 8.0, 0.0, 1.0),
-            bary: Vec3::ZERO,
-        }
+        ClipVertex { clip: Vec4::new(x / 8.0 - 1.0, 1.0 - y / 8.0, 0.0, 1.0), bary: Vec3::ZERO }
     }
 
     #[test]
@@ -257,22 +316,13 @@ mod tests {
             (seed % 10_000) as f32 / 10_000.0 * 20.0 - 2.0
         };
         for _ in 0..2000 {
-            let Some(t) = setup(
-                [at(rnd(), rnd()), at(rnd(), rnd()), at(rnd(), rnd())],
-                16,
-                16,
-                false,
-            ) else {
+            let Some(t) = setup([at(rnd(), rnd()), at(rnd(), rnd()), at(rnd(), rnd())], 16, 16, false) else {
                 continue;
             };
             for y in t.y0..=t.y1 {
                 let (lo, hi) = t.span(y);
                 for x in t.x0..=t.x1 {
-                    assert_eq!(
-                        t.covers(x, y),
-                        (lo..=hi).contains(&x),
-                        "{t:?} at ({x}, {y})"
-                    );
+                    assert_eq!(t.covers(x, y), (lo..=hi).contains(&x), "{t:?} at ({x}, {y})");
                 }
             }
         }

@@ -86,11 +86,6 @@ impl FragmentShader for Phong<'_> {
         let [i, j, k] = self.corners.map(|c| c as usize);
         let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
         let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
-        shade(
-            p,
-            facing_normal(n, self.front, self.env),
-            &g.materials[self.material],
-            self.env,
-        )
+        shade(p, facing_normal(n, self.front, self.env), &g.materials[self.material], self.env)
     }
 }

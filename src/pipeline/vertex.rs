@@ -11,10 +11,7 @@ use rayon::prelude::*;
 
 /// Each vertex's clip-space position.
 pub fn clip_positions(g: &ObjectGeometry, clip_from_world: Mat4) -> Vec<Vec4> {
-    g.positions
-        .par_iter()
-        .map(|p| clip_from_world * p.extend(1.0))
-        .collect()
+    g.positions.par_iter().map(|p| clip_from_world * p.extend(1.0)).collect()
 }
 
 /// Each vertex lit with its normal and, for a two-sided light model, with
@@ -26,11 +23,7 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
             let (p, n) = (g.positions[i], g.normals[i]);
             let material = &g.materials[g.vertex_materials[i] as usize];
             let front = shade(p, n, material, env);
-            let back = if env.model.two_sided {
-                shade(p, -n, material, env)
-            } else {
-                front
-            };
+            let back = if env.model.two_sided { shade(p, -n, material, env) } else { front };
             [front, back]
         })
         .collect()
@@ -50,21 +43,17 @@ pub struct WindowVertex {
     pub outside: u8,
 }
 
-/// Each vertex's window position and outcode.
-pub fn window_vertices(clip: &[Vec4], width: u32, height: u32) -> Vec<WindowVertex> {
+/// Each vertex's window position and outcode, from its world position:
+/// the vertex stage of the fast path, in one pass.
+pub fn window_vertices(g: &ObjectGeometry, clip_from_world: Mat4, width: u32, height: u32) -> Vec<WindowVertex> {
     let planes = super::clip::planes((width, height));
-    clip.par_iter()
-        .map(|&c| {
+    g.positions
+        .par_iter()
+        .map(|p| {
+            let c = clip_from_world * p.extend(1.0);
+            let hidden = WinVertex { x: 0, y: 0, z: 0.0, inv_w: 0.0 };
             if !c.is_finite() {
-                return WindowVertex {
-                    win: WinVertex {
-                        x: 0,
-                        y: 0,
-                        z: 0.0,
-                        inv_w: 0.0,
-                    },
-                    outside: OUTSIDE_NAN,
-                };
+                return WindowVertex { win: hidden, outside: OUTSIDE_NAN };
             }
             let mut outside = 0;
             for (k, plane) in planes.iter().enumerate() {
@@ -72,16 +61,7 @@ pub fn window_vertices(clip: &[Vec4], width: u32, height: u32) -> Vec<WindowVert
                     outside |= 1 << k;
                 }
             }
-            let win = if outside == 0 {
-                WinVertex::new(c, width, height)
-            } else {
-                WinVertex {
-                    x: 0,
-                    y: 0,
-                    z: 0.0,
-                    inv_w: 0.0,
-                }
-            };
+            let win = if outside == 0 { WinVertex::new(c, width, height) } else { hidden };
             WindowVertex { win, outside }
         })
         .collect()
@@ -92,23 +72,17 @@ pub fn window_vertices(clip: &[Vec4], width: u32, height: u32) -> Vec<WindowVert
 pub fn gouraud_colors_x8(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> {
     let n = g.positions.len();
     let mut out = vec![[Color::BLACK; 2]; n];
-    out.par_chunks_mut(LANES)
-        .enumerate()
-        .for_each(|(chunk, colors)| {
-            let base = chunk * LANES;
-            let lane = |i: usize| (base + i).min(n - 1);
-            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| g.positions[lane(i)]));
-            let normal = Vec3x8::from_lanes(&std::array::from_fn(|i| g.normals[lane(i)]));
-            let m = MaterialX8::from_lanes(|i| g.materials[g.vertex_materials[lane(i)] as usize]);
-            let front = shade_x8(p, normal, &m, env);
-            let back = if env.model.two_sided {
-                shade_x8(p, -normal, &m, env)
-            } else {
-                front
-            };
-            for (i, c) in colors.iter_mut().enumerate() {
-                *c = [front.lane(i), back.lane(i)];
-            }
-        });
+    out.par_chunks_mut(LANES).enumerate().for_each(|(chunk, colors)| {
+        let base = chunk * LANES;
+        let lane = |i: usize| (base + i).min(n - 1);
+        let p = Vec3x8::from_lanes(&std::array::from_fn(|i| g.positions[lane(i)]));
+        let normal = Vec3x8::from_lanes(&std::array::from_fn(|i| g.normals[lane(i)]));
+        let m = MaterialX8::from_lanes(&std::array::from_fn(|i| &g.materials[g.vertex_materials[lane(i)] as usize]));
+        let front = shade_x8(p, normal, &m, env);
+        let back = if env.model.two_sided { shade_x8(p, -normal, &m, env) } else { front };
+        for (i, c) in colors.iter_mut().enumerate() {
+            *c = [front.lane(i), back.lane(i)];
+        }
+    });
     out
 }

@@ -60,31 +60,20 @@ impl Camera {
             || settings.far.is_none()
             || (settings.projection == Projection::Orthographic && settings.ortho_height.is_none());
         if r == 0.0 && needs_bounds {
-            return Err(fail(
-                "position",
-                "auto camera: the scene's bounding box is a single point".into(),
-            ));
+            return Err(fail("position", "auto camera: the scene's bounding box is a single point".into()));
         }
         let view = target - eye;
         if view.length() == 0.0 {
             return Err(fail("target", "camera position and target coincide".into()));
         }
         if view.cross(up).length() <= 1e-12 * view.length() * up.length() {
-            return Err(fail(
-                "up",
-                format!("up {up} is parallel to the view direction"),
-            ));
+            return Err(fail("up", format!("up {up} is parallel to the view direction")));
         }
         if far <= near {
-            return Err(fail(
-                "far",
-                format!("far ({far}) must be greater than near ({near})"),
-            ));
+            return Err(fail("far", format!("far ({far}) must be greater than near ({near})")));
         }
         let clip_from_view = match settings.projection {
-            Projection::Perspective => {
-                DMat4::perspective_rh_gl(settings.fov_y.to_radians(), aspect, near, far)
-            }
+            Projection::Perspective => DMat4::perspective_rh_gl(settings.fov_y.to_radians(), aspect, near, far),
             Projection::Orthographic => {
                 let (h, w) = (height / 2.0, height / 2.0 * aspect);
                 DMat4::orthographic_rh_gl(-w, w, -h, h, near, far)
@@ -106,14 +95,7 @@ mod tests {
     #[test]
     fn auto_camera_frames_the_box() {
         let s = CameraSettings::default();
-        let cam = Camera::resolve(
-            &s,
-            DVec3::splat(-1.0),
-            DVec3::splat(1.0),
-            1.0,
-            Path::new("s"),
-        )
-        .unwrap();
+        let cam = Camera::resolve(&s, DVec3::splat(-1.0), DVec3::splat(1.0), 1.0, Path::new("s")).unwrap();
         let r = 3f64.sqrt();
         let d = 1.1 * r / (22.5f64.to_radians()).sin();
         assert!((cam.eye - DVec3::new(0.0, 0.0, d)).length() < 1e-12);
@@ -125,31 +107,13 @@ mod tests {
 
     #[test]
     fn errors() {
-        let s = CameraSettings {
-            up: Some(DVec3::Z),
-            ..CameraSettings::default()
-        };
+        let s = CameraSettings { up: Some(DVec3::Z), ..CameraSettings::default() };
         let e = Camera::resolve(&s, DVec3::ZERO, DVec3::ONE, 1.0, Path::new("s")).unwrap_err();
         assert!(e.to_string().contains("parallel"), "{e}");
-        let e = Camera::resolve(
-            &CameraSettings::default(),
-            DVec3::ONE,
-            DVec3::ONE,
-            1.0,
-            Path::new("s"),
-        )
-        .unwrap_err();
+        let e = Camera::resolve(&CameraSettings::default(), DVec3::ONE, DVec3::ONE, 1.0, Path::new("s")).unwrap_err();
         assert!(e.to_string().contains("single point"), "{e}");
-        let s = CameraSettings {
-            near: Some(10.0),
-            far: Some(1.0),
-            ..CameraSettings::default()
-        };
+        let s = CameraSettings { near: Some(10.0), far: Some(1.0), ..CameraSettings::default() };
         let e = Camera::resolve(&s, DVec3::ZERO, DVec3::ONE, 1.0, Path::new("s")).unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("far (1) must be greater than near (10)"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("far (1) must be greater than near (10)"), "{e}");
     }
 }

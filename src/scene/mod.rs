@@ -51,13 +51,7 @@ pub struct ImageSettings {
 
 impl Default for ImageSettings {
     fn default() -> Self {
-        ImageSettings {
-            width: 640,
-            height: 480,
-            background: Color::BLACK,
-            gamma: Gamma::Linear,
-            samples: 1,
-        }
+        ImageSettings { width: 640, height: 480, background: Color::BLACK, gamma: Gamma::Linear, samples: 1 }
     }
 }
 

@@ -1,9 +1,7 @@
 //! Raw serde structs → a checked [`Scene`]: defaults, ranges, and messages
 //! that name the file, line and key.
 
-use super::raw::{
-    Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene,
-};
+use super::raw::{Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene};
 use super::*;
 use crate::lighting::{LightKind, SpecularModel};
 use std::ops::Range;
@@ -12,15 +10,10 @@ use std::ops::Range;
 /// messages and anchors relative mesh paths.
 pub fn parse_scene(path: &Path, text: &str) -> Result<Scene, SceneError> {
     let ctx = Ctx { path, text };
-    let raw: RawScene = toml::from_str(text)
-        .map_err(|e| ctx.error(e.span(), None, e.message().trim_end().to_string()))?;
+    let raw: RawScene =
+        toml::from_str(text).map_err(|e| ctx.error(e.span(), None, e.message().trim_end().to_string()))?;
     let mut warnings = Vec::new();
-    let image = ctx.image(
-        raw.image
-            .as_ref()
-            .map(|s| s.get_ref())
-            .unwrap_or(&RawImage::default()),
-    )?;
+    let image = ctx.image(raw.image.as_ref().map(|s| s.get_ref()).unwrap_or(&RawImage::default()))?;
     let camera = ctx.camera(raw.camera.as_ref())?;
     let render = raw.render.as_ref().map(|s| s.get_ref());
     let default_render = RawRender::default();
@@ -30,29 +23,17 @@ pub fn parse_scene(path: &Path, text: &str) -> Result<Scene, SceneError> {
         .choice(
             &render.normals,
             "[render] normals",
-            &[
-                ("auto", NormalsMode::Auto),
-                ("computed", NormalsMode::Computed),
-            ],
+            &[("auto", NormalsMode::Auto), ("computed", NormalsMode::Computed)],
         )?
         .unwrap_or_default();
     let normal_weighting = ctx
         .choice(
             &render.normal_weighting,
             "[render] normal_weighting",
-            &[
-                ("area", NormalWeighting::Area),
-                ("mean", NormalWeighting::Mean),
-                ("angle", NormalWeighting::Angle),
-            ],
+            &[("area", NormalWeighting::Area), ("mean", NormalWeighting::Mean), ("angle", NormalWeighting::Angle)],
         )?
         .unwrap_or_default();
-    let lighting = ctx.lighting(
-        raw.lighting
-            .as_ref()
-            .map(|s| s.get_ref())
-            .unwrap_or(&RawLighting::default()),
-    )?;
+    let lighting = ctx.lighting(raw.lighting.as_ref().map(|s| s.get_ref()).unwrap_or(&RawLighting::default()))?;
     let lights = raw
         .light
         .iter()
@@ -95,29 +76,16 @@ struct ObjectDefaults {
     cull: Cull,
 }
 
-const SHADINGS: &[(&str, Shading)] = &[
-    ("flat", Shading::Flat),
-    ("gouraud", Shading::Gouraud),
-    ("phong", Shading::Phong),
-];
-const INTERPOLATIONS: &[(&str, Interpolation)] = &[
-    ("perspective", Interpolation::Perspective),
-    ("screen", Interpolation::Screen),
-];
-const CULLS: &[(&str, Cull)] = &[
-    ("none", Cull::None),
-    ("back", Cull::Back),
-    ("front", Cull::Front),
-];
+const SHADINGS: &[(&str, Shading)] =
+    &[("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
+const INTERPOLATIONS: &[(&str, Interpolation)] =
+    &[("perspective", Interpolation::Perspective), ("screen", Interpolation::Screen)];
+const CULLS: &[(&str, Cull)] = &[("none", Cull::None), ("back", Cull::Back), ("front", Cull::Front)];
 
 impl Ctx<'_> {
     fn line(&self, span: &Range<usize>) -> usize {
         let end = span.start.min(self.text.len());
-        self.text.as_bytes()[..end]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
+        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
     }
 
     fn error(&self, span: Option<Range<usize>>, key: Option<&str>, reason: String) -> SceneError {
@@ -133,14 +101,7 @@ impl Ctx<'_> {
         self.error(Some(field.span()), Some(key), reason)
     }
 
-    fn int(
-        &self,
-        f: &Field<i64>,
-        key: &str,
-        default: u32,
-        lo: u32,
-        hi: u32,
-    ) -> Result<u32, SceneError> {
+    fn int(&self, f: &Field<i64>, key: &str, default: u32, lo: u32, hi: u32) -> Result<u32, SceneError> {
         let Some(v) = f else { return Ok(default) };
         let x = *v.get_ref();
         if x < i64::from(lo) || x > i64::from(hi) {
@@ -150,13 +111,7 @@ impl Ctx<'_> {
     }
 
     /// A finite number satisfying `ok`, described by `range` in messages.
-    fn num(
-        &self,
-        f: &Field<f64>,
-        key: &str,
-        ok: impl Fn(f64) -> bool,
-        range: &str,
-    ) -> Result<Option<f64>, SceneError> {
+    fn num(&self, f: &Field<f64>, key: &str, ok: impl Fn(f64) -> bool, range: &str) -> Result<Option<f64>, SceneError> {
         let Some(v) = f else { return Ok(None) };
         let x = *v.get_ref();
         if !x.is_finite() {
@@ -168,20 +123,12 @@ impl Ctx<'_> {
         Ok(Some(x))
     }
 
-    fn array<const N: usize>(
-        &self,
-        f: &Field<Vec<f64>>,
-        key: &str,
-    ) -> Result<Option<[f64; N]>, SceneError> {
+    fn array<const N: usize>(&self, f: &Field<Vec<f64>>, key: &str) -> Result<Option<[f64; N]>, SceneError> {
         let Some(v) = f else { return Ok(None) };
         let a = v.get_ref();
         match <[f64; N]>::try_from(a.as_slice()) {
             Ok(arr) if arr.iter().all(|x| x.is_finite()) => Ok(Some(arr)),
-            _ => Err(self.fail(
-                v,
-                key,
-                format!("must be an array of {N} finite numbers, got {a:?}"),
-            )),
+            _ => Err(self.fail(v, key, format!("must be an array of {N} finite numbers, got {a:?}"))),
         }
     }
 
@@ -192,11 +139,7 @@ impl Ctx<'_> {
     fn nonzero(&self, f: &Field<Vec<f64>>, key: &str) -> Result<Option<DVec3>, SceneError> {
         let v = self.vec3(f, key)?;
         if v == Some(DVec3::ZERO) {
-            return Err(self.fail(
-                f.as_ref().expect("present"),
-                key,
-                "must not be a zero vector".into(),
-            ));
+            return Err(self.fail(f.as_ref().expect("present"), key, "must not be a zero vector".into()));
         }
         Ok(v)
     }
@@ -215,22 +158,13 @@ impl Ctx<'_> {
         Ok(Some(Color::from_f64(c)))
     }
 
-    fn choice<T: Copy>(
-        &self,
-        f: &Field<String>,
-        key: &str,
-        options: &[(&str, T)],
-    ) -> Result<Option<T>, SceneError> {
+    fn choice<T: Copy>(&self, f: &Field<String>, key: &str, options: &[(&str, T)]) -> Result<Option<T>, SceneError> {
         let Some(v) = f else { return Ok(None) };
         match options.iter().find(|(name, _)| name == v.get_ref()) {
             Some((_, t)) => Ok(Some(*t)),
             None => {
                 let names: Vec<String> = options.iter().map(|(n, _)| format!("'{n}'")).collect();
-                Err(self.fail(
-                    v,
-                    key,
-                    format!("must be one of {}, got '{}'", names.join(", "), v.get_ref()),
-                ))
+                Err(self.fail(v, key, format!("must be one of {}, got '{}'", names.join(", "), v.get_ref())))
             }
         }
     }
@@ -239,15 +173,9 @@ impl Ctx<'_> {
         Ok(ImageSettings {
             width: self.int(&r.width, "[image] width", 640, 1, MAX_SIZE)?,
             height: self.int(&r.height, "[image] height", 480, 1, MAX_SIZE)?,
-            background: self
-                .color(&r.background, "[image] background")?
-                .unwrap_or(Color::BLACK),
+            background: self.color(&r.background, "[image] background")?.unwrap_or(Color::BLACK),
             gamma: self
-                .choice(
-                    &r.gamma,
-                    "[image] gamma",
-                    &[("linear", Gamma::Linear), ("srgb", Gamma::Srgb)],
-                )?
+                .choice(&r.gamma, "[image] gamma", &[("linear", Gamma::Linear), ("srgb", Gamma::Srgb)])?
                 .unwrap_or_default(),
             samples: self.int(&r.samples, "[image] samples", 1, 1, MAX_SAMPLES)?,
         })
@@ -264,23 +192,13 @@ impl Ctx<'_> {
                 .choice(
                     &r.projection,
                     "[camera] projection",
-                    &[
-                        ("perspective", Projection::Perspective),
-                        ("orthographic", Projection::Orthographic),
-                    ],
+                    &[("perspective", Projection::Perspective), ("orthographic", Projection::Orthographic)],
                 )?
                 .unwrap_or_default(),
             position: self.vec3(&r.position, "[camera] position")?,
             target: self.vec3(&r.target, "[camera] target")?,
             up: self.nonzero(&r.up, "[camera] up")?,
-            fov_y: self
-                .num(
-                    &r.fov_y,
-                    "[camera] fov_y",
-                    |x| x > 0.0 && x < 180.0,
-                    "(0, 180)",
-                )?
-                .unwrap_or(45.0),
+            fov_y: self.num(&r.fov_y, "[camera] fov_y", |x| x > 0.0 && x < 180.0, "(0, 180)")?.unwrap_or(45.0),
             ortho_height: positive(&r.ortho_height, "[camera] ortho_height")?,
             near: positive(&r.near, "[camera] near")?,
             far: positive(&r.far, "[camera] far")?,
@@ -290,15 +208,9 @@ impl Ctx<'_> {
 
     fn object_defaults(&self, r: &RawRender) -> Result<ObjectDefaults, SceneError> {
         Ok(ObjectDefaults {
-            shading: self
-                .choice(&r.shading, "[render] shading", SHADINGS)?
-                .unwrap_or_default(),
-            interpolation: self
-                .choice(&r.interpolation, "[render] interpolation", INTERPOLATIONS)?
-                .unwrap_or_default(),
-            cull: self
-                .choice(&r.cull, "[render] cull", CULLS)?
-                .unwrap_or_default(),
+            shading: self.choice(&r.shading, "[render] shading", SHADINGS)?.unwrap_or_default(),
+            interpolation: self.choice(&r.interpolation, "[render] interpolation", INTERPOLATIONS)?.unwrap_or_default(),
+            cull: self.choice(&r.cull, "[render] cull", CULLS)?.unwrap_or_default(),
         })
     }
 
@@ -306,17 +218,12 @@ impl Ctx<'_> {
         let d = LightingModel::default();
         let flag = |f: &Field<bool>, default: bool| f.as_ref().map_or(default, |v| *v.get_ref());
         Ok(LightingModel {
-            global_ambient: self
-                .color(&r.global_ambient, "[lighting] global_ambient")?
-                .unwrap_or(d.global_ambient),
+            global_ambient: self.color(&r.global_ambient, "[lighting] global_ambient")?.unwrap_or(d.global_ambient),
             specular: self
                 .choice(
                     &r.specular,
                     "[lighting] specular",
-                    &[
-                        ("blinn", SpecularModel::Blinn),
-                        ("phong", SpecularModel::Phong),
-                    ],
+                    &[("blinn", SpecularModel::Blinn), ("phong", SpecularModel::Phong)],
                 )?
                 .unwrap_or_default(),
             local_viewer: flag(&r.local_viewer, d.local_viewer),
@@ -325,65 +232,29 @@ impl Ctx<'_> {
         })
     }
 
-    fn light(
-        &self,
-        spanned: &Spanned<RawLight>,
-        label: &str,
-        warnings: &mut Vec<String>,
-    ) -> Result<Light, SceneError> {
+    fn light(&self, spanned: &Spanned<RawLight>, label: &str, warnings: &mut Vec<String>) -> Result<Light, SceneError> {
         let r = spanned.get_ref();
         let key = |k: &str| format!("{label} {k}");
         let here = || Some(spanned.span());
         let kind = self
-            .choice(
-                &r.kind,
-                &key("type"),
-                &[("directional", 0), ("point", 1), ("spot", 2)],
-            )?
+            .choice(&r.kind, &key("type"), &[("directional", 0), ("point", 1), ("spot", 2)])?
             .ok_or_else(|| self.error(here(), Some(label), "missing required key 'type'".into()))?;
         let name = ["directional", "point", "spot"][kind];
         let require = |v: Option<DVec3>, what: &str| {
-            v.ok_or_else(|| {
-                self.error(
-                    here(),
-                    Some(label),
-                    format!("a {name} light needs '{what}'"),
-                )
-            })
+            v.ok_or_else(|| self.error(here(), Some(label), format!("a {name} light needs '{what}'")))
         };
         let direction = || -> Result<Vec3, SceneError> {
-            Ok(
-                require(self.nonzero(&r.direction, &key("direction"))?, "direction")?
-                    .normalize()
-                    .as_vec3(),
-            )
+            Ok(require(self.nonzero(&r.direction, &key("direction"))?, "direction")?.normalize().as_vec3())
         };
         let position = || -> Result<Vec3, SceneError> {
             Ok(require(self.vec3(&r.position, &key("position"))?, "position")?.as_vec3())
         };
-        let cutoff = self
-            .num(
-                &r.cutoff,
-                &key("cutoff"),
-                |x| (0.0..=90.0).contains(&x),
-                "0..=90",
-            )?
-            .unwrap_or(45.0);
-        let exponent = self
-            .num(
-                &r.exponent,
-                &key("exponent"),
-                |x| (0.0..=128.0).contains(&x),
-                "0..=128",
-            )?
-            .unwrap_or(0.0);
+        let cutoff = self.num(&r.cutoff, &key("cutoff"), |x| (0.0..=90.0).contains(&x), "0..=90")?.unwrap_or(45.0);
+        let exponent =
+            self.num(&r.exponent, &key("exponent"), |x| (0.0..=128.0).contains(&x), "0..=128")?.unwrap_or(0.0);
         let light_kind = match kind {
-            0 => LightKind::Directional {
-                direction: direction()?,
-            },
-            1 => LightKind::Point {
-                position: position()?,
-            },
+            0 => LightKind::Directional { direction: direction()? },
+            1 => LightKind::Point { position: position()? },
             _ => LightKind::Spot {
                 position: position()?,
                 direction: direction()?,
@@ -396,18 +267,10 @@ impl Ctx<'_> {
             Some(a) => {
                 let field = r.attenuation.as_ref().expect("present");
                 if a.iter().any(|&x| x < 0.0) {
-                    return Err(self.fail(
-                        field,
-                        &key("attenuation"),
-                        format!("components must be >= 0, got {a:?}"),
-                    ));
+                    return Err(self.fail(field, &key("attenuation"), format!("components must be >= 0, got {a:?}")));
                 }
                 if a == [0.0; 3] {
-                    return Err(self.fail(
-                        field,
-                        &key("attenuation"),
-                        "must not be all zero".into(),
-                    ));
+                    return Err(self.fail(field, &key("attenuation"), "must not be all zero".into()));
                 }
                 a.map(|x| x as f32)
             }
@@ -428,22 +291,13 @@ impl Ctx<'_> {
         };
         for (k, _) in unused.iter().filter(|(_, present)| *present) {
             let line = self.line(&spanned.span());
-            warnings.push(format!(
-                "{}:{line}: {label} {k}: has no effect on a {name} light",
-                self.path.display()
-            ));
+            warnings.push(format!("{}:{line}: {label} {k}: has no effect on a {name} light", self.path.display()));
         }
         Ok(Light {
             kind: light_kind,
-            ambient: self
-                .color(&r.ambient, &key("ambient"))?
-                .unwrap_or(Color::BLACK),
-            diffuse: self
-                .color(&r.diffuse, &key("diffuse"))?
-                .unwrap_or(Color::WHITE),
-            specular: self
-                .color(&r.specular, &key("specular"))?
-                .unwrap_or(Color::WHITE),
+            ambient: self.color(&r.ambient, &key("ambient"))?.unwrap_or(Color::BLACK),
+            diffuse: self.color(&r.diffuse, &key("diffuse"))?.unwrap_or(Color::WHITE),
+            specular: self.color(&r.specular, &key("specular"))?.unwrap_or(Color::WHITE),
             attenuation,
         })
     }
@@ -459,20 +313,14 @@ impl Ctx<'_> {
         let key = |k: &str| format!("{label} {k}");
         let mesh = match &r.mesh {
             None => {
-                return Err(self.error(
-                    Some(spanned.span()),
-                    Some(label),
-                    "missing required key 'mesh'".into(),
-                ));
+                return Err(self.error(Some(spanned.span()), Some(label), "missing required key 'mesh'".into()));
             }
             Some(m) if m.get_ref().is_empty() => {
                 return Err(self.fail(m, &key("mesh"), "must be a path to a mesh file".into()));
             }
             Some(m) => dir.join(m.get_ref()),
         };
-        let translate = self
-            .vec3(&r.translate, &key("translate"))?
-            .unwrap_or(DVec3::ZERO);
+        let translate = self.vec3(&r.translate, &key("translate"))?.unwrap_or(DVec3::ZERO);
         let scale = match &r.scale {
             None => DVec3::ONE,
             Some(v) => {
@@ -480,10 +328,8 @@ impl Ctx<'_> {
                     toml::Value::Integer(i) => Some(DVec3::splat(*i as f64)),
                     toml::Value::Float(f) => Some(DVec3::splat(*f)),
                     toml::Value::Array(a) if a.len() == 3 => {
-                        let n: Option<Vec<f64>> = a
-                            .iter()
-                            .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
-                            .collect();
+                        let n: Option<Vec<f64>> =
+                            a.iter().map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64))).collect();
                         n.map(|n| DVec3::new(n[0], n[1], n[2]))
                     }
                     _ => None,
@@ -491,20 +337,13 @@ impl Ctx<'_> {
                 match s {
                     Some(s) if s.is_finite() && s.cmpne(DVec3::ZERO).all() => s,
                     Some(_) => {
-                        return Err(self.fail(
-                            v,
-                            &key("scale"),
-                            "components must be finite and non-zero".into(),
-                        ));
+                        return Err(self.fail(v, &key("scale"), "components must be finite and non-zero".into()));
                     }
                     None => {
                         return Err(self.fail(
                             v,
                             &key("scale"),
-                            format!(
-                                "must be a number or an array of 3 numbers, got {}",
-                                v.get_ref()
-                            ),
+                            format!("must be a number or an array of 3 numbers, got {}", v.get_ref()),
                         ));
                     }
                 }
@@ -527,20 +366,13 @@ impl Ctx<'_> {
         Ok(Object {
             mesh,
             world_from_object: DMat4::from_scale_rotation_translation(scale, rotation, translate),
-            shading: self
-                .choice(&r.shading, &key("shading"), SHADINGS)?
-                .unwrap_or(defaults.shading),
+            shading: self.choice(&r.shading, &key("shading"), SHADINGS)?.unwrap_or(defaults.shading),
             interpolation: self
                 .choice(&r.interpolation, &key("interpolation"), INTERPOLATIONS)?
                 .unwrap_or(defaults.interpolation),
-            cull: self
-                .choice(&r.cull, &key("cull"), CULLS)?
-                .unwrap_or(defaults.cull),
+            cull: self.choice(&r.cull, &key("cull"), CULLS)?.unwrap_or(defaults.cull),
             material: self.material(
-                r.material
-                    .as_ref()
-                    .map(|m| m.get_ref())
-                    .unwrap_or(&RawMaterial::default()),
+                r.material.as_ref().map(|m| m.get_ref()).unwrap_or(&RawMaterial::default()),
                 &key("material"),
             )?,
         })
@@ -554,12 +386,7 @@ impl Ctx<'_> {
             diffuse: self.color(&r.diffuse, &key("diffuse"))?,
             specular: self.color(&r.specular, &key("specular"))?,
             shininess: self
-                .num(
-                    &r.shininess,
-                    &key("shininess"),
-                    |x| (0.0..=1000.0).contains(&x),
-                    "0..=1000",
-                )?
+                .num(&r.shininess, &key("shininess"), |x| (0.0..=1000.0).contains(&x), "0..=1000")?
                 .map(|s| s as f32),
         })
     }
@@ -591,54 +418,32 @@ mod tests {
     #[test]
     fn errors_name_file_line_and_key() {
         let e = parse(&format!("[image]\nwidth = 0\n{OBJECT}")).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "s.toml:2: [image] width: out of range 1..=16384, got 0"
-        );
+        assert_eq!(e.to_string(), "s.toml:2: [image] width: out of range 1..=16384, got 0");
         let e = parse(&format!("[image]\nwidht = 10\n{OBJECT}")).unwrap_err();
-        assert!(
-            e.to_string().starts_with("s.toml:2: unknown field `widht`"),
-            "{e}"
-        );
+        assert!(e.to_string().starts_with("s.toml:2: unknown field `widht`"), "{e}");
         let e = parse(&format!("[image]\nwidth = \"big\"\n{OBJECT}")).unwrap_err();
         assert!(e.to_string().starts_with("s.toml:2: invalid type"), "{e}");
-        let e = parse(&format!("{OBJECT}\n[[light]]\ntype = \"spot\"\nposition = [0, 0, 0]\ndirection = [0, 0, -1]\ncutoff = 95\n")).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "s.toml:8: [[light]] #1 cutoff: out of range 0..=90, got 95"
-        );
+        let e = parse(&format!(
+            "{OBJECT}\n[[light]]\ntype = \"spot\"\nposition = [0, 0, 0]\ndirection = [0, 0, -1]\ncutoff = 95\n"
+        ))
+        .unwrap_err();
+        assert_eq!(e.to_string(), "s.toml:8: [[light]] #1 cutoff: out of range 0..=90, got 95");
         let e = parse("[image]\n").unwrap_err();
         assert_eq!(e.to_string(), "s.toml: the scene has no [[object]]");
         let e = parse(&format!("{OBJECT}[[light]]\ndirection = [0, 0, -1]\n")).unwrap_err();
         assert!(e.to_string().contains("missing required key 'type'"), "{e}");
         let e = parse(&format!("{OBJECT}[[light]]\ntype = \"point\"\n")).unwrap_err();
-        assert!(
-            e.to_string().contains("a point light needs 'position'"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("a point light needs 'position'"), "{e}");
         let e = parse("[[object]]\nmesh = \"m.obj\"\nscale = [1, 0, 1]\n").unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("scale: components must be finite and non-zero"),
-            "{e}"
-        );
-        let e = parse("[[object]]\nmesh = \"m.obj\"\nmaterial = { diffuse = [1, -1, 0] }\n")
-            .unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("material diffuse: color components must be >= 0"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("scale: components must be finite and non-zero"), "{e}");
+        let e = parse("[[object]]\nmesh = \"m.obj\"\nmaterial = { diffuse = [1, -1, 0] }\n").unwrap_err();
+        assert!(e.to_string().contains("material diffuse: color components must be >= 0"), "{e}");
         let e = parse("[[object]]\nmesh = \"m.obj\"\nrotate = [10, 0, 0, 0]\n").unwrap_err();
         assert!(e.to_string().contains("axis must not be zero"), "{e}");
         let e = parse(&format!("[camera]\nfov_y = nan\n{OBJECT}")).unwrap_err();
         assert!(e.to_string().contains("must be a finite number"), "{e}");
         let e = parse(&format!("[render]\nshading = \"smooth\"\n{OBJECT}")).unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("must be one of 'flat', 'gouraud', 'phong', got 'smooth'"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("must be one of 'flat', 'gouraud', 'phong', got 'smooth'"), "{e}");
     }
 
     #[test]
@@ -646,26 +451,15 @@ mod tests {
         let s = parse("[render]\nshading = \"flat\"\ncull = \"back\"\n[[object]]\nmesh = \"a.obj\"\nshading = \"gouraud\"\nscale = 2\ntranslate = [1, 0, 0]\n").unwrap();
         let o = &s.objects[0];
         assert_eq!((o.shading, o.cull), (Shading::Gouraud, Cull::Back));
-        assert_eq!(
-            o.world_from_object.transform_point3(DVec3::ONE),
-            DVec3::new(3.0, 2.0, 2.0)
-        );
+        assert_eq!(o.world_from_object.transform_point3(DVec3::ONE), DVec3::new(3.0, 2.0, 2.0));
     }
 
     #[test]
     fn inapplicable_light_keys_warn() {
-        let s = parse(&format!(
-            "{OBJECT}[[light]]\ntype = \"directional\"\ndirection = [0, 0, -2]\ncutoff = 10\n"
-        ))
-        .unwrap();
-        assert!(
-            s.warnings[0].contains("cutoff: has no effect on a directional light"),
-            "{:?}",
-            s.warnings
-        );
-        let LightKind::Directional { direction } = s.lights[0].kind else {
-            panic!()
-        };
+        let s = parse(&format!("{OBJECT}[[light]]\ntype = \"directional\"\ndirection = [0, 0, -2]\ncutoff = 10\n"))
+            .unwrap();
+        assert!(s.warnings[0].contains("cutoff: has no effect on a directional light"), "{:?}", s.warnings);
+        let LightKind::Directional { direction } = s.lights[0].kind else { panic!() };
         assert_eq!(direction, -Vec3::Z);
     }
 }

@@ -1,20 +1,23 @@
 //! Eight f32 lanes at once, for the fast path's shading.
 //!
 //! `F32x8` is a plain `[f32; 8]` with element-wise operations written as
-//! loops over the lanes. The compiler turns each loop into SIMD
-//! instructions (SSE2 on any x86-64, two 4-wide operations; AVX2 and
-//! AVX-512 where the build enables them), and because every operation is an
-//! IEEE-754 basic operation (add, mul, div, sqrt, min, max, compare, bit
-//! select), the vector code and the same loop run lane by lane give the same
-//! bits: there is no approximate reciprocal and no fused multiply-add in only
-//! some backends. `pow` is the one transcendental: a polynomial `exp2(e ·
-//! log2(x))` built from those same operations, so it too is identical at
-//! every width. Intrinsics never appear outside this module (there are
-//! none at all).
+//! index loops over the lanes, all `#[inline(always)]`. The compiler turns
+//! each loop into SIMD instructions (SSE2 on any x86-64, as two 4-wide
+//! operations; AVX2 or AVX-512 where the build enables them), and because
+//! every operation is an IEEE-754 basic operation (add, mul, div, sqrt,
+//! compare, bit select, int conversion), the vector code and the same loop
+//! run lane by lane give the same bits: there is no approximate reciprocal
+//! and no fused multiply-add in only some backends. `pow` is the one
+//! transcendental: a polynomial `exp2(e · log2(x))` built from those same
+//! operations, so it too is identical at every width. Intrinsics never
+//! appear (index loops are what the auto-vectorizer handles best, hence the
+//! `needless_range_loop` allowance).
+#![allow(clippy::needless_range_loop)]
 
 mod math;
 mod vec3;
 
+pub use math::pow0_scalar;
 pub use vec3::Vec3x8;
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -41,82 +44,74 @@ impl F32x8 {
     }
 
     #[inline(always)]
-    pub fn from_fn(f: impl FnMut(usize) -> f32) -> Self {
-        F32x8(std::array::from_fn(f))
-    }
-
-    #[inline(always)]
-    fn map(self, f: impl Fn(f32) -> f32) -> Self {
-        let mut out = self.0;
-        for v in &mut out {
-            *v = f(*v);
-        }
-        F32x8(out)
-    }
-
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
-        let mut out = self.0;
-        for (v, w) in out.iter_mut().zip(o.0) {
-            *v = f(*v, w);
-        }
-        F32x8(out)
-    }
-
-    #[inline(always)]
-    fn compare(self, o: Self, f: impl Fn(f32, f32) -> bool) -> M32x8 {
-        let mut out = [0u32; LANES];
-        for ((m, a), b) in out.iter_mut().zip(self.0).zip(o.0) {
-            *m = if f(a, b) { u32::MAX } else { 0 };
-        }
-        M32x8(out)
-    }
-
-    #[inline(always)]
     pub fn sqrt(self) -> Self {
-        self.map(f32::sqrt)
+        let mut o = self.0;
+        for i in 0..LANES {
+            o[i] = self.0[i].sqrt();
+        }
+        F32x8(o)
     }
 
-    /// The lane-wise maximum; NaN lanes of `self` give `o`.
+    /// The lane-wise maximum (`o` where either is NaN).
     #[inline(always)]
     pub fn max(self, o: Self) -> Self {
-        self.zip(o, |a, b| if a > b { a } else { b })
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = if self.0[i] > o.0[i] { self.0[i] } else { o.0[i] };
+        }
+        F32x8(r)
     }
 
+    /// The lane-wise minimum (`o` where either is NaN).
     #[inline(always)]
     pub fn min(self, o: Self) -> Self {
-        self.zip(o, |a, b| if a < b { a } else { b })
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = if self.0[i] < o.0[i] { self.0[i] } else { o.0[i] };
+        }
+        F32x8(r)
     }
 
     #[inline(always)]
     pub fn lt(self, o: Self) -> M32x8 {
-        self.compare(o, |a, b| a < b)
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] < o.0[i] { u32::MAX } else { 0 };
+        }
+        M32x8(m)
     }
 
     #[inline(always)]
     pub fn gt(self, o: Self) -> M32x8 {
-        self.compare(o, |a, b| a > b)
+        o.lt(self)
+    }
+
+    #[inline(always)]
+    pub fn ge(self, o: Self) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] >= o.0[i] { u32::MAX } else { 0 };
+        }
+        M32x8(m)
     }
 
     #[inline(always)]
     pub fn eq(self, o: Self) -> M32x8 {
-        self.compare(o, |a, b| a == b)
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] == o.0[i] { u32::MAX } else { 0 };
+        }
+        M32x8(m)
     }
 
     /// Clamped to `[0, 1]`; NaN becomes 0.
     #[inline(always)]
     pub fn clamp01(self) -> Self {
-        self.map(|v| {
-            if v > 0.0 {
-                if v < 1.0 { v } else { 1.0 }
-            } else {
-                0.0
-            }
-        })
+        let positive = self.gt(F32x8::ZERO);
+        positive.select(self.min(F32x8::ONE), F32x8::ZERO)
     }
 
-    /// `x^e` for `x >= 0` with `0^0 = 1`, accurate to about 1e-6 relative
-    /// for the exponents of the lighting equation (see `math`).
+    /// `x^e` for `x >= 0` with `0^0 = 1`, to about 2e-6 (see `math`).
     #[inline(always)]
     pub fn pow0(self, e: Self) -> Self {
         math::pow0(self, e)
@@ -127,14 +122,20 @@ impl M32x8 {
     /// `a` where the mask is set, else `b`.
     #[inline(always)]
     pub fn select(self, a: F32x8, b: F32x8) -> F32x8 {
-        F32x8(std::array::from_fn(|i| {
-            f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]))
-        }))
+        let mut r = [0f32; LANES];
+        for i in 0..LANES {
+            r[i] = f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]));
+        }
+        F32x8(r)
     }
 
     #[inline(always)]
     pub fn any(self) -> bool {
-        self.0.iter().any(|&m| m != 0)
+        let mut acc = 0;
+        for i in 0..LANES {
+            acc |= self.0[i];
+        }
+        acc != 0
     }
 }
 
@@ -144,14 +145,18 @@ macro_rules! binary {
             type Output = F32x8;
             #[inline(always)]
             fn $fn(self, o: F32x8) -> F32x8 {
-                self.zip(o, |a, b| a $op b)
+                let mut r = self.0;
+                for i in 0..LANES {
+                    r[i] = self.0[i] $op o.0[i];
+                }
+                F32x8(r)
             }
         }
         impl $trait<f32> for F32x8 {
             type Output = F32x8;
             #[inline(always)]
             fn $fn(self, o: f32) -> F32x8 {
-                self.zip(F32x8::splat(o), |a, b| a $op b)
+                self $op F32x8::splat(o)
             }
         }
     };
@@ -165,7 +170,11 @@ impl Neg for F32x8 {
     type Output = F32x8;
     #[inline(always)]
     fn neg(self) -> F32x8 {
-        self.map(|v| -v)
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = -self.0[i];
+        }
+        F32x8(r)
     }
 }
 
@@ -173,7 +182,11 @@ impl BitAnd for M32x8 {
     type Output = M32x8;
     #[inline(always)]
     fn bitand(self, o: M32x8) -> M32x8 {
-        M32x8(std::array::from_fn(|i| self.0[i] & o.0[i]))
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] &= o.0[i];
+        }
+        M32x8(r)
     }
 }
 
@@ -181,7 +194,11 @@ impl BitOr for M32x8 {
     type Output = M32x8;
     #[inline(always)]
     fn bitor(self, o: M32x8) -> M32x8 {
-        M32x8(std::array::from_fn(|i| self.0[i] | o.0[i]))
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] |= o.0[i];
+        }
+        M32x8(r)
     }
 }
 
@@ -189,7 +206,11 @@ impl Not for M32x8 {
     type Output = M32x8;
     #[inline(always)]
     fn not(self) -> M32x8 {
-        M32x8(self.0.map(|m| !m))
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = !r[i];
+        }
+        M32x8(r)
     }
 }
 
@@ -199,7 +220,7 @@ mod tests {
 
     #[test]
     fn select_and_compare() {
-        let a = F32x8::from_fn(|i| i as f32);
+        let a = F32x8([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
         let m = a.lt(F32x8::splat(4.0));
         let s = m.select(F32x8::ONE, F32x8::ZERO);
         assert_eq!(s.0, [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
@@ -208,16 +229,7 @@ mod tests {
 
     #[test]
     fn clamp_handles_nan() {
-        let v = F32x8([
-            f32::NAN,
-            -1.0,
-            0.5,
-            2.0,
-            0.0,
-            1.0,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-        ]);
+        let v = F32x8([f32::NAN, -1.0, 0.5, 2.0, 0.0, 1.0, f32::INFINITY, f32::NEG_INFINITY]);
         assert_eq!(v.clamp01().0, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 1.0, 0.0]);
     }
 }

@@ -22,17 +22,8 @@ pub fn lumina_with_stdin(args: &[&str], stdin: &str) -> Run {
         .stderr(Stdio::piped())
         .spawn()
         .expect("lumina starts");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    let Output {
-        status,
-        stdout,
-        stderr,
-    } = child.wait_with_output().unwrap();
+    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    let Output { status, stdout, stderr } = child.wait_with_output().unwrap();
     Run {
         code: status.code().expect("lumina exits, not killed by a signal"),
         stdout: String::from_utf8(stdout).unwrap(),
@@ -46,11 +37,7 @@ impl Run {
     pub fn assert_error(&self, needle: &str) {
         assert_eq!(self.code, 2, "stderr: {}", self.stderr);
         assert!(self.stdout.is_empty(), "stdout: {}", self.stdout);
-        assert!(
-            self.stderr.contains(needle),
-            "want {needle:?} in: {}",
-            self.stderr
-        );
+        assert!(self.stderr.contains(needle), "want {needle:?} in: {}", self.stderr);
         assert!(!self.stderr.contains("panicked"), "{}", self.stderr);
     }
 }
@@ -64,11 +51,7 @@ pub fn sphere_obj(stacks: usize, slices: usize) -> String {
         let theta = PI * i as f64 / stacks as f64;
         for j in 0..slices {
             let phi = 2.0 * PI * j as f64 / slices as f64;
-            let (x, y, z) = (
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            );
+            let (x, y, z) = (theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
             s += &format!("v {x} {y} {z}\nvn {x} {y} {z}\n");
         }
     }
@@ -89,11 +72,7 @@ pub fn sphere_obj(stacks: usize, slices: usize) -> String {
 
 /// A square of side 2·`half` in the plane z = 0, facing +z.
 pub fn square_obj(half: f64) -> String {
-    format!(
-        "v {m} {m} 0\nv {h} {m} 0\nv {h} {h} 0\nv {m} {h} 0\nf 1 2 3 4\n",
-        m = -half,
-        h = half
-    )
+    format!("v {m} {m} 0\nv {h} {m} 0\nv {h} {h} 0\nv {m} {h} 0\nf 1 2 3 4\n", m = -half, h = half)
 }
 
 /// A folder with the given files in it.
@@ -109,17 +88,10 @@ pub fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {
 /// linear framebuffer.
 pub fn draw(dir: &std::path::Path) -> lumina::framebuffer::Framebuffer {
     let path = dir.join("scene.toml");
-    let scene =
-        lumina::scene::parse_scene(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
+    let scene = lumina::scene::parse_scene(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
     let mut meshes = std::collections::HashMap::new();
     for o in &scene.objects {
-        meshes.insert(
-            o.mesh.clone(),
-            lumina::mesh::load(&o.mesh, &mut vec![]).unwrap(),
-        );
+        meshes.insert(o.mesh.clone(), lumina::mesh::load(&o.mesh, &mut vec![]).unwrap());
     }
-    lumina::pipeline::Frame::new(&scene, &meshes)
-        .unwrap()
-        .draw()
-        .unwrap()
+    lumina::pipeline::Frame::new(&scene, &meshes).unwrap().draw().unwrap()
 }

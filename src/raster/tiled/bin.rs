@@ -2,9 +2,9 @@
 
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
-use crate::pipeline::setup::{SetupTriangle, setup, setup_window};
+use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_window};
 use crate::scene::{Cull, Interpolation};
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 /// Triangles per chunk of setup work. Fixed, so that binning (and so the
@@ -35,12 +35,7 @@ pub(crate) struct TileRect {
 
 impl Grid {
     pub fn new(width: u32, height: u32) -> Grid {
-        Grid {
-            width,
-            height,
-            tiles_x: (width as usize).div_ceil(TILE),
-            tiles_y: (height as usize).div_ceil(TILE),
-        }
+        Grid { width, height, tiles_x: (width as usize).div_ceil(TILE), tiles_y: (height as usize).div_ceil(TILE) }
     }
 
     pub fn tile(&self, tx: usize, ty: usize) -> TileRect {
@@ -55,6 +50,21 @@ impl Grid {
     }
 }
 
+/// A triangle in a tile's bin: its window vertices, copied out of the
+/// vertex table, and what shading needs of it, so that rasterizing and
+/// shading a tile read its bin in order instead of gathering from all over
+/// the mesh.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Record {
+    /// Unused for a clipped piece.
+    pub win: [WinVertex; 3],
+    /// The triangle's index in its object, with [`PIECE`] set for a clipped
+    /// piece: then the rest is an index into the chunk's pieces.
+    pub triangle: u32,
+    pub vertices: [u32; 3],
+    pub material: u32,
+}
+
 /// A clipped piece of a triangle, set up.
 pub(super) struct Piece {
     pub triangle: u32,
@@ -64,25 +74,23 @@ pub(super) struct Piece {
 /// The binned triangles of one contiguous run of one object's triangles.
 pub(super) struct Chunk {
     pub object: usize,
-    /// Per tile, in draw order: a triangle index of the object, or
-    /// `PIECE | index` into `pieces`.
-    pub bins: Vec<Vec<u32>>,
+    pub perspective: bool,
+    /// Per tile, in draw order, the triangles whose bounds touch it.
+    pub bins: Vec<Vec<Record>>,
     pub pieces: Vec<Piece>,
 }
 
-/// The triangle `t` of `o`, set up, if it needs no clipping.
-#[inline]
-pub(super) fn setup_unclipped(o: &ObjectVertices, t: usize, grid: &Grid) -> Option<SetupTriangle> {
-    let tri = o.geometry.triangles[t];
-    let v = tri.map(|i| o.window[i as usize].win);
-    let perspective = o.geometry.interpolation == Interpolation::Perspective;
-    setup_window(
-        v,
-        [Vec3::X, Vec3::Y, Vec3::Z],
-        grid.width,
-        grid.height,
-        perspective,
-    )
+impl Chunk {
+    /// The set-up triangle of a record, and its triangle index.
+    #[inline(always)]
+    pub fn setup(&self, r: &Record, grid: &Grid) -> Option<(u32, SetupTriangle)> {
+        if r.triangle & PIECE != 0 {
+            let piece = &self.pieces[(r.triangle & !PIECE) as usize];
+            return Some((piece.triangle, piece.setup));
+        }
+        let s = setup_window(r.win, [Vec3::X, Vec3::Y, Vec3::Z], grid.width, grid.height, self.perspective)?;
+        Some((r.triangle, s))
+    }
 }
 
 fn culled(cull: Cull, front: bool) -> bool {
@@ -93,18 +101,11 @@ fn culled(cull: Cull, front: bool) -> bool {
     }
 }
 
-/// Whether a set-up triangle covers any pixel centre: its bounds may hold
-/// centres that it misses, which for small triangles is cheap to check.
-fn covers_a_centre(s: &SetupTriangle) -> bool {
-    if (s.x1 - s.x0 + 1) * (s.y1 - s.y0 + 1) > 4 {
-        return true;
-    }
-    (s.y0..=s.y1).any(|y| (s.x0..=s.x1).any(|x| s.covers(x, y)))
-}
-
-fn bin_into(bins: &mut [Vec<u32>], grid: &Grid, s: &SetupTriangle, entry: u32) {
-    let (tx0, tx1) = (s.x0 as usize / TILE, s.x1 as usize / TILE);
-    let (ty0, ty1) = (s.y0 as usize / TILE, s.y1 as usize / TILE);
+/// Appends `entry` to the bins of the tiles that the footprint touches.
+#[inline(always)]
+fn bin_into(bins: &mut [Vec<Record>], grid: &Grid, f: &Footprint, entry: Record) {
+    let (tx0, tx1) = (f.x0 as usize / TILE, f.x1 as usize / TILE);
+    let (ty0, ty1) = (f.y0 as usize / TILE, f.y1 as usize / TILE);
     for ty in ty0..=ty1 {
         for tx in tx0..=tx1 {
             bins[ty * grid.tiles_x + tx].push(entry);
@@ -113,7 +114,7 @@ fn bin_into(bins: &mut [Vec<u32>], grid: &Grid, s: &SetupTriangle, entry: u32) {
 }
 
 /// Sets up and bins every triangle of every object, in draw order.
-pub(super) fn bin_all(objects: &[ObjectVertices], grid: &Grid) -> Vec<Chunk> {
+pub(super) fn bin_all(objects: &[ObjectVertices], grid: &Grid, clip_from_world: Mat4) -> Vec<Chunk> {
     let mut work = Vec::new();
     for (o, obj) in objects.iter().enumerate() {
         let n = obj.geometry.triangles.len();
@@ -123,38 +124,46 @@ pub(super) fn bin_all(objects: &[ObjectVertices], grid: &Grid) -> Vec<Chunk> {
         .map(|(o, range)| {
             let obj = &objects[o];
             let g = obj.geometry;
+            let perspective = g.interpolation == Interpolation::Perspective;
             let mut chunk = Chunk {
                 object: o,
+                perspective,
                 bins: vec![Vec::new(); grid.tiles_x * grid.tiles_y],
                 pieces: Vec::new(),
             };
             for t in range {
                 let tri = g.triangles[t];
-                let outside = tri.map(|i| obj.window[i as usize].outside);
+                let v = tri.map(|i| obj.window[i as usize]);
+                let outside = [v[0].outside, v[1].outside, v[2].outside];
                 if outside[0] & outside[1] & outside[2] != 0 {
                     continue;
                 }
                 if outside[0] | outside[1] | outside[2] == 0 {
-                    let Some(s) = setup_unclipped(obj, t, grid) else {
-                        continue;
-                    };
-                    if !culled(g.cull, s.front) && covers_a_centre(&s) {
-                        bin_into(&mut chunk.bins, grid, &s, t as u32);
+                    let win = [v[0].win, v[1].win, v[2].win];
+                    let Some(f) = Footprint::new(&win, grid.width, grid.height) else { continue };
+                    if !culled(g.cull, f.front) && f.may_cover_a_centre() {
+                        let record =
+                            Record { win, triangle: t as u32, vertices: tri, material: g.triangle_materials[t] };
+                        bin_into(&mut chunk.bins, grid, &f, record);
                     }
                     continue;
                 }
-                let perspective = g.interpolation == Interpolation::Perspective;
-                let v = tri.map(|i| obj.clip[i as usize]);
-                clip_triangle(v, !perspective, (grid.width, grid.height), |piece| {
-                    let Some(s) = setup(piece, grid.width, grid.height, perspective) else {
-                        return;
-                    };
-                    if !culled(g.cull, s.front) && covers_a_centre(&s) {
-                        bin_into(&mut chunk.bins, grid, &s, PIECE | chunk.pieces.len() as u32);
-                        chunk.pieces.push(Piece {
-                            triangle: t as u32,
-                            setup: s,
-                        });
+                // The rare triangle that crosses the near or far plane or the
+                // guard band: clipped exactly as the reference path clips it.
+                let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
+                clip_triangle(clip, !perspective, (grid.width, grid.height), |piece| {
+                    let win = piece.map(|c| WinVertex::new(c.clip, grid.width, grid.height));
+                    let Some(f) = Footprint::new(&win, grid.width, grid.height) else { return };
+                    let Some(s) = setup(piece, grid.width, grid.height, perspective) else { return };
+                    if !culled(g.cull, f.front) && f.may_cover_a_centre() {
+                        let record = Record {
+                            win,
+                            triangle: PIECE | chunk.pieces.len() as u32,
+                            vertices: tri,
+                            material: g.triangle_materials[t],
+                        };
+                        bin_into(&mut chunk.bins, grid, &f, record);
+                        chunk.pieces.push(Piece { triangle: t as u32, setup: s });
                     }
                 });
             }

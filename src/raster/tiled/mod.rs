@@ -1,7 +1,7 @@
 //! The fast rasterizer: tiled, multithreaded, with deferred shading.
 //!
-//! 1. **Vertex stage**, once per vertex, in parallel: clip coordinates,
-//!    window coordinates and clip outcodes; Gouraud colors on eight lanes.
+//! 1. **Vertex stage**, once per vertex, in parallel: window coordinates
+//!    and clip outcodes; Gouraud colors on eight lanes.
 //! 2. **Setup and binning** ([`bin`]), in parallel over fixed chunks of
 //!    triangles: cull, drop triangles that cover no pixel centre, clip the
 //!    few that need it, and append each survivor to the bins of the 64×64
@@ -13,9 +13,8 @@
 //!    triangle won each sample. Coverage, depth and barycentrics come from
 //!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
 //!    methods as the reference rasterizer, so the two agree exactly.
-//! 4. **Shading** ([`shade`]), per tile, once per visible sample: the
-//!    dragon's front-to-back overdraw is shaded never, and the lighting
-//!    equation runs on eight samples at a time.
+//! 4. **Shading** ([`shade`]), per tile, once per visible sample, the
+//!    lighting equation on eight samples at a time.
 //!
 //! Why deferred: the workloads this is built for are setup-bound (a few
 //! fragments per triangle, the file's face order running back to front), so
@@ -30,8 +29,9 @@ use crate::lighting::{Color, Environment};
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::vertex::{self, WindowVertex};
 use crate::scene::Shading;
-use glam::{Mat4, Vec4};
+use glam::Mat4;
 use rayon::prelude::*;
+use std::time::{Duration, Instant};
 
 /// Tile side in samples.
 pub const TILE: usize = 64;
@@ -39,50 +39,52 @@ pub const TILE: usize = 64;
 /// One object's output of the vertex stage.
 pub(crate) struct ObjectVertices<'a> {
     pub geometry: &'a ObjectGeometry,
-    pub clip: Vec<Vec4>,
     pub window: Vec<WindowVertex>,
     /// Gouraud only: each vertex lit with its normal and its negation.
     pub colors: Vec<[Color; 2]>,
 }
 
+/// How long each stage of the last frame took, and how much work it did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stats {
+    pub vertex: Duration,
+    pub bin: Duration,
+    pub tiles: Duration,
+    /// Triangles (and clipped pieces) binned, counted once per tile.
+    pub binned: usize,
+}
+
 /// Draws every object into `fb` (cleared to the background).
-pub fn draw(
-    objects: &[ObjectGeometry],
-    env: &Environment,
-    clip_from_world: Mat4,
-    fb: &mut Framebuffer,
-) {
+pub fn draw(objects: &[ObjectGeometry], env: &Environment, clip_from_world: Mat4, fb: &mut Framebuffer) -> Stats {
     let (w, h) = (fb.width, fb.height);
+    let t0 = Instant::now();
     let vertices: Vec<ObjectVertices> = objects
         .iter()
         .map(|g| {
-            let clip = vertex::clip_positions(g, clip_from_world);
-            let window = vertex::window_vertices(&clip, w, h);
-            let colors = if g.shading == Shading::Gouraud {
-                vertex::gouraud_colors_x8(g, env)
-            } else {
-                vec![]
-            };
-            ObjectVertices {
-                geometry: g,
-                clip,
-                window,
-                colors,
-            }
+            let window = vertex::window_vertices(g, clip_from_world, w, h);
+            let colors = if g.shading == Shading::Gouraud { vertex::gouraud_colors_x8(g, env) } else { vec![] };
+            ObjectVertices { geometry: g, window, colors }
         })
         .collect();
+    let t1 = Instant::now();
     let grid = bin::Grid::new(w, h);
-    let chunks = bin::bin_all(&vertices, &grid);
+    let chunks = bin::bin_all(&vertices, &grid, clip_from_world);
+    let t2 = Instant::now();
     let band_samples = TILE * w as usize;
-    fb.color
-        .par_chunks_mut(band_samples)
-        .zip(fb.depth.par_chunks_mut(band_samples))
-        .enumerate()
-        .for_each_init(tile::Scratch::default, |scratch, (band, (color, depth))| {
+    fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
+        tile::Scratch::default,
+        |scratch, (band, (color, depth))| {
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
-                tile::rasterize(scratch, &chunks, &vertices, &grid, t);
-                shade::shade_tile(scratch, &vertices, env, t, w as usize, color, depth);
+                tile::rasterize(scratch, &chunks, &grid, t);
+                shade::shade_tile(scratch, &chunks, &vertices, env, &grid, t, color, depth);
             }
-        });
+        },
+    );
+    Stats {
+        vertex: t1 - t0,
+        bin: t2 - t1,
+        tiles: t2.elapsed(),
+        binned: chunks.iter().map(|c| c.bins.iter().map(Vec::len).sum::<usize>()).sum(),
+    }
 }

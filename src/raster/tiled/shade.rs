@@ -1,6 +1,7 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
 //! equation on eight samples at a time.
 
+use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialX8, shade_x8};
@@ -18,6 +19,7 @@ struct Batch<'a> {
 }
 
 impl<'a> Batch<'a> {
+    #[inline(always)]
     fn push(
         &mut self,
         target: usize,
@@ -46,7 +48,12 @@ impl<'a> Batch<'a> {
         let lane = |i: usize| if i < self.count { i } else { 0 };
         let p = Vec3x8::from_lanes(&std::array::from_fn(|i| self.p[lane(i)]));
         let n = Vec3x8::from_lanes(&std::array::from_fn(|i| self.n[lane(i)]));
-        let m = MaterialX8::from_lanes(|i| *self.material[lane(i)]);
+        let first = self.material[0];
+        let m = if (1..self.count).all(|i| std::ptr::eq(self.material[i], first)) {
+            MaterialX8::splat(first)
+        } else {
+            MaterialX8::from_lanes(&std::array::from_fn(|i| self.material[lane(i)]))
+        };
         let lit = shade_x8(p, n, &m, env);
         for i in 0..self.count {
             color[self.target[i]] = lit.lane(i);
@@ -56,6 +63,7 @@ impl<'a> Batch<'a> {
 }
 
 /// The two-sided rule, as the reference shaders apply it.
+#[inline(always)]
 fn facing(n: Vec3, front: bool, env: &Environment) -> Vec3 {
     if front || !env.model.two_sided { n } else { -n }
 }
@@ -63,18 +71,21 @@ fn facing(n: Vec3, front: bool, env: &Environment) -> Vec3 {
 /// Shades the visible samples of tile `t` into its band of the framebuffer
 /// (`color` and `depth` start at the tile's first row, `width` samples per
 /// row).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn shade_tile(
     scratch: &Scratch,
+    chunks: &[Chunk],
     objects: &[ObjectVertices],
     env: &Environment,
-    t: super::bin::TileRect,
-    width: usize,
+    grid: &Grid,
+    t: TileRect,
     color: &mut [Color],
     depth: &mut [f32],
 ) {
     if scratch.drawn.is_empty() {
         return;
     }
+    let width = grid.width as usize;
     let placeholder = Material::default();
     let mut batch = Batch {
         count: 0,
@@ -83,6 +94,7 @@ pub(super) fn shade_tile(
         n: [Vec3::ZERO; LANES],
         material: [&placeholder; LANES],
     };
+
     for y in t.y0..t.y1 {
         let row = (y - t.y0) as usize;
         for x in t.x0..t.x1 {
@@ -93,31 +105,31 @@ pub(super) fn shade_tile(
             }
             let target = row * width + x as usize;
             depth[target] = scratch.depth[local];
-            let d = &scratch.drawn[id as usize];
-            let obj = &objects[d.object as usize];
+            let s = &scratch.drawn[id as usize];
+            let chunk = &chunks[s.chunk as usize];
+            let record = &chunk.bins[t.index][s.position as usize];
+            let obj = &objects[chunk.object];
             let g = obj.geometry;
-            let tri = g.triangles[d.triangle as usize];
-            let material = &g.materials[g.triangle_materials[d.triangle as usize] as usize];
-            let front = d.setup.front;
+            let tri = record.vertices;
+            let material = &g.materials[record.material as usize];
             match g.shading {
                 Shading::Flat => {
                     let [a, b, c] = tri.map(|i| g.positions[i as usize]);
-                    let n = facing((b - a).cross(c - a).normalize_or_zero(), front, env);
+                    let n = facing((b - a).cross(c - a).normalize_or_zero(), s.front, env);
                     batch.push(target, (a + b + c) / 3.0, n, material, env, color);
                 }
                 Shading::Gouraud => {
-                    let b = d.setup.barycentrics(d.setup.edges.map(|e| e.at(x, y)));
-                    let side = usize::from(!front);
+                    let b = s.weights.barycentrics(s.edges.map(|e| e.at(x, y)));
+                    let side = usize::from(!s.front);
                     let [c0, c1, c2] = tri.map(|i| obj.colors[i as usize][side]);
                     color[target] = c0 * b.x + c1 * b.y + c2 * b.z;
                 }
                 Shading::Phong => {
-                    let b = d.setup.barycentrics(d.setup.edges.map(|e| e.at(x, y)));
+                    let b = s.weights.barycentrics(s.edges.map(|e| e.at(x, y)));
                     let [i, j, k] = tri.map(|v| v as usize);
                     let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
-                    let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z)
-                        .normalize_or_zero();
-                    batch.push(target, p, facing(n, front, env), material, env, color);
+                    let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
+                    batch.push(target, p, facing(n, s.front, env), material, env, color);
                 }
             }
         }

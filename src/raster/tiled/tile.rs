@@ -1,18 +1,21 @@
 //! Rasterizing one tile into its visibility buffer.
 
-use super::bin::{Chunk, Grid, PIECE, TileRect, setup_unclipped};
-use super::{ObjectVertices, TILE};
-use crate::pipeline::setup::SetupTriangle;
+use super::TILE;
+use super::bin::{Chunk, Grid, TileRect};
+use crate::pipeline::setup::{Edge, SetupTriangle, Weights};
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
 
-/// A triangle drawn in the tile: what shading needs to know about it.
+/// A triangle that won a sample of the tile: what shading needs of its
+/// setup, and where its record is in the tile's bins.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Drawn {
-    pub object: u32,
-    pub triangle: u32,
-    pub setup: SetupTriangle,
+    pub edges: [Edge; 3],
+    pub weights: Weights,
+    pub front: bool,
+    pub chunk: u32,
+    pub position: u32,
 }
 
 /// A worker's tile-local buffers, reused from tile to tile.
@@ -25,49 +28,28 @@ pub(super) struct Scratch {
 
 impl Default for Scratch {
     fn default() -> Self {
-        Scratch {
-            depth: vec![1.0; TILE * TILE],
-            visible: vec![NONE; TILE * TILE],
-            drawn: Vec::new(),
-        }
+        Scratch { depth: vec![1.0; TILE * TILE], visible: vec![NONE; TILE * TILE], drawn: Vec::new() }
     }
 }
 
 /// Rasterizes the tile's triangles, in draw order, with a less-than depth
 /// test: afterwards `visible` names each sample's front-most triangle (the
 /// first drawn, on a tie), exactly as drawing them in order would leave it.
-pub(super) fn rasterize(
-    scratch: &mut Scratch,
-    chunks: &[Chunk],
-    objects: &[ObjectVertices],
-    grid: &Grid,
-    t: TileRect,
-) {
+pub(super) fn rasterize(scratch: &mut Scratch, chunks: &[Chunk], grid: &Grid, t: TileRect) {
     scratch.depth.fill(1.0);
     scratch.visible.fill(NONE);
     scratch.drawn.clear();
-    for chunk in chunks {
-        let bin = &chunk.bins[t.index];
-        if bin.is_empty() {
-            continue;
-        }
-        let obj = &objects[chunk.object];
-        for &entry in bin {
-            let (triangle, setup) = if entry & PIECE != 0 {
-                let piece = &chunk.pieces[(entry & !PIECE) as usize];
-                (piece.triangle, piece.setup)
-            } else {
-                let Some(s) = setup_unclipped(obj, entry as usize, grid) else {
-                    continue;
-                };
-                (entry, s)
-            };
+    for (c, chunk) in chunks.iter().enumerate() {
+        for (position, record) in chunk.bins[t.index].iter().enumerate() {
+            let Some((_, setup)) = chunk.setup(record, grid) else { continue };
             let id = scratch.drawn.len() as u32;
             if rasterize_triangle(scratch, &setup, t, id) {
                 scratch.drawn.push(Drawn {
-                    object: chunk.object as u32,
-                    triangle,
-                    setup,
+                    edges: setup.edges,
+                    weights: setup.weights,
+                    front: setup.front,
+                    chunk: c as u32,
+                    position: position as u32,
                 });
             }
         }
@@ -75,11 +57,14 @@ pub(super) fn rasterize(
 }
 
 /// Depth-tests the triangle's covered samples in the tile; returns whether
-/// it won any.
-#[inline]
+/// it won any. Branch-free per sample: with triangles of a few pixels,
+/// coverage is a coin toss that no branch predictor gets right.
+#[inline(always)]
 fn rasterize_triangle(scratch: &mut Scratch, s: &SetupTriangle, t: TileRect, id: u32) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+    let [b0, b1, b2] = s.edges.map(|e| e.bias as f64);
+    let steps = s.edges.map(|e| e.step_x as f64);
     let mut won = false;
     for y in y0..=y1 {
         // Narrow rows test each centre; wide rows solve for the span. Both
@@ -93,20 +78,21 @@ fn rasterize_triangle(scratch: &mut Scratch, s: &SetupTriangle, t: TileRect, id:
         if a > b {
             continue;
         }
-        let mut e = s.edges.map(|edge| edge.at(a, y));
-        let row = (y - t.y0) as usize * TILE;
-        for x in a..=b {
-            if e[0] >= s.edges[0].bias && e[1] >= s.edges[1].bias && e[2] >= s.edges[2].bias {
-                let i = row + (x - t.x0) as usize;
-                let z = s.depth(e);
-                if z < scratch.depth[i] {
-                    scratch.depth[i] = z;
-                    scratch.visible[i] = id;
-                    won = true;
-                }
-            }
-            for (v, edge) in e.iter_mut().zip(&s.edges) {
-                *v += edge.step_x;
+        // Exact: edge functions are integers below 2^53.
+        let mut e = s.edges.map(|edge| edge.at(a, y) as f64);
+        let first = (y - t.y0) as usize * TILE + (a - t.x0) as usize;
+        let last = first + (b - a) as usize;
+        let depth = &mut scratch.depth[first..=last];
+        let visible = &mut scratch.visible[first..=last];
+        for (d, v) in depth.iter_mut().zip(visible.iter_mut()) {
+            let covered = (e[0] >= b0) & (e[1] >= b1) & (e[2] >= b2);
+            let z = s.depth_f64(e);
+            let pass = covered & (z < *d);
+            *d = if pass { z } else { *d };
+            *v = if pass { id } else { *v };
+            won |= pass;
+            for k in 0..3 {
+                e[k] += steps[k];
             }
         }
     }
