@@ -256,3 +256,29 @@ fn inapplicable_light_keys_warn_but_render() {
         r.stderr
     );
 }
+
+#[test]
+fn baseline_and_avx2_kernels_write_the_same_bytes() {
+    // LUMINA_NO_AVX2 forces the baseline (SSE2) build of the SIMD kernels.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let dir = folder(&[]);
+    let mut outputs = vec![];
+    for (name, no_avx2) in [("a.png", false), ("b.png", true)] {
+        let out = dir.path().join(name);
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"));
+        cmd.args([
+            "render",
+            root.join("dragon.toml").to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "200x150",
+        ]);
+        if no_avx2 {
+            cmd.env("LUMINA_NO_AVX2", "1");
+        }
+        assert!(cmd.status().unwrap().success());
+        outputs.push(std::fs::read(out).unwrap());
+    }
+    assert!(outputs[0] == outputs[1], "the two builds of the kernels disagree");
+}

@@ -2,6 +2,7 @@
 
 use super::{CliError, warn};
 use crate::pipeline::Frame;
+use crate::raster::Rasterizer;
 use crate::scene::{Gamma, MAX_SAMPLES, MAX_SIZE, Scene, Shading, parse_scene};
 use crate::{Error, mesh, output};
 use clap::{Args, ValueEnum};
@@ -33,6 +34,10 @@ pub(super) struct RenderArgs {
     /// `frame_ms median=… min=… max=… triangles=… pixels=…`.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     bench: Option<u32>,
+    /// Which rasterizer draws: the fast tiled one, or the reference
+    /// scanline rasterizer (the lecture's algorithm, one thread).
+    #[arg(long, value_enum, default_value = "tiled")]
+    rasterizer: RasterizerArg,
     /// Print the time each stage took to stderr.
     #[arg(long)]
     timings: bool,
@@ -46,6 +51,21 @@ enum ShadingArg {
     Flat,
     Gouraud,
     Phong,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum RasterizerArg {
+    Tiled,
+    Reference,
+}
+
+impl From<RasterizerArg> for Rasterizer {
+    fn from(r: RasterizerArg) -> Self {
+        match r {
+            RasterizerArg::Tiled => Rasterizer::Tiled,
+            RasterizerArg::Reference => Rasterizer::Reference,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -93,10 +113,10 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     frame.check_memory(available_memory())?;
     clock.lap("place geometry");
     if let Some(n) = args.bench {
-        bench(&frame, n)?;
+        bench(&frame, n, args.rasterizer.into())?;
         clock.lap("bench");
     }
-    let framebuffer = frame.draw()?;
+    let framebuffer = frame.draw_with(args.rasterizer.into())?;
     clock.lap("draw");
     let image = framebuffer.resolve(frame.image.samples, frame.image.gamma);
     clock.lap("resolve");
@@ -181,12 +201,12 @@ fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>, CliError> 
 }
 
 /// One warm-up frame, then `n` timed frames; prints the oracle's format.
-fn bench(frame: &Frame, n: u32) -> Result<(), CliError> {
-    frame.draw()?;
+fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer) -> Result<(), CliError> {
+    frame.draw_with(rasterizer)?;
     let mut ms = Vec::with_capacity(n as usize);
     for _ in 0..n {
         let t0 = Instant::now();
-        std::hint::black_box(frame.draw()?);
+        std::hint::black_box(frame.draw_with(rasterizer)?);
         ms.push(t0.elapsed().as_secs_f64() * 1000.0);
     }
     ms.sort_by(f64::total_cmp);

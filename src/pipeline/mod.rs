@@ -109,7 +109,7 @@ impl Frame {
         match rasterizer {
             Rasterizer::Reference => self.draw_reference(&mut fb),
             Rasterizer::Tiled => {
-                tiled::draw(&self.objects, &self.env, self.clip_from_world, &mut fb);
+                tiled::draw(&self.objects, &self.env, self.clip_from_world, self.image.background, &mut fb);
             }
         }
         Ok(fb)

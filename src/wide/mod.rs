@@ -233,3 +233,45 @@ mod tests {
         assert_eq!(v.clamp01().0, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 1.0, 0.0]);
     }
 }
+
+/// Whether the kernels run their AVX2 build: the CPU has AVX2 and the
+/// environment variable `LUMINA_NO_AVX2` is not set (a switch for checking
+/// that both builds give the same bits). Decided once per process.
+#[inline]
+pub fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static AVX2: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *AVX2
+            .get_or_init(|| std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("LUMINA_NO_AVX2").is_none())
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Defines a function whose body is compiled twice: for the baseline
+/// target, and with AVX2 enabled, chosen at run time by [`has_avx2`]. The
+/// body must reach the lanes only through `#[inline(always)]` functions, so
+/// that they are compiled into each version. Both versions run the same IEEE
+/// operations in the same order (no fused multiply-add is formed without
+/// fast-math), so they produce the same bits; only the width differs.
+macro_rules! kernel {
+    ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $(#[$meta])*
+        $vis fn $name($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                unsafe fn avx2($($arg: $ty),*) $body
+                if $crate::wide::has_avx2() {
+                    // SAFETY: the CPU has AVX2, checked just above.
+                    return unsafe { avx2($($arg),*) };
+                }
+            }
+            $body
+        }
+    };
+}
+pub(crate) use kernel;

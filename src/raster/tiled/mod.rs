@@ -54,8 +54,16 @@ pub struct Stats {
     pub binned: usize,
 }
 
-/// Draws every object into `fb` (cleared to the background).
-pub fn draw(objects: &[ObjectGeometry], env: &Environment, clip_from_world: Mat4, fb: &mut Framebuffer) -> Stats {
+/// Draws every object into `fb`, writing every sample (the ones no
+/// triangle covers get `background` and depth 1), so `fb` need not be
+/// cleared.
+pub fn draw(
+    objects: &[ObjectGeometry],
+    env: &Environment,
+    clip_from_world: Mat4,
+    background: Color,
+    fb: &mut Framebuffer,
+) -> Stats {
     let (w, h) = (fb.width, fb.height);
     let t0 = Instant::now();
     let vertices: Vec<ObjectVertices> = objects
@@ -77,7 +85,16 @@ pub fn draw(objects: &[ObjectGeometry], env: &Environment, clip_from_world: Mat4
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
                 tile::rasterize(scratch, &chunks, &grid, t);
-                shade::shade_tile(scratch, &chunks, &vertices, env, &grid, t, color, depth);
+                let job = shade::TileJob {
+                    scratch,
+                    chunks: &chunks,
+                    objects: &vertices,
+                    env,
+                    grid: &grid,
+                    background,
+                    tile: t,
+                };
+                shade::shade_tile(&job, color, depth);
             }
         },
     );

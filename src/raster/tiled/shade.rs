@@ -1,15 +1,27 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
-//! equation on eight samples at a time.
+//! equation on eight samples at a time; every other sample gets the
+//! background, so the framebuffer needs no clearing pass.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialX8, shade_x8};
 use crate::scene::Shading;
-use crate::wide::{LANES, Vec3x8};
+use crate::wide::{LANES, Vec3x8, kernel};
 use glam::Vec3;
 
-/// Samples waiting to be lit together.
+/// Everything shading a tile reads.
+pub(super) struct TileJob<'a> {
+    pub scratch: &'a Scratch,
+    pub chunks: &'a [Chunk],
+    pub objects: &'a [ObjectVertices<'a>],
+    pub env: &'a Environment,
+    pub grid: &'a Grid,
+    pub background: Color,
+    pub tile: TileRect,
+}
+
+/// Samples waiting to be lit together, with normals not yet normalized.
 struct Batch<'a> {
     count: usize,
     target: [usize; LANES],
@@ -40,6 +52,7 @@ impl<'a> Batch<'a> {
         }
     }
 
+    #[inline(always)]
     fn flush(&mut self, env: &Environment, color: &mut [Color]) {
         if self.count == 0 {
             return;
@@ -47,7 +60,8 @@ impl<'a> Batch<'a> {
         // Unused lanes repeat the first sample and are not written.
         let lane = |i: usize| if i < self.count { i } else { 0 };
         let p = Vec3x8::from_lanes(&std::array::from_fn(|i| self.p[lane(i)]));
-        let n = Vec3x8::from_lanes(&std::array::from_fn(|i| self.n[lane(i)]));
+        // Phong's interpolated normals are renormalized here, eight at once.
+        let n = Vec3x8::from_lanes(&std::array::from_fn(|i| self.n[lane(i)])).normalize_or_zero();
         let first = self.material[0];
         let m = if (1..self.count).all(|i| std::ptr::eq(self.material[i], first)) {
             MaterialX8::splat(first)
@@ -68,23 +82,17 @@ fn facing(n: Vec3, front: bool, env: &Environment) -> Vec3 {
     if front || !env.model.two_sided { n } else { -n }
 }
 
-/// Shades the visible samples of tile `t` into its band of the framebuffer
-/// (`color` and `depth` start at the tile's first row, `width` samples per
-/// row).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn shade_tile(
-    scratch: &Scratch,
-    chunks: &[Chunk],
-    objects: &[ObjectVertices],
-    env: &Environment,
-    grid: &Grid,
-    t: TileRect,
-    color: &mut [Color],
-    depth: &mut [f32],
-) {
-    if scratch.drawn.is_empty() {
-        return;
+kernel! {
+    /// Shades tile `job.tile` into its band of the framebuffer (`color` and
+    /// `depth` start at the tile's first row).
+    pub(super) fn shade_tile(job: &TileJob, color: &mut [Color], depth: &mut [f32]) {
+        shade_tile_body(job, color, depth)
     }
+}
+
+#[inline(always)]
+fn shade_tile_body(job: &TileJob, color: &mut [Color], depth: &mut [f32]) {
+    let TileJob { scratch, chunks, objects, env, grid, background, tile: t } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
     let mut batch = Batch {
@@ -94,17 +102,17 @@ pub(super) fn shade_tile(
         n: [Vec3::ZERO; LANES],
         material: [&placeholder; LANES],
     };
-
     for y in t.y0..t.y1 {
         let row = (y - t.y0) as usize;
         for x in t.x0..t.x1 {
             let local = row * TILE + (x - t.x0) as usize;
+            let target = row * width + x as usize;
             let id = scratch.visible[local];
+            depth[target] = scratch.depth[local];
             if id == NONE {
+                color[target] = background;
                 continue;
             }
-            let target = row * width + x as usize;
-            depth[target] = scratch.depth[local];
             let s = &scratch.drawn[id as usize];
             let chunk = &chunks[s.chunk as usize];
             let record = &chunk.bins[t.index][s.position as usize];
@@ -128,7 +136,7 @@ pub(super) fn shade_tile(
                     let b = s.weights.barycentrics(s.edges.map(|e| e.at(x, y)));
                     let [i, j, k] = tri.map(|v| v as usize);
                     let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
-                    let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
+                    let n = g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z;
                     batch.push(target, p, facing(n, s.front, env), material, env, color);
                 }
             }
