@@ -214,26 +214,6 @@ impl Not for M32x8 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn select_and_compare() {
-        let a = F32x8([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
-        let m = a.lt(F32x8::splat(4.0));
-        let s = m.select(F32x8::ONE, F32x8::ZERO);
-        assert_eq!(s.0, [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
-        assert!(m.any() && !(!m & m).any());
-    }
-
-    #[test]
-    fn clamp_handles_nan() {
-        let v = F32x8([f32::NAN, -1.0, 0.5, 2.0, 0.0, 1.0, f32::INFINITY, f32::NEG_INFINITY]);
-        assert_eq!(v.clamp01().0, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 1.0, 0.0]);
-    }
-}
-
 /// Whether the kernels run their AVX2 build: the CPU has AVX2 and the
 /// environment variable `LUMINA_NO_AVX2` is not set (a switch for checking
 /// that both builds give the same bits). Decided once per process.
@@ -275,3 +255,23 @@ macro_rules! kernel {
     };
 }
 pub(crate) use kernel;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn select_and_compare() {
+        let a = F32x8([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        let m = a.lt(F32x8::splat(4.0));
+        let s = m.select(F32x8::ONE, F32x8::ZERO);
+        assert_eq!(s.0, [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(m.any() && !(!m & m).any());
+    }
+
+    #[test]
+    fn clamp_handles_nan() {
+        let v = F32x8([f32::NAN, -1.0, 0.5, 2.0, 0.0, 1.0, f32::INFINITY, f32::NEG_INFINITY]);
+        assert_eq!(v.clamp01().0, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 1.0, 0.0]);
+    }
+}
