@@ -42,6 +42,12 @@ impl Framebuffer {
         Ok(Framebuffer { width, height, color, depth })
     }
 
+    /// Every sample back to `background` and the far plane.
+    pub fn clear(&mut self, background: Color) {
+        self.color.fill(background);
+        self.depth.fill(1.0);
+    }
+
     /// The image: each pixel the average of its `samples × samples` clamped
     /// linear samples, encoded and rounded to 8 bits (`floor(255 v + 0.5)`).
     pub fn resolve(&self, samples: u32, gamma: Gamma) -> Image {

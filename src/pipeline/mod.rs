@@ -106,13 +106,22 @@ impl Frame {
     pub fn draw_with(&self, rasterizer: Rasterizer) -> Result<Framebuffer, Error> {
         let (w, h) = self.sample_grid();
         let mut fb = Framebuffer::new(w, h, self.image.background).map_err(Error::Memory)?;
-        match rasterizer {
-            Rasterizer::Reference => self.draw_reference(&mut fb),
-            Rasterizer::Tiled => {
-                tiled::draw(&self.objects, &self.env, self.clip_from_world, self.image.background, &mut fb);
-            }
-        }
+        self.draw_into(rasterizer, &mut fb);
         Ok(fb)
+    }
+
+    /// Draws the frame into `fb` (of the frame's sample grid), whatever it
+    /// held: a renderer that draws many frames keeps one framebuffer.
+    pub fn draw_into(&self, rasterizer: Rasterizer, fb: &mut Framebuffer) {
+        assert_eq!((fb.width, fb.height), self.sample_grid(), "framebuffer of another size");
+        match rasterizer {
+            Rasterizer::Reference => {
+                fb.clear(self.image.background);
+                self.draw_reference(fb);
+            }
+            // The tiled rasterizer writes every sample, so it needs no clear.
+            Rasterizer::Tiled => tiled::draw(&self.objects, &self.env, self.clip_from_world, self.image.background, fb),
+        }
     }
 
     /// The reference path: each object, each triangle, in order.

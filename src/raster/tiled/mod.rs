@@ -31,7 +31,6 @@ use crate::pipeline::vertex::{self, WindowVertex};
 use crate::scene::Shading;
 use glam::Mat4;
 use rayon::prelude::*;
-use std::time::{Duration, Instant};
 
 /// Tile side in samples.
 pub const TILE: usize = 64;
@@ -44,16 +43,6 @@ pub(crate) struct ObjectVertices<'a> {
     pub colors: Vec<[Color; 2]>,
 }
 
-/// How long each stage of the last frame took, and how much work it did.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Stats {
-    pub vertex: Duration,
-    pub bin: Duration,
-    pub tiles: Duration,
-    /// Triangles (and clipped pieces) binned, counted once per tile.
-    pub binned: usize,
-}
-
 /// Draws every object into `fb`, writing every sample (the ones no
 /// triangle covers get `background` and depth 1), so `fb` need not be
 /// cleared.
@@ -63,9 +52,8 @@ pub fn draw(
     clip_from_world: Mat4,
     background: Color,
     fb: &mut Framebuffer,
-) -> Stats {
+) {
     let (w, h) = (fb.width, fb.height);
-    let t0 = Instant::now();
     let vertices: Vec<ObjectVertices> = objects
         .iter()
         .map(|g| {
@@ -74,10 +62,8 @@ pub fn draw(
             ObjectVertices { geometry: g, window, colors }
         })
         .collect();
-    let t1 = Instant::now();
     let grid = bin::Grid::new(w, h);
     let chunks = bin::bin_all(&vertices, &grid, clip_from_world);
-    let t2 = Instant::now();
     let band_samples = TILE * w as usize;
     fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
         tile::Scratch::default,
@@ -98,10 +84,4 @@ pub fn draw(
             }
         },
     );
-    Stats {
-        vertex: t1 - t0,
-        bin: t2 - t1,
-        tiles: t2.elapsed(),
-        binned: chunks.iter().map(|c| c.bins.iter().map(Vec::len).sum::<usize>()).sum(),
-    }
 }
