@@ -13,6 +13,7 @@ pub mod framebuffer;
 pub mod lighting;
 pub mod mesh;
 pub mod output;
+pub mod pictures;
 pub mod pipeline;
 pub mod raster;
 pub mod scene;

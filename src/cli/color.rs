@@ -17,6 +17,26 @@ pub(super) enum ColorCommand {
     Convert(ConvertArgs),
     /// Interpolate between two colors in a model.
     Mix(MixArgs),
+    /// One gradient strip per model (and per hue method for hsv, hls and
+    /// oklch) from C1 to C2, labelled, as a PNG.
+    Ramp(RampArgs),
+}
+
+#[derive(Debug, Args)]
+pub(super) struct RampArgs {
+    /// First color: MODEL:a,b,c or #rrggbb.
+    c1: String,
+    /// Second color.
+    c2: String,
+    /// The PNG to write.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: std::path::PathBuf,
+    /// Width of each strip in pixels.
+    #[arg(long, value_name = "W", default_value_t = 512, value_parser = clap::value_parser!(u32).range(2..=8192))]
+    width: u32,
+    /// Only this hue method for the polar models (default: all four).
+    #[arg(long, value_name = "METHOD")]
+    hue: Option<HueMethod>,
 }
 
 #[derive(Debug, Args)]
@@ -62,6 +82,7 @@ pub(super) fn run(cmd: ColorCommand) -> Result<(), CliError> {
     match cmd {
         ColorCommand::Convert(args) => convert(args),
         ColorCommand::Mix(args) => mix_cmd(args),
+        ColorCommand::Ramp(args) => ramp(args),
     }
 }
 
@@ -166,4 +187,21 @@ fn parse_t(text: &str) -> Result<f64, CliError> {
 /// Shortest round-trip formatting, one space apart; -0 prints as 0.
 fn format_triple(c: [f64; 3]) -> String {
     c.map(|x| format!("{}", x + 0.0)).join(" ")
+}
+
+fn ramp(args: RampArgs) -> Result<(), CliError> {
+    let c1 = parse_literal(&args.c1)?.to_rgb();
+    let c2 = parse_literal(&args.c2)?.to_rgb();
+    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(CliError::msg(format!("{}: the output folder does not exist", args.output.display())));
+    }
+    let hues = match args.hue {
+        Some(h) => vec![h],
+        None => HueMethod::ALL.to_vec(),
+    };
+    let strips = crate::pictures::ramp::strips(c1, c2, args.width, &hues);
+    let title = format!("{} to {}, interpolated in each model", args.c1, args.c2);
+    let image = crate::pictures::ramp::draw(&strips, &title).into_image();
+    crate::output::write_png(&args.output, &image).map_err(|e| CliError::msg(e.to_string()))
 }

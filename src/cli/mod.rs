@@ -3,6 +3,7 @@
 //! as one line on stderr and exit code 2.
 
 mod color;
+mod pictures;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -24,6 +25,12 @@ enum Command {
     Color(color::ColorCommand),
     /// Render a scene file or a bare mesh to PNG.
     Render(render::RenderArgs),
+    /// The shading models side by side, labelled, on one sheet.
+    Compare(pictures::CompareArgs),
+    /// The luminance along one image row for each shading model.
+    Profile(pictures::ProfileArgs),
+    /// Frames orbiting the model, and optionally an animated GIF or PNG.
+    Turntable(pictures::TurntableArgs),
 }
 
 /// A failure that ends the command: printed as `lumina: error: …`.
@@ -73,6 +80,9 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Color(cmd) => color::run(cmd),
         Command::Render(args) => render::run(args),
+        Command::Compare(args) => pictures::compare(args),
+        Command::Profile(args) => pictures::profile_cmd(args),
+        Command::Turntable(args) => pictures::turntable(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

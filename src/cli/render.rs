@@ -74,7 +74,7 @@ enum GammaArg {
     Srgb,
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("'{s}' is not WIDTHxHEIGHT with each side in 1..={MAX_SIZE}");
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
     let side = |v: &str| v.parse::<u32>().ok().filter(|v| (1..=MAX_SIZE).contains(v)).ok_or_else(bad);
@@ -144,7 +144,7 @@ impl Stopwatch {
     }
 }
 
-fn load_scene(input: &Path) -> Result<Scene, CliError> {
+pub(super) fn load_scene(input: &Path) -> Result<Scene, CliError> {
     let is_toml = input.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     if !is_toml {
         if mesh::MeshFormat::of(input).is_none() {
@@ -186,7 +186,7 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
 }
 
 /// Each mesh file once, however many objects use it.
-fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>, CliError> {
+pub(super) fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>, CliError> {
     let mut meshes = HashMap::new();
     for object in &scene.objects {
         if meshes.contains_key(&object.mesh) {
@@ -227,7 +227,7 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer) -> Result<(), CliError> 
 
 /// Memory the kernel says is available (Linux `MemAvailable`), or, where
 /// that cannot be read, 8 GiB as a conservative bound.
-fn available_memory() -> u64 {
+pub(super) fn available_memory() -> u64 {
     let fallback = 8 << 30;
     let Ok(info) = std::fs::read_to_string("/proc/meminfo") else {
         return fallback;

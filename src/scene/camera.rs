@@ -18,6 +18,7 @@ pub struct Camera {
     pub view_from_world: DMat4,
     pub clip_from_view: DMat4,
     pub eye: DVec3,
+    pub target: DVec3,
     /// Unit vector along the view direction.
     pub forward: DVec3,
 }
@@ -83,6 +84,7 @@ impl Camera {
             view_from_world: DMat4::look_at_rh(eye, target, up),
             clip_from_view,
             eye,
+            target,
             forward: view.normalize(),
         })
     }

@@ -1,0 +1,254 @@
+//! `lumina compare`, `profile`, `turntable` and `color ramp`: what they
+//! write, checked against plain renders, and their bad arguments.
+
+mod common;
+use common::{folder, lumina};
+use std::path::{Path, PathBuf};
+
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name).to_str().unwrap().to_string()
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+fn px(img: &(u32, u32, Vec<u8>), x: u32, y: u32) -> [u8; 3] {
+    let i = ((y * img.0 + x) * 3) as usize;
+    [img.2[i], img.2[i + 1], img.2[i + 2]]
+}
+
+fn path_in(dir: &tempfile::TempDir, name: &str) -> PathBuf {
+    dir.path().join(name)
+}
+
+#[test]
+fn compare_lays_out_one_labelled_panel_per_model() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "sheet.png");
+    let r = lumina(&[
+        "compare",
+        &example("teapot.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "96x72",
+        "--zoom",
+        "40,20,20,15",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let sheet = read_png(&out);
+    // Three panels of 96 × 72 under 28-pixel labels, 8-pixel gaps.
+    assert_eq!((sheet.0, sheet.1), (3 * (96 + 8) + 8, 72 + 28 + 16));
+    // Each panel is the plain render of its model (outside the zoom marks).
+    for (k, model) in ["flat", "gouraud", "phong"].iter().enumerate() {
+        let single = path_in(&dir, &format!("{model}.png"));
+        let r = lumina(&[
+            "render",
+            &example("teapot.toml"),
+            "-o",
+            single.to_str().unwrap(),
+            "--size",
+            "96x72",
+            "--shading",
+            model,
+        ]);
+        assert_eq!(r.code, 0);
+        let render = read_png(&single);
+        let (ox, oy) = (8 + k as u32 * 104, 8 + 28);
+        for (x, y) in [(5, 5), (30, 40), (48, 36), (90, 10)] {
+            assert_eq!(px(&sheet, ox + x, oy + y), px(&render, x, y), "{model} panel at ({x}, {y})");
+        }
+        // The label band has text in it.
+        let label_has_ink = (0..96).any(|x| (8..24).any(|y| px(&sheet, ox + x, 8 + y) == [255, 255, 255]));
+        assert!(label_has_ink, "{model} label");
+    }
+    // The three panels differ: the models are not the same picture.
+    let differs =
+        |a: u32, b: u32| (0..96).any(|x| (0..72).any(|y| px(&sheet, a + x, 36 + y) != px(&sheet, b + x, 36 + y)));
+    assert!(differs(8, 112) && differs(112, 216));
+}
+
+#[test]
+fn compare_both_interpolations_gives_two_rows() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "sheet.png");
+    let r = lumina(&[
+        "compare",
+        &example("teapot.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+        "--models",
+        "gouraud,phong",
+        "--interpolation",
+        "both",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let sheet = read_png(&out);
+    assert_eq!((sheet.0, sheet.1), (2 * (64 + 8) + 8, 2 * (48 + 28 + 8) + 8));
+}
+
+#[test]
+fn profile_csv_is_the_rendered_row() {
+    let dir = folder(&[]);
+    let r = lumina(&["profile", &example("teapot.toml"), "--row", "40", "--csv", "--size", "120x90"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(
+        lines[0],
+        "x,flat_r,flat_g,flat_b,flat_luminance,gouraud_r,gouraud_g,gouraud_b,gouraud_luminance,phong_r,phong_g,phong_b,phong_luminance"
+    );
+    assert_eq!(lines.len(), 1 + 120);
+    for (k, model) in ["flat", "gouraud", "phong"].iter().enumerate() {
+        let single = path_in(&dir, &format!("{model}.png"));
+        lumina(&[
+            "render",
+            &example("teapot.toml"),
+            "-o",
+            single.to_str().unwrap(),
+            "--size",
+            "120x90",
+            "--shading",
+            model,
+        ]);
+        let render = read_png(&single);
+        for x in 0..120u32 {
+            let fields: Vec<&str> = lines[1 + x as usize].split(',').collect();
+            let rgb: Vec<u8> = fields[1 + 4 * k..4 + 4 * k].iter().map(|v| v.parse().unwrap()).collect();
+            assert_eq!(rgb, px(&render, x, 40).to_vec(), "{model} x = {x}");
+            let lum: f64 = fields[4 + 4 * k].parse().unwrap();
+            let [r, g, b] = px(&render, x, 40).map(f64::from);
+            assert!((lum - (0.2126 * r + 0.7152 * g + 0.0722 * b) / 255.0).abs() < 1e-6);
+        }
+    }
+    // Flat shading steps where Phong is smooth: the row has more distinct
+    // jumps in the flat profile.
+    let jumps = |k: usize| {
+        let l: Vec<f64> = lines[1..].iter().map(|s| s.split(',').nth(4 + 4 * k).unwrap().parse().unwrap()).collect();
+        l.windows(2).filter(|w| (w[1] - w[0]).abs() > 0.0).count()
+    };
+    assert!(jumps(0) < jumps(2), "flat is piecewise constant: {} vs {}", jumps(0), jumps(2));
+}
+
+#[test]
+fn profile_writes_svg_and_png() {
+    let dir = folder(&[]);
+    for name in ["p.svg", "p.png"] {
+        let out = path_in(&dir, name);
+        let r = lumina(&[
+            "profile",
+            &example("teapot.toml"),
+            "--row",
+            "30",
+            "--size",
+            "100x75",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let bytes = std::fs::read(&out).unwrap();
+        if name.ends_with(".svg") {
+            let text = String::from_utf8(bytes).unwrap();
+            assert!(text.starts_with("<svg") && text.matches("<polyline").count() == 3, "{}", &text[..200]);
+        } else {
+            assert_eq!(&bytes[1..4], b"PNG");
+        }
+    }
+}
+
+#[test]
+fn ramp_strips_start_and_end_at_the_colors() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "ramp.png");
+    let r = lumina(&["color", "ramp", "rgb:1,0,0", "#00ff00", "-o", out.to_str().unwrap(), "--width", "201"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let img = read_png(&out);
+    // 6 rectangular models + 3 polar ones × 4 hue methods, 28 px apart + 6.
+    let strips = 6 + 3 * 4;
+    assert_eq!(img.1, 28 + strips * 34 + 20);
+    let left = img.0 - 12 - 201;
+    for k in 0..strips {
+        let y = 28 + k * 34 + 14;
+        assert_eq!(px(&img, left, y), [255, 0, 0], "strip {k} starts at C1");
+        assert_eq!(px(&img, left + 200, y), [0, 255, 0], "strip {k} ends at C2");
+    }
+    // The lecture's example at t = 100/200: the RGB midpoint is olive, the
+    // HSV one yellow.
+    assert_eq!(px(&img, left + 100, 28 + 14), [128, 128, 0]);
+    assert_eq!(px(&img, left + 100, 28 + 3 * 34 + 14), [255, 255, 0]);
+}
+
+#[test]
+fn turntable_writes_numbered_frames_and_a_gif() {
+    let dir = folder(&[]);
+    let frames = path_in(&dir, "frames");
+    let gif_path = path_in(&dir, "turn.gif");
+    let r = lumina(&[
+        "turntable",
+        &example("teapot.toml"),
+        "-o",
+        frames.to_str().unwrap(),
+        "--frames",
+        "5",
+        "--size",
+        "64x48",
+        "--gif",
+        gif_path.to_str().unwrap(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut names: Vec<String> =
+        std::fs::read_dir(&frames).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    assert_eq!(names, ["frame_0001.png", "frame_0002.png", "frame_0003.png", "frame_0004.png", "frame_0005.png"]);
+    // Progress is reported (not a terminal here: plain lines).
+    assert!(r.stderr.contains("frame 5/5"), "{}", r.stderr);
+    // Frame 1 is the scene's own view; the others turn away from it.
+    let first = read_png(&frames.join("frame_0001.png"));
+    let plain = path_in(&dir, "plain.png");
+    lumina(&["render", &example("teapot.toml"), "-o", plain.to_str().unwrap(), "--size", "64x48"]);
+    assert_eq!(first.2, read_png(&plain).2);
+    assert_ne!(first.2, read_png(&frames.join("frame_0002.png")).2);
+    let decoder = gif::DecodeOptions::new().read_info(std::fs::File::open(&gif_path).unwrap()).unwrap();
+    let mut decoder = decoder;
+    let mut count = 0;
+    while decoder.read_next_frame().unwrap().is_some() {
+        count += 1;
+    }
+    assert_eq!(count, 5);
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "x.png");
+    let o = out.to_str().unwrap();
+    let teapot = example("teapot.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["compare", &teapot, "-o", o, "--zoom", "1,2,3"], "X,Y,W,H"),
+        (vec!["compare", &teapot, "-o", o, "--zoom", "470,0,20,20"], "outside"),
+        (vec!["compare", &teapot, "-o", o, "--models", "flat,smooth"], "smooth"),
+        (vec!["compare", "nope.toml", "-o", o], "cannot read scene file"),
+        (vec!["compare", &teapot, "-o", "/no/such/dir/x.png"], "output folder does not exist"),
+        (vec!["profile", &teapot, "--row", "10"], "give -o"),
+        (vec!["profile", &teapot, "--row", "480", "--csv"], "outside the image"),
+        (vec!["profile", &teapot, "--row", "1", "-o", "p.jpg"], ".svg or .png"),
+        (vec!["turntable", &teapot, "-o", o, "--frames", "0"], "--frames"),
+        (vec!["turntable", &teapot, "-o", o, "--frames", "2", "--fps", "0"], "--fps"),
+        (vec!["color", "ramp", "red", "#00ff00", "-o", o], "malformed color literal"),
+        (vec!["color", "ramp", "#ff0000", "#00ff00", "-o", o, "--width", "1"], "--width"),
+        (vec!["color", "ramp", "#ff0000", "#00ff00", "-o", o, "--hue", "up"], "unknown hue method"),
+    ];
+    for (args, needle) in cases {
+        let r = lumina(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: want {needle:?} in {}", r.stderr);
+        assert!(!out.exists(), "{args:?} wrote a file");
+    }
+}
