@@ -252,3 +252,38 @@ fn bad_arguments_exit_2() {
         assert!(!out.exists(), "{args:?} wrote a file");
     }
 }
+
+#[test]
+fn ctrl_c_leaves_only_complete_frames() {
+    let dir = folder(&[]);
+    let frames = path_in(&dir, "frames");
+    let gif_path = path_in(&dir, "turn.gif");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
+        .args(["turntable", &example("bunny.toml"), "-o", frames.to_str().unwrap(), "--frames", "2000", "--size", "160x120"])
+        .args(["--gif", gif_path.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for a few frames, then interrupt as Ctrl-C would.
+    let start = std::time::Instant::now();
+    while std::fs::read_dir(&frames).map_or(0, |d| d.count()) < 3 {
+        assert!(start.elapsed().as_secs() < 60, "no frames appeared");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("interrupted after"), "{stderr}");
+    let names: Vec<String> = std::fs::read_dir(&frames).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert!(names.len() < 2000);
+    for name in &names {
+        assert!(name.starts_with("frame_") && name.ends_with(".png"), "left behind: {name}");
+        let img = read_png(&frames.join(name));
+        assert_eq!((img.0, img.1), (160, 120), "{name} is whole");
+    }
+    // The animated file is only written for a whole turn.
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("frames")]);
+}
