@@ -259,7 +259,16 @@ fn ctrl_c_leaves_only_complete_frames() {
     let frames = path_in(&dir, "frames");
     let gif_path = path_in(&dir, "turn.gif");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
-        .args(["turntable", &example("bunny.toml"), "-o", frames.to_str().unwrap(), "--frames", "2000", "--size", "160x120"])
+        .args([
+            "turntable",
+            &example("bunny.toml"),
+            "-o",
+            frames.to_str().unwrap(),
+            "--frames",
+            "2000",
+            "--size",
+            "160x120",
+        ])
         .args(["--gif", gif_path.to_str().unwrap()])
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -276,7 +285,8 @@ fn ctrl_c_leaves_only_complete_frames() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("interrupted after"), "{stderr}");
-    let names: Vec<String> = std::fs::read_dir(&frames).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    let names: Vec<String> =
+        std::fs::read_dir(&frames).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     assert!(names.len() < 2000);
     for name in &names {
         assert!(name.starts_with("frame_") && name.ends_with(".png"), "left behind: {name}");

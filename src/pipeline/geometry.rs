@@ -34,8 +34,24 @@ enum NormalSource {
     File(u32),
 }
 
+/// The world bounding box of every vertex of the mesh, referenced or not,
+/// placed by the object's transform (f64).
+pub fn world_bounds(object: &Object, mesh: &Mesh) -> (DVec3, DVec3) {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for p in &mesh.positions {
+        let w = object.world_from_object.transform_point3(*p);
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    (lo, hi)
+}
+
 impl ObjectGeometry {
-    pub fn new(object: &Object, mesh: &Mesh, scene: &Scene) -> Self {
+    /// Places `mesh` in the world. Positions are stored relative to
+    /// `origin` (the centre of the scene's bounds), so that a mesh far from
+    /// the world's origin keeps its f32 precision: lighting depends only on
+    /// differences of positions, and the camera is moved by the same offset.
+    pub fn new(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3) -> Self {
         let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
         let needs_computed = file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
         let computed = if needs_computed {
@@ -82,7 +98,7 @@ impl ObjectGeometry {
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
         let normal = |n: DVec3| (normal_matrix * n.normalize_or_zero()).normalize_or_zero().as_vec3();
         let positions =
-            keys.iter().map(|&(p, _, _)| m.transform_point3(mesh.positions[p as usize]).as_vec3()).collect();
+            keys.iter().map(|&(p, _, _)| (m.transform_point3(mesh.positions[p as usize]) - origin).as_vec3()).collect();
         let normals = keys
             .iter()
             .map(|&(_, n, _)| match n {
@@ -90,12 +106,6 @@ impl ObjectGeometry {
                 NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
             })
             .collect();
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for p in &mesh.positions {
-            let w = m.transform_point3(*p);
-            lo = lo.min(w);
-            hi = hi.max(w);
-        }
         ObjectGeometry {
             positions,
             normals,
@@ -106,7 +116,7 @@ impl ObjectGeometry {
             shading: object.shading,
             interpolation: object.interpolation,
             cull: object.cull,
-            bounds: (lo, hi),
+            bounds: world_bounds(object, mesh),
         }
     }
 }
@@ -140,7 +150,7 @@ mod tests {
     #[test]
     fn shared_positions_share_a_vertex() {
         let scene = Scene::for_mesh(Path::new("q.obj"));
-        let g = ObjectGeometry::new(&scene.objects[0], &quad(), &scene);
+        let g = ObjectGeometry::new(&scene.objects[0], &quad(), &scene, DVec3::ZERO);
         assert_eq!(g.positions.len(), 4);
         assert_eq!(g.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert!(g.normals.iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
@@ -154,7 +164,7 @@ mod tests {
             corners: vec![[0, 0, 0], [1, NO_NORMAL, 1]],
         });
         let scene = Scene::for_mesh(Path::new("q.obj"));
-        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene, DVec3::ZERO);
         // Vertex 0 appears with file normals 0 and 1, vertex 2 with file
         // normal 0 and its computed normal: 4 positions, 6 vertices.
         assert_eq!(g.positions.len(), 6);
@@ -170,7 +180,7 @@ mod tests {
         scene.objects[0].world_from_object = m;
         let mut mesh = quad();
         mesh.normals = Some(FileNormals { normals: vec![DVec3::new(1.0, 0.0, 1.0)], corners: vec![[0; 3]; 2] });
-        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene);
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene, DVec3::ZERO);
         // (1,0,1) through diag(2,1,1) = (2,0,1), normalized.
         let want = Vec3::new(2.0, 0.0, 1.0).normalize();
         assert!((g.normals[0] - want).length() < 1e-6, "{:?}", g.normals[0]);

@@ -26,7 +26,7 @@ use crate::mesh::Mesh;
 use crate::raster::{Rasterizer, reference, tiled};
 use crate::scene::{Camera, Cull, ImageSettings, Interpolation, Scene, Shading};
 use geometry::ObjectGeometry;
-use glam::{DVec3, Mat4};
+use glam::{DMat4, DVec3, Mat4};
 use shader::{Flat, FragmentShader, Gouraud, Phong};
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -39,31 +39,38 @@ pub struct Frame {
     pub camera: Camera,
     pub env: Environment,
     pub image: ImageSettings,
+    /// Where the f32 positions of `objects` and `env` are measured from.
+    pub origin: DVec3,
+    /// Clip coordinates from positions relative to `origin`.
     clip_from_world: Mat4,
 }
 
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
     pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
-        let objects: Vec<ObjectGeometry> =
-            scene.objects.iter().map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene)).collect();
-        let lo = objects.iter().fold(DVec3::INFINITY, |a, o| a.min(o.bounds.0));
-        let hi = objects.iter().fold(DVec3::NEG_INFINITY, |a, o| a.max(o.bounds.1));
+        let bounds: Vec<_> = scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect();
+        let lo = bounds.iter().fold(DVec3::INFINITY, |a, b| a.min(b.0));
+        let hi = bounds.iter().fold(DVec3::NEG_INFINITY, |a, b| a.max(b.1));
         let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
         let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
+        // Everything the f32 stages see is relative to the scene's centre.
+        let origin = if ((lo + hi) / 2.0).is_finite() { (lo + hi) / 2.0 } else { DVec3::ZERO };
+        let objects: Vec<ObjectGeometry> =
+            scene.objects.iter().map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene, origin)).collect();
         let lights = if scene.lights.is_empty() {
             vec![Light::headlight(camera.forward.as_vec3())]
         } else {
-            scene.lights.clone()
+            scene.lights.iter().map(|l| l.placed(origin)).collect()
         };
         let viewer = if scene.lighting.local_viewer {
-            Viewer::Local { eye: camera.eye.as_vec3() }
+            Viewer::Local { eye: (camera.eye - origin).as_vec3() }
         } else {
             Viewer::Infinite { toward_viewer: (-camera.forward).as_vec3() }
         };
         Ok(Frame {
             objects,
-            clip_from_world: camera.clip_from_world().as_mat4(),
+            clip_from_world: (camera.clip_from_world() * DMat4::from_translation(origin)).as_mat4(),
+            origin,
             camera,
             env: Environment { model: scene.lighting, lights, viewer },
             image: scene.image,

@@ -33,7 +33,7 @@ pub struct Scene {
     pub normal_weighting: NormalWeighting,
     pub lighting: LightingModel,
     /// The scene's lights; empty means the default headlight.
-    pub lights: Vec<Light>,
+    pub lights: Vec<SceneLight>,
     pub objects: Vec<Object>,
     /// Things worth telling the user that do not stop the render.
     pub warnings: Vec<String>,
@@ -149,6 +149,31 @@ pub enum NormalsMode {
     Auto,
     /// Always computed from the faces.
     Computed,
+}
+
+/// A `[[light]]`: the light, with the position of a point or spot light
+/// kept in f64 until the frame places it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneLight {
+    pub light: Light,
+    pub position: Option<DVec3>,
+}
+
+impl SceneLight {
+    /// The light with its position measured from `origin`.
+    pub fn placed(&self, origin: DVec3) -> Light {
+        let mut light = self.light;
+        if let Some(p) = self.position {
+            let relative = (p - origin).as_vec3();
+            match &mut light.kind {
+                crate::lighting::LightKind::Point { position } | crate::lighting::LightKind::Spot { position, .. } => {
+                    *position = relative
+                }
+                crate::lighting::LightKind::Directional { .. } => {}
+            }
+        }
+        light
+    }
 }
 
 /// One `[[object]]`: a mesh placed in the world.

@@ -232,7 +232,12 @@ impl Ctx<'_> {
         })
     }
 
-    fn light(&self, spanned: &Spanned<RawLight>, label: &str, warnings: &mut Vec<String>) -> Result<Light, SceneError> {
+    fn light(
+        &self,
+        spanned: &Spanned<RawLight>,
+        label: &str,
+        warnings: &mut Vec<String>,
+    ) -> Result<SceneLight, SceneError> {
         let r = spanned.get_ref();
         let key = |k: &str| format!("{label} {k}");
         let here = || Some(spanned.span());
@@ -293,13 +298,15 @@ impl Ctx<'_> {
             let line = self.line(&spanned.span());
             warnings.push(format!("{}:{line}: {label} {k}: has no effect on a {name} light", self.path.display()));
         }
-        Ok(Light {
+        let light = Light {
             kind: light_kind,
             ambient: self.color(&r.ambient, &key("ambient"))?.unwrap_or(Color::BLACK),
             diffuse: self.color(&r.diffuse, &key("diffuse"))?.unwrap_or(Color::WHITE),
             specular: self.color(&r.specular, &key("specular"))?.unwrap_or(Color::WHITE),
             attenuation,
-        })
+        };
+        let position = if kind == 0 { None } else { self.vec3(&r.position, &key("position"))? };
+        Ok(SceneLight { light, position })
     }
 
     fn object(
@@ -459,7 +466,7 @@ mod tests {
         let s = parse(&format!("{OBJECT}[[light]]\ntype = \"directional\"\ndirection = [0, 0, -2]\ncutoff = 10\n"))
             .unwrap();
         assert!(s.warnings[0].contains("cutoff: has no effect on a directional light"), "{:?}", s.warnings);
-        let LightKind::Directional { direction } = s.lights[0].kind else { panic!() };
+        let LightKind::Directional { direction } = s.lights[0].light.kind else { panic!() };
         assert_eq!(direction, -Vec3::Z);
     }
 }
