@@ -258,7 +258,7 @@ fn ctrl_c_leaves_only_complete_frames() {
     let dir = folder(&[]);
     let frames = path_in(&dir, "frames");
     let gif_path = path_in(&dir, "turn.gif");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
         .args([
             "turntable",
             &example("bunny.toml"),
