@@ -8,6 +8,7 @@ use crate::mesh::io_reason;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The temporary name beside `path` that a write goes through.
 pub fn temporary_path(path: &Path) -> PathBuf {
@@ -15,8 +16,14 @@ pub fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
+/// Held while a file is being written under its temporary name: an
+/// interrupt handler takes it before ending the process, so it ends either
+/// before a write begins or after the finished file is in place.
+pub static WRITE_LOCK: Mutex<()> = Mutex::new(());
+
 /// Encodes `image` as PNG to `path`, atomically.
 pub fn write_png(path: &Path, image: &Image) -> Result<(), Error> {
+    let _writing = WRITE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = temporary_path(path);
     let fail = |what: &str, e: String| Error::Output(format!("{}: {what}: {e}", path.display()));
     let result = (|| {

@@ -282,3 +282,22 @@ fn baseline_and_avx2_kernels_write_the_same_bytes() {
     }
     assert!(outputs[0] == outputs[1], "the two builds of the kernels disagree");
 }
+
+#[test]
+fn ctrl_c_during_a_render_leaves_no_file() {
+    // A big supersampled frame of the dragon takes long enough to interrupt.
+    let dir = folder(&[]);
+    let out = dir.path().join("out.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dragon.toml");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
+        .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "3000x3000", "--samples", "4"])
+        .args(["--rasterizer", "reference"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    assert!(std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let result = child.wait_with_output().unwrap();
+    assert_eq!(result.status.code(), Some(130), "{}", String::from_utf8_lossy(&result.stderr));
+    assert_nothing_written(dir.path(), &[]);
+}

@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 use std::fmt;
 use std::io::{self, Write};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Debug, Parser)]
 #[command(name = "lumina", version, about = "A renderer of light in images")]
@@ -75,8 +76,26 @@ pub(crate) fn warn(msg: impl fmt::Display) {
     eprintln!("lumina: warning: {msg}");
 }
 
+/// Set by Ctrl-C (SIGINT).
+pub(crate) static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Set by commands that stop cleanly on Ctrl-C themselves (turntable);
+/// otherwise the process ends at once, outside any file write.
+pub(crate) static STOPS_ON_INTERRUPT: AtomicBool = AtomicBool::new(false);
+
+/// Exit status of an interrupted command (128 + SIGINT).
+pub(crate) const INTERRUPTED_EXIT: u8 = 130;
+
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    let _ = ctrlc::set_handler(|| {
+        INTERRUPTED.store(true, Ordering::SeqCst);
+        if !STOPS_ON_INTERRUPT.load(Ordering::SeqCst) {
+            // Wait for a file being written to be complete and in place.
+            let _writing = crate::output::WRITE_LOCK.lock();
+            eprintln!("lumina: interrupted");
+            std::process::exit(i32::from(INTERRUPTED_EXIT));
+        }
+    });
     let result = match cli.command {
         Command::Color(cmd) => color::run(cmd),
         Command::Render(args) => render::run(args),
@@ -87,6 +106,10 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::BrokenPipe) => ExitCode::SUCCESS,
+        Err(e) if INTERRUPTED.load(Ordering::SeqCst) => {
+            eprintln!("lumina: {e}");
+            ExitCode::from(INTERRUPTED_EXIT)
+        }
         Err(e) => {
             let _ = io::stdout().flush();
             eprintln!("lumina: error: {e}");

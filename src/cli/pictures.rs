@@ -12,8 +12,7 @@ use crate::scene::{Interpolation, Scene, Shading};
 use clap::{Args, ValueEnum};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -293,11 +292,10 @@ pub(super) fn turntable(args: TurntableArgs) -> Result<(), CliError> {
         AxisArg::Y => Axis::Y,
         AxisArg::Z => Axis::Z,
     };
-    let interrupted = Arc::new(AtomicBool::new(false));
-    let flag = interrupted.clone();
     // Ctrl-C ends the turn after the frame being written: only whole
     // frames are ever left (each is written to a temporary name first).
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    super::STOPS_ON_INTERRUPT.store(true, Ordering::SeqCst);
+    let interrupted = &super::INTERRUPTED;
     let (w, h) = (scene.image.width, scene.image.height);
     let mut animations = Vec::new();
     let result = (|| -> Result<u32, CliError> {
