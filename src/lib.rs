@@ -10,6 +10,7 @@
 pub mod cli;
 pub mod color;
 pub mod framebuffer;
+pub mod fuzzing;
 pub mod lighting;
 pub mod mesh;
 pub mod output;

@@ -1,7 +1,7 @@
 //! `lumina color convert` and `lumina color mix`.
 
 use super::{CliError, warn};
-use crate::color::{HueMethod, Model, Rgb, mix, parse_literal};
+use crate::color::{HueMethod, Model, Rgb, mix, parse_components, parse_literal};
 use clap::{Args, Subcommand};
 use std::io::{self, BufRead, Write};
 
@@ -92,8 +92,8 @@ fn convert(args: ConvertArgs) -> Result<(), CliError> {
     let colors: Vec<(String, [f64; 3])> = if args.components.is_empty() {
         read_stdin_colors(args.from)?
     } else {
-        let words: Vec<&str> = args.components.iter().map(String::as_str).collect();
-        let c = parse_components(&words, args.from).map_err(|e| CliError::msg(format!("command line: {e}")))?;
+        let c = parse_components(&args.components.join(" "), args.from)
+            .map_err(|e| CliError::msg(format!("command line: {e}")))?;
         vec![("the command-line color".to_string(), c)]
     };
     let mut out = io::stdout().lock();
@@ -114,25 +114,11 @@ fn read_stdin_colors(model: Model) -> Result<Vec<(String, [f64; 3])>, CliError> 
         if text.is_empty() || text.starts_with('#') {
             continue;
         }
-        let words: Vec<&str> = text.split(|c: char| c == ',' || c.is_whitespace()).filter(|w| !w.is_empty()).collect();
-        let c = parse_components(&words, model)
+        let c = parse_components(text, model)
             .map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
         colors.push((format!("standard input line {line_no}"), c));
     }
     Ok(colors)
-}
-
-/// Three numbers, range-checked for `model`.
-fn parse_components(words: &[&str], model: Model) -> Result<[f64; 3], String> {
-    if words.len() != 3 {
-        return Err(format!("expected 3 numbers ({model} components), got {}: '{}'", words.len(), words.join(" ")));
-    }
-    let mut c = [0.0; 3];
-    for (x, w) in c.iter_mut().zip(words) {
-        *x = w.parse().map_err(|_| format!("'{w}' is not a number"))?;
-    }
-    model.check(c).map_err(|e| e.to_string())?;
-    Ok(c)
 }
 
 /// A color outside the RGB cube is kept as computed and reported, or

@@ -32,6 +32,21 @@ pub enum LiteralError {
     Range { text: String, source: RangeError },
 }
 
+/// Parses one color of `lumina color convert`'s input: three numbers
+/// separated by spaces or commas, range-checked for `model`.
+pub fn parse_components(text: &str, model: Model) -> Result<[f64; 3], String> {
+    let words: Vec<&str> = text.split(|c: char| c == ',' || c.is_whitespace()).filter(|w| !w.is_empty()).collect();
+    if words.len() != 3 {
+        return Err(format!("expected 3 numbers ({model} components), got {}: '{}'", words.len(), words.join(" ")));
+    }
+    let mut c = [0.0; 3];
+    for (x, w) in c.iter_mut().zip(&words) {
+        *x = w.parse().map_err(|_| format!("'{w}' is not a number"))?;
+    }
+    model.check(c).map_err(|e| e.to_string())?;
+    Ok(c)
+}
+
 /// Parses `MODEL:a,b,c` or `#rgb` / `#rrggbb`, checking the ranges of the
 /// model ([`Model::check`]).
 pub fn parse_literal(text: &str) -> Result<ColorLiteral, LiteralError> {

@@ -50,7 +50,7 @@ pub use cmy::Cmy;
 pub use hls::Hls;
 pub use hsv::Hsv;
 pub use hue::{HueMethod, wrap_degrees};
-pub use literal::{ColorLiteral, LiteralError, parse_literal};
+pub use literal::{ColorLiteral, LiteralError, parse_components, parse_literal};
 pub use mix::mix;
 pub use model::{Model, RangeError};
 pub use oklab::{Oklab, Oklch};

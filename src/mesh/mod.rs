@@ -18,7 +18,7 @@ mod text;
 
 pub use error::MeshError;
 pub use normals::{NormalWeighting, computed_normals};
-pub use read::io_reason;
+pub use read::{inflate, io_reason};
 
 use crate::lighting::MaterialPatch;
 use glam::DVec3;
@@ -86,13 +86,24 @@ pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> 
         return Err(MeshError::at(path, "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)"));
     };
     let bytes = read::read_file(path, gz)?;
+    parse(format, path, &bytes, warnings)
+}
+
+/// Parses a mesh file's (inflated) bytes; `path` names it in messages and
+/// anchors an OBJ's `mtllib`.
+pub fn parse(format: MeshFormat, path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
     let mesh = match format {
-        MeshFormat::Obj => obj::parse(path, &bytes, warnings)?,
-        MeshFormat::Ply => ply::parse(path, &bytes)?,
-        MeshFormat::Stl => stl::parse(path, &bytes)?,
+        MeshFormat::Obj => obj::parse(path, bytes, warnings)?,
+        MeshFormat::Ply => ply::parse(path, bytes)?,
+        MeshFormat::Stl => stl::parse(path, bytes)?,
     };
     mesh.check(path)?;
     Ok(mesh)
+}
+
+/// Parses the text of an MTL material library.
+pub fn parse_mtl(path: &Path, bytes: &[u8]) -> Result<std::collections::HashMap<String, MaterialPatch>, MeshError> {
+    mtl::parse(path, bytes)
 }
 
 impl Mesh {

@@ -17,7 +17,7 @@ pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
     let mut bytes = Vec::new();
     let result = if gz {
         // The gzip trailer holds the inflated size modulo 2^32: only a hint.
-        MultiGzDecoder::new(file).take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)
+        inflate_into(file, MAX_FILE_BYTES, &mut bytes)
     } else {
         if size > MAX_FILE_BYTES {
             return Err(MeshError::at(path, too_large()));
@@ -35,6 +35,23 @@ pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
         return Err(MeshError::at(path, too_large()));
     }
     Ok(bytes)
+}
+
+/// Inflates gzip data (members one after another) into `out`, reading at
+/// most `limit + 1` inflated bytes, so that a bomb cannot exhaust memory.
+fn inflate_into(input: impl Read, limit: u64, out: &mut Vec<u8>) -> std::io::Result<usize> {
+    MultiGzDecoder::new(input).take(limit + 1).read_to_end(out)
+}
+
+/// Inflates gzip bytes held in memory, refusing more than `limit` inflated
+/// bytes.
+pub fn inflate(bytes: &[u8], limit: u64) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    inflate_into(bytes, limit, &mut out).map_err(|e| format!("cannot inflate gzip data: {}", io_reason(&e)))?;
+    if out.len() as u64 > limit {
+        return Err(format!("inflates to more than {limit} bytes"));
+    }
+    Ok(out)
 }
 
 fn too_large() -> String {
