@@ -178,7 +178,13 @@ pub fn pipeline(data: &[u8]) {
             },
         };
         let position = Some(f.vec3()).filter(|_| !matches!(kind, LightKind::Directional { .. }));
-        let light = Light { kind, ambient: Color::splat(0.1), diffuse: Color::WHITE, specular: Color::WHITE, attenuation: [1.0, f.next().abs(), 0.0] };
+        let light = Light {
+            kind,
+            ambient: Color::splat(0.1),
+            diffuse: Color::WHITE,
+            specular: Color::WHITE,
+            attenuation: [1.0, f.next().abs(), 0.0],
+        };
         scene.lights.push(SceneLight { light, position });
     }
     let n = (f.byte() as usize % 24) + 1;
@@ -195,7 +201,8 @@ pub fn pipeline(data: &[u8]) {
     };
     let meshes = HashMap::from([(scene.objects[0].mesh.clone(), mesh)]);
     let Ok(frame) = Frame::new(&scene, &meshes) else { return };
-    let (Ok(reference), Ok(tiled)) = (frame.draw_with(Rasterizer::Reference), frame.draw_with(Rasterizer::Tiled)) else {
+    let (Ok(reference), Ok(tiled)) = (frame.draw_with(Rasterizer::Reference), frame.draw_with(Rasterizer::Tiled))
+    else {
         return;
     };
     for (a, b) in reference.depth.iter().zip(&tiled.depth) {

@@ -114,8 +114,8 @@ fn read_stdin_colors(model: Model) -> Result<Vec<(String, [f64; 3])>, CliError> 
         if text.is_empty() || text.starts_with('#') {
             continue;
         }
-        let c = parse_components(text, model)
-            .map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
+        let c =
+            parse_components(text, model).map_err(|e| CliError::msg(format!("standard input line {line_no}: {e}")))?;
         colors.push((format!("standard input line {line_no}"), c));
     }
     Ok(colors)
