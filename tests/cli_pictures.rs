@@ -2,20 +2,11 @@
 //! write, checked against plain renders, and their bad arguments.
 
 mod common;
-use common::{folder, lumina};
+use common::{folder, lumina, read_png};
 use std::path::{Path, PathBuf};
 
 fn example(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name).to_str().unwrap().to_string()
-}
-
-fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    (info.width, info.height, buf)
 }
 
 fn px(img: &(u32, u32, Vec<u8>), x: u32, y: u32) -> [u8; 3] {

@@ -30,11 +30,8 @@ fn assert_nothing_written(dir: &Path, inputs: &[&str]) {
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let reader = decoder.read_info().unwrap();
-    let info = reader.info();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    (info.width, info.height)
+    let (w, h, _) = common::read_png(path);
+    (w, h)
 }
 
 #[test]

@@ -15,10 +15,7 @@ pub(super) fn parse_file(path: &Path) -> Result<HashMap<String, MaterialPatch>, 
 pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<HashMap<String, MaterialPatch>, MeshError> {
     let mut out: HashMap<String, MaterialPatch> = HashMap::new();
     let mut current: Option<String> = None;
-    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
-        let line = i + 1;
-        let raw = raw.split(|&b| b == b'#').next().unwrap_or_default();
-        let text = String::from_utf8_lossy(raw);
+    for (line, text) in text::statements(bytes) {
         let mut words = text.split_ascii_whitespace();
         let Some(op) = words.next() else { continue };
         let fail = |reason: String| MeshError::at_line(path, line, reason);

@@ -21,10 +21,7 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     let mut current = NO_MATERIAL;
     let mut corners: Vec<(u32, u32)> = Vec::new();
 
-    for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
-        let line = i + 1;
-        let raw = raw.split(|&b| b == b'#').next().unwrap_or_default();
-        let text = String::from_utf8_lossy(raw);
+    for (line, text) in text::statements(bytes) {
         let mut words = text.split_ascii_whitespace();
         let Some(op) = words.next() else { continue };
         let fail = |reason: String| MeshError::at_line(path, line, reason);

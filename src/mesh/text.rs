@@ -1,5 +1,14 @@
 //! Small helpers for the text formats: numbers and whitespace tokens.
 
+/// The lines of an OBJ or MTL file with their 1-based numbers, each cut at
+/// its `#` comment (invalid UTF-8 replaced).
+pub(super) fn statements(bytes: &[u8]) -> impl Iterator<Item = (usize, std::borrow::Cow<'_, str>)> {
+    bytes.split(|&b| b == b'\n').enumerate().map(|(i, raw)| {
+        let raw = raw.split(|&b| b == b'#').next().unwrap_or_default();
+        (i + 1, String::from_utf8_lossy(raw))
+    })
+}
+
 /// Parses a decimal number as OBJ, MTL, PLY and STL write them.
 pub(super) fn number(word: &[u8]) -> Option<f64> {
     std::str::from_utf8(word).ok()?.parse().ok()

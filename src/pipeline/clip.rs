@@ -61,16 +61,7 @@ pub fn planes(viewport: (u32, u32)) -> [Plane; 6] {
 /// changes nothing. (On the near and far planes the attributes are linear in
 /// clip space, as the reference renderer's geometry shader makes them.)
 pub fn clip_triangle(v: [Vec4; 3], screen_linear: bool, viewport: (u32, u32), mut emit: impl FnMut([ClipVertex; 3])) {
-    let gx = GUARD_BAND_PX / viewport.0 as f32;
-    let gy = GUARD_BAND_PX / viewport.1 as f32;
-    let planes = [
-        Plane { eq: Vec4::new(0.0, 0.0, 1.0, 1.0), guard: false },
-        Plane { eq: Vec4::new(0.0, 0.0, -1.0, 1.0), guard: false },
-        Plane { eq: Vec4::new(1.0, 0.0, 0.0, gx), guard: true },
-        Plane { eq: Vec4::new(-1.0, 0.0, 0.0, gx), guard: true },
-        Plane { eq: Vec4::new(0.0, 1.0, 0.0, gy), guard: true },
-        Plane { eq: Vec4::new(0.0, -1.0, 0.0, gy), guard: true },
-    ];
+    let planes = planes(viewport);
     let corners = [Vec3::X, Vec3::Y, Vec3::Z];
     let mut poly = [ClipVertex { clip: Vec4::ZERO, bary: Vec3::ZERO }; MAX_CLIPPED + 3];
     for k in 0..3 {

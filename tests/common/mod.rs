@@ -95,3 +95,15 @@ pub fn draw(dir: &std::path::Path) -> lumina::framebuffer::Framebuffer {
     }
     lumina::pipeline::Frame::new(&scene, &meshes).unwrap().draw().unwrap()
 }
+
+/// A PNG's width, height and RGB bytes (it must be 8-bit RGB, as lumina
+/// writes).
+pub fn read_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    assert_eq!(reader.info().color_type, png::ColorType::Rgb, "{}", path.display());
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
