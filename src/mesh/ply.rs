@@ -146,7 +146,9 @@ trait Values {
     /// A list length.
     fn length(&mut self, ty: Scalar) -> Result<usize, MeshError> {
         let n = self.scalar(ty)?;
-        if n < 0.0 || n.fract() != 0.0 {
+        // A whole number that fits: the cast saturates and maps NaN to 0,
+        // so anything else fails the round trip.
+        if (n as u32) as f64 != n {
             return Err(self.error(format!("invalid list length {n}")));
         }
         Ok(n as usize)
@@ -287,7 +289,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
                     corners.clear();
                     read_record(element, r, &mut values, |k, v| {
                         if k == list {
-                            if v < 0.0 || v.fract() != 0.0 || v >= vertex_count as f64 {
+                            if (v as u32) as f64 != v || v >= vertex_count as f64 {
                                 return Err(format!(
                                     "face {}: vertex index {v} out of range ({vertex_count} vertices)",
                                     face + 1
