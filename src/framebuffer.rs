@@ -80,7 +80,8 @@ pub fn quantize(v: f64, gamma: Gamma) -> u8 {
         Gamma::Linear => v,
         Gamma::Srgb => srgb_encode(v),
     };
-    (255.0 * v + 0.5).floor() as u8
+    // v is in 0..=1, so truncation is the floor (and needs no libm call).
+    (255.0 * v + 0.5) as u8
 }
 
 #[cfg(test)]

@@ -119,7 +119,13 @@ impl WinVertex {
         let x = (c.x * inv_w) * hw + hw;
         let y = -(c.y * inv_w) * hh + hh;
         let z = (c.z * inv_w) * 0.5 + 0.5;
-        let fixed = |v: f32| (v * ONE as f32).round() as i32;
+        // Round half away from zero, as f32::round does, but without its
+        // libm call (x86-64's baseline has no rounding instruction): the sum
+        // is exact in f64.
+        let fixed = |v: f32| {
+            let x = f64::from(v * ONE as f32);
+            (x + 0.5f64.copysign(x)) as i32
+        };
         WinVertex { x: fixed(x), y: fixed(y), z, inv_w }
     }
 }
