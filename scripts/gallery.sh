@@ -14,6 +14,9 @@ lumina=target/release/lumina
 out=docs/gallery
 mkdir -p "$out"
 
+# The README's picture.
+"$lumina" render examples/bunny.toml -o docs/bunny.png
+
 # Flat shows its facets, Gouraud smooths them but blurs the highlight, Phong keeps it.
 "$lumina" compare examples/teapot.toml -o "$out/teapot_compare.png" --zoom 195,165,70,52
 "$lumina" compare examples/teapot.toml -o "$out/teapot_interpolation.png" \
