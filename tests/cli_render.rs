@@ -298,3 +298,54 @@ fn ctrl_c_during_a_render_leaves_no_file() {
     assert_eq!(result.status.code(), Some(130), "{}", String::from_utf8_lossy(&result.stderr));
     assert_nothing_written(dir.path(), &[]);
 }
+
+#[test]
+fn debug_pixel_explains_the_pixel_the_reference_path_writes() {
+    let dir = folder(&[]);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for (scene, shading, (x, y)) in [
+        ("teapot.toml", "gouraud", (160, 100)),
+        ("bunny.toml", "phong", (150, 120)),
+        ("dragon.toml", "flat", (200, 150)),
+    ] {
+        let out = dir.path().join("ref.png");
+        let r = lumina(&[
+            "render",
+            root.join(scene).to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "320x240",
+            "--samples",
+            "1",
+            "--shading",
+            shading,
+            "--rasterizer",
+            "reference",
+            "--debug-pixel",
+            &format!("{x},{y}"),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert!(r.stdout.contains(&format!("{shading}:")), "{}", r.stdout);
+        assert!(
+            r.stdout.contains("light 1 (directional)") && r.stdout.contains("sum, before clamping"),
+            "{}",
+            r.stdout
+        );
+        let last = r.stdout.lines().find(|l| l.contains("written as 8 bits")).expect("the 8-bit value");
+        let bytes: Vec<u8> = last.split_whitespace().rev().take(3).map(|w| w.parse().unwrap()).collect();
+        let (w, _, rgb) = common::read_png(&out);
+        let i = ((y * w + x) * 3) as usize;
+        assert_eq!(bytes.iter().rev().copied().collect::<Vec<_>>(), rgb[i..i + 3].to_vec(), "{scene} {shading}");
+    }
+    let r = lumina(&[
+        "render",
+        root.join("teapot.toml").to_str().unwrap(),
+        "-o",
+        dir.path().join("x.png").to_str().unwrap(),
+        "--debug-pixel",
+        "2000,1",
+    ]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("outside"), "{}", r.stderr);
+}

@@ -3,6 +3,7 @@
 //! as one line on stderr and exit code 2.
 
 mod color;
+mod explain;
 mod pictures;
 mod render;
 

@@ -38,6 +38,10 @@ pub(super) struct RenderArgs {
     /// scanline rasterizer (the lecture's algorithm, one thread).
     #[arg(long, value_enum, default_value = "tiled")]
     rasterizer: RasterizerArg,
+    /// Explain one pixel: which triangle it shows, and every term of the
+    /// lighting equation there (printed to stdout).
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    debug_pixel: Option<(u32, u32)>,
     /// Print the time each stage took to stderr.
     #[arg(long)]
     timings: bool,
@@ -72,6 +76,12 @@ impl From<RasterizerArg> for Rasterizer {
 enum GammaArg {
     Linear,
     Srgb,
+}
+
+fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("'{s}' is not X,Y (two whole numbers)");
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    Ok((x.trim().parse().map_err(|_| bad())?, y.trim().parse().map_err(|_| bad())?))
 }
 
 pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -112,6 +122,15 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     let frame = Frame::new(&scene, &meshes)?;
     frame.check_memory(available_memory())?;
     clock.lap("place geometry");
+    if let Some((x, y)) = args.debug_pixel {
+        if x >= frame.image.width || y >= frame.image.height {
+            return Err(CliError::msg(format!(
+                "--debug-pixel {x},{y} is outside the {}×{} image",
+                frame.image.width, frame.image.height
+            )));
+        }
+        print!("{}", super::explain::debug_pixel(&frame, &scene, x, y));
+    }
     if let Some(n) = args.bench {
         bench(&frame, n, args.rasterizer.into())?;
         clock.lap("bench");

@@ -46,21 +46,49 @@ pub struct Environment {
 /// leaves emission and ambient terms only.
 #[must_use]
 pub fn shade(p: Vec3, n: Vec3, m: &Material, env: &Environment) -> Color {
+    shade_explained(p, n, m, env, &mut ())
+}
+
+/// Hears the terms of the lighting equation as [`shade_explained`]
+/// evaluates them; `--debug-pixel` prints them. Every method does nothing
+/// by default, and `()` hears nothing, so [`shade`] costs no more for it.
+pub trait Explain {
+    /// `e` and `a_m · A_global`, and the viewer direction `v`.
+    fn start(&mut self, _emission: Color, _global_ambient: Color, _v: Vec3) {}
+    /// Light `i`: the direction `l` toward it, `att · spot`, and what its
+    /// ambient, diffuse and specular terms add (reach included).
+    fn light(&mut self, _i: usize, _l: Vec3, _reach: f32, _ambient: Color, _diffuse: Color, _specular: Color) {}
+    /// The sum before it is clamped to `[0, 1]`.
+    fn total(&mut self, _unclamped: Color) {}
+}
+
+impl Explain for () {}
+
+/// [`shade`], telling `out` each term.
+pub fn shade_explained(p: Vec3, n: Vec3, m: &Material, env: &Environment, out: &mut impl Explain) -> Color {
     let v = env.viewer.direction_from(p);
     let mut color = m.emission + m.ambient * env.model.global_ambient;
-    for light in &env.lights {
+    out.start(m.emission, m.ambient * env.model.global_ambient, v);
+    for (i, light) in env.lights.iter().enumerate() {
         let (l, reach) = incidence(light, p, env.model.clamp_attenuation);
         if reach == 0.0 {
+            out.light(i, l, reach, Color::BLACK, Color::BLACK, Color::BLACK);
             continue;
         }
         let n_dot_l = n.dot(l);
-        let mut term = m.ambient * light.ambient + m.diffuse * light.diffuse * n_dot_l.max(0.0);
+        let ambient = m.ambient * light.ambient;
+        let diffuse = m.diffuse * light.diffuse * n_dot_l.max(0.0);
+        let mut term = ambient + diffuse;
+        let mut specular = Color::BLACK;
         if n_dot_l > 0.0 {
             let spec = specular_term(n, l, v, n_dot_l, m.shininess, env.model.specular);
-            term += m.specular * light.specular * spec;
+            specular = m.specular * light.specular * spec;
+            term += specular;
         }
+        out.light(i, l, reach, ambient * reach, diffuse * reach, specular * reach);
         color += term * reach;
     }
+    out.total(color);
     color.clamp01()
 }
 

@@ -12,7 +12,7 @@ mod material;
 mod wide;
 
 pub use color::Color;
-pub use equation::{Environment, Viewer, shade};
+pub use equation::{Environment, Explain, Viewer, shade, shade_explained};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
 pub use material::{Material, MaterialPatch};
 pub use wide::{ColorX8, MaterialX8, shade_x8};

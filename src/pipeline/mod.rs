@@ -15,6 +15,7 @@
 
 pub mod clip;
 pub mod geometry;
+pub mod probe;
 pub mod setup;
 pub mod shader;
 pub mod vertex;

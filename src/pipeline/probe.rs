@@ -1,0 +1,53 @@
+//! Which fragment a sample shows, found the way the reference path draws:
+//! every triangle in order, clipped, set up and culled the same way, with
+//! the same coverage rule and depth test, at one sample only.
+
+use super::Frame;
+use super::clip::clip_triangle;
+use super::setup::setup;
+use super::vertex;
+use crate::scene::{Cull, Interpolation};
+use glam::Vec3;
+
+/// The front-most fragment at a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Probe {
+    pub object: usize,
+    pub triangle: usize,
+    /// Barycentric coordinates in the original triangle.
+    pub bary: Vec3,
+    pub front: bool,
+    pub depth: f32,
+}
+
+impl Frame {
+    /// The fragment that wins sample (x, y) of the sample grid, if any.
+    pub fn probe(&self, x: u32, y: u32) -> Option<Probe> {
+        let (w, h) = self.sample_grid();
+        let mut best: Option<Probe> = None;
+        for (o, g) in self.objects.iter().enumerate() {
+            let clip = vertex::clip_positions(g, self.clip_from_world);
+            let perspective = g.interpolation == Interpolation::Perspective;
+            for (t, tri) in g.triangles.iter().enumerate() {
+                clip_triangle(tri.map(|i| clip[i as usize]), !perspective, (w, h), |piece| {
+                    let Some(s) = setup(piece, w, h, perspective) else { return };
+                    let culled = match g.cull {
+                        Cull::None => false,
+                        Cull::Back => !s.front,
+                        Cull::Front => s.front,
+                    };
+                    let (x, y) = (i64::from(x), i64::from(y));
+                    if culled || !(s.x0..=s.x1).contains(&x) || !(s.y0..=s.y1).contains(&y) || !s.covers(x, y) {
+                        return;
+                    }
+                    let e = s.edges.map(|edge| edge.at(x, y));
+                    let depth = s.depth(e);
+                    if depth < best.map_or(1.0, |b| b.depth) {
+                        best = Some(Probe { object: o, triangle: t, bary: s.barycentrics(e), front: s.front, depth });
+                    }
+                });
+            }
+        }
+        best
+    }
+}
