@@ -287,7 +287,7 @@ fn ctrl_c_during_a_render_leaves_no_file() {
     let out = dir.path().join("out.png");
     let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dragon.toml");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"))
-        .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "3000x3000", "--samples", "4"])
+        .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "2000x2000", "--samples", "2"])
         .args(["--rasterizer", "reference"])
         .stderr(std::process::Stdio::piped())
         .spawn()
