@@ -292,7 +292,7 @@ fn ctrl_c_during_a_render_leaves_no_file() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(300));
+    std::thread::sleep(std::time::Duration::from_millis(150));
     assert!(std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
     let result = child.wait_with_output().unwrap();
     assert_eq!(result.status.code(), Some(130), "{}", String::from_utf8_lossy(&result.stderr));
