@@ -41,7 +41,7 @@ impl Frame {
                         return;
                     }
                     let e = s.edges.map(|edge| edge.at(x, y));
-                    let depth = s.depth(e);
+                    let depth = s.depth_at(x, y);
                     if depth < best.map_or(1.0, |b| b.depth) {
                         best = Some(Probe { object: o, triangle: t, bary: s.barycentrics(e), front: s.front, depth });
                     }

@@ -62,14 +62,32 @@ pub struct SetupTriangle {
     pub y0: i64,
     pub x1: i64,
     pub y1: i64,
-    /// The depth plane in terms of the edge functions:
-    /// z = z0 + E_1 · dz[0] + E_2 · dz[1] (window depth, 0..1).
-    pub z0: f64,
-    pub dz: [f64; 2],
+    /// Window depth (0..1) as a plane over the pixel grid.
+    pub depth: DepthPlane,
     /// How edge functions become barycentric coordinates.
     pub weights: Weights,
     /// Counter-clockwise on screen.
     pub front: bool,
+}
+
+/// Depth as a plane from the corner `(x0, y0)` of the triangle's bounds:
+/// `z(x, y) = (z + dzdx · (x - x0)) + dzdy · (y - y0)`, evaluated in f32 in
+/// exactly that order by both rasterizers (and on eight lanes by the fast
+/// one), so their depth tests see the same bits. The coefficients are
+/// computed in f64 from the exact edge functions, then rounded once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthPlane {
+    pub z: f32,
+    pub dzdx: f32,
+    pub dzdy: f32,
+}
+
+impl DepthPlane {
+    /// The depth `dx` columns and `dy` rows from the corner.
+    #[inline(always)]
+    pub fn at(&self, dx: f32, dy: f32) -> f32 {
+        (self.z + self.dzdx * dx) + self.dzdy * dy
+    }
 }
 
 /// What turns a fragment's edge functions into its barycentric coordinates
@@ -226,6 +244,12 @@ pub fn setup_window(
     perspective: bool,
 ) -> Option<SetupTriangle> {
     let f = Footprint::new(&win, width, height)?;
+    Some(setup_footprint(&f, win, bary, perspective))
+}
+
+/// The rest of [`setup_window`], for a triangle whose footprint is known.
+#[inline(always)]
+pub fn setup_footprint(f: &Footprint, win: [WinVertex; 3], bary: [Vec3; 3], perspective: bool) -> SetupTriangle {
     let mut z = win.map(|w| f64::from(w.z));
     let mut inv_w = win.map(|w| if perspective { w.inv_w } else { 1.0 });
     let mut bary = bary;
@@ -235,18 +259,26 @@ pub fn setup_window(
         bary.swap(1, 2);
     }
     let inv_area = 1.0 / f.area as f64;
-    Some(SetupTriangle {
-        edges: f.edges(),
+    let edges = f.edges();
+    // z = z_0 + E_1 (z_1 - z_0) / area + E_2 (z_2 - z_0) / area.
+    let dz = [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area];
+    let plane = |e1: f64, e2: f64| e1 * dz[0] + e2 * dz[1];
+    let depth = DepthPlane {
+        z: (z[0] + plane(edges[1].at(f.x0, f.y0) as f64, edges[2].at(f.x0, f.y0) as f64)) as f32,
+        dzdx: plane(edges[1].step_x as f64, edges[2].step_x as f64) as f32,
+        dzdy: plane(edges[1].step_y as f64, edges[2].step_y as f64) as f32,
+    };
+    SetupTriangle {
+        edges,
         area: f.area,
         x0: f.x0,
         y0: f.y0,
         x1: f.x1,
         y1: f.y1,
-        z0: z[0],
-        dz: [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area],
+        depth,
         weights: Weights { weight: inv_w.map(|w| f64::from(w) * inv_area), bary },
         front: f.front,
-    })
+    }
 }
 
 impl SetupTriangle {
@@ -256,20 +288,12 @@ impl SetupTriangle {
         self.edges.iter().all(|e| e.at(x, y) >= e.bias)
     }
 
-    /// The depth of the fragment whose edge functions are `e`: linear in
-    /// screen space, from the exact integer edge functions, so it does not
-    /// depend on the order pixels are visited in. Both rasterizers call
-    /// this, so their depth tests agree.
+    /// The depth of the fragment at the centre of pixel (x, y): the
+    /// [`DepthPlane`], which both rasterizers evaluate the same way, so
+    /// their depth tests agree.
     #[inline(always)]
-    pub fn depth(&self, e: [i64; 3]) -> f32 {
-        self.depth_f64(e.map(|v| v as f64))
-    }
-
-    /// [`Self::depth`] from edge functions held in f64 (exactly, see
-    /// [`crate::pipeline::clip::GUARD_BAND_PX`]).
-    #[inline(always)]
-    pub fn depth_f64(&self, e: [f64; 3]) -> f32 {
-        (self.z0 + e[1] * self.dz[0] + e[2] * self.dz[1]) as f32
+    pub fn depth_at(&self, x: i64, y: i64) -> f32 {
+        self.depth.at((x - self.x0) as f32, (y - self.y0) as f32)
     }
 
     /// The fragment's barycentric coordinates in the original triangle

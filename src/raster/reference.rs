@@ -30,8 +30,8 @@ pub fn draw(tri: &SetupTriangle, fb: &mut Framebuffer, mut shade: impl FnMut(Vec
         let first = y as usize * fb.width as usize;
         for x in x_left..=x_right {
             // ... divided by the area are the pixel's barycentric weights in
-            // screen space; depth is linear in them.
-            let z = tri.depth(e);
+            // screen space. Depth is a plane over the screen.
+            let z = tri.depth_at(x, y);
             let i = first + x as usize;
             if z < fb.depth[i] {
                 fb.depth[i] = z;

@@ -1,4 +1,5 @@
-//! Eight f32 lanes at once, for the fast path's shading.
+//! Eight lanes at once, for the fast path: f32 for shading and depth,
+//! i32 for coverage.
 //!
 //! `F32x8` is a plain `[f32; 8]` with element-wise operations written as
 //! index loops over the lanes, all `#[inline(always)]`. The compiler turns
@@ -14,9 +15,11 @@
 //! `needless_range_loop` allowance).
 #![allow(clippy::needless_range_loop)]
 
+mod int;
 mod math;
 mod vec3;
 
+pub use int::I32x8;
 pub use math::pow0_scalar;
 pub use vec3::Vec3x8;
 
@@ -239,12 +242,15 @@ pub fn has_avx2() -> bool {
 /// fast-math), so they produce the same bits; only the width differs.
 macro_rules! kernel {
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
+    };
+    ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
         $(#[$meta])*
-        $vis fn $name($($arg: $ty),*) {
+        $vis fn $name($($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx2")]
-                unsafe fn avx2($($arg: $ty),*) $body
+                unsafe fn avx2($($arg: $ty),*) -> $ret $body
                 if $crate::wide::has_avx2() {
                     // SAFETY: the CPU has AVX2, checked just above.
                     return unsafe { avx2($($arg),*) };

@@ -1,18 +1,18 @@
 //! Setup and binning: which triangles each tile must rasterize.
 
+use super::setup8::{self, Outcome};
+use super::triangle::{BIG, RasterTriangle, ShadingTriangle, records};
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
-use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_window};
+use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::{Cull, Interpolation};
+use crate::wide::{LANES, kernel};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
 /// Triangles per chunk of setup work. Fixed, so that binning (and so the
 /// image) does not depend on the number of threads.
 const CHUNK: usize = 16 * 1024;
-
-/// A bin entry with this bit set names a clipped piece of the chunk.
-pub(super) const PIECE: u32 = 1 << 31;
 
 /// The tile grid over the sample grid.
 #[derive(Clone, Copy, Debug)]
@@ -27,10 +27,10 @@ pub(crate) struct Grid {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TileRect {
     pub index: usize,
-    pub x0: i64,
-    pub y0: i64,
-    pub x1: i64,
-    pub y1: i64,
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
 }
 
 impl Grid {
@@ -38,58 +38,110 @@ impl Grid {
         Grid { width, height, tiles_x: (width as usize).div_ceil(TILE), tiles_y: (height as usize).div_ceil(TILE) }
     }
 
+    pub fn tiles(&self) -> usize {
+        self.tiles_x * self.tiles_y
+    }
+
     pub fn tile(&self, tx: usize, ty: usize) -> TileRect {
-        let (x0, y0) = ((tx * TILE) as i64, (ty * TILE) as i64);
+        let (x0, y0) = ((tx * TILE) as i32, (ty * TILE) as i32);
         TileRect {
             index: ty * self.tiles_x + tx,
             x0,
             y0,
-            x1: (x0 + TILE as i64).min(i64::from(self.width)),
-            y1: (y0 + TILE as i64).min(i64::from(self.height)),
+            x1: (x0 + TILE as i32).min(self.width as i32),
+            y1: (y0 + TILE as i32).min(self.height as i32),
         }
+    }
+
+    /// The tiles (inclusive ranges of columns and rows) a triangle's
+    /// bounds touch.
+    #[inline(always)]
+    fn tiles_of(&self, t: &RasterTriangle) -> ([usize; 2], [usize; 2]) {
+        let tile = |v: i32| v as usize / TILE;
+        ([tile(t.x0), tile(t.x1)], [tile(t.y0), tile(t.y1)])
     }
 }
 
-/// A triangle in a tile's bin: its window vertices, copied out of the
-/// vertex table, and what shading needs of it, so that rasterizing and
-/// shading a tile read its bin in order instead of gathering from all over
-/// the mesh.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Record {
-    /// Unused for a clipped piece.
-    pub win: [WinVertex; 3],
-    /// The triangle's index in its object, with [`PIECE`] set for a clipped
-    /// piece: then the rest is an index into the chunk's pieces.
-    pub triangle: u32,
-    pub vertices: [u32; 3],
-    pub material: u32,
-}
-
-/// A clipped piece of a triangle, set up.
-pub(super) struct Piece {
-    pub triangle: u32,
-    pub setup: SetupTriangle,
-}
-
-/// The binned triangles of one contiguous run of one object's triangles.
+/// The set-up and binned triangles of one contiguous run of one object's
+/// triangles.
+#[derive(Default)]
 pub(super) struct Chunk {
     pub object: usize,
-    pub perspective: bool,
-    /// Per tile, in draw order, the triangles whose bounds touch it.
-    pub bins: Vec<Vec<Record>>,
-    pub pieces: Vec<Piece>,
+    /// The bins: tile `t`'s triangles are `raster[offsets[t]..offsets[t + 1]]`,
+    /// in draw order. A triangle whose bounds touch several tiles is copied
+    /// into each: rasterizing a tile then streams through memory instead of
+    /// gathering records from all over the chunk (measured 1.9× faster on
+    /// the dragon).
+    pub raster: Vec<RasterTriangle>,
+    offsets: Vec<u32>,
+    /// Per triangle, in draw order, what shading reads.
+    pub shading: Vec<ShadingTriangle>,
+    /// Full setups of the triangles too large for i32 edge functions.
+    pub big: Vec<SetupTriangle>,
+    /// Clipped pieces: each corner's barycentric coordinates in its mesh
+    /// triangle.
+    pub pieces: Vec<[Vec3; 3]>,
 }
 
 impl Chunk {
-    /// The set-up triangle of a record, and its triangle index.
+    /// The range of `raster` binned into tile `t`.
     #[inline(always)]
-    pub fn setup(&self, r: &Record, grid: &Grid) -> Option<(u32, SetupTriangle)> {
-        if r.triangle & PIECE != 0 {
-            let piece = &self.pieces[(r.triangle & !PIECE) as usize];
-            return Some((piece.triangle, piece.setup));
+    pub fn bin(&self, t: usize) -> std::ops::Range<usize> {
+        self.offsets[t] as usize..self.offsets[t + 1] as usize
+    }
+
+    fn push(
+        &mut self,
+        unbinned: &mut Vec<RasterTriangle>,
+        s: SetupTriangle,
+        inv_w: [f32; 3],
+        vertices: [u32; 3],
+        material: u32,
+    ) {
+        let (raster, shading) =
+            records(&s, inv_w, vertices, material, self.shading.len() as u32, self.big.len() as u32);
+        if raster.shading & BIG != 0 {
+            self.big.push(s);
         }
-        let s = setup_window(r.win, [Vec3::X, Vec3::Y, Vec3::Z], grid.width, grid.height, self.perspective)?;
-        Some((r.triangle, s))
+        unbinned.push(raster);
+        self.shading.push(shading);
+    }
+
+    /// Sorts the raster records into the tiles their bounds touch (a
+    /// counting sort, keeping draw order within each tile).
+    fn bin_into_tiles(&mut self, unbinned: &[RasterTriangle], grid: &Grid) {
+        let offsets = &mut self.offsets;
+        offsets.clear();
+        offsets.resize(grid.tiles() + 1, 0);
+        for t in unbinned {
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
+            for ty in ty0..=ty1 {
+                for c in &mut offsets[ty * grid.tiles_x + tx0 + 1..=ty * grid.tiles_x + tx1 + 1] {
+                    *c += 1;
+                }
+            }
+        }
+        for i in 1..offsets.len() {
+            offsets[i] += offsets[i - 1];
+        }
+        let mut next = offsets.clone();
+        let total = offsets[grid.tiles()] as usize;
+        let binned = &mut self.raster;
+        binned.clear();
+        binned.reserve(total);
+        let spare = &mut binned.spare_capacity_mut()[..total];
+        for t in unbinned {
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
+            for ty in ty0..=ty1 {
+                for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
+                    spare[*n as usize].write(*t);
+                    *n += 1;
+                }
+            }
+        }
+        // SAFETY: each of the first `total` slots was written exactly once:
+        // over the loop, `next[k]` runs from offsets[k] to offsets[k + 1].
+        unsafe { binned.set_len(total) };
     }
 }
 
@@ -101,73 +153,141 @@ fn culled(cull: Cull, front: bool) -> bool {
     }
 }
 
-/// Appends `entry` to the bins of the tiles that the footprint touches.
-#[inline(always)]
-fn bin_into(bins: &mut [Vec<Record>], grid: &Grid, f: &Footprint, entry: Record) {
-    let (tx0, tx1) = (f.x0 as usize / TILE, f.x1 as usize / TILE);
-    let (ty0, ty1) = (f.y0 as usize / TILE, f.y1 as usize / TILE);
-    for ty in ty0..=ty1 {
-        for tx in tx0..=tx1 {
-            bins[ty * grid.tiles_x + tx].push(entry);
-        }
-    }
-}
-
-/// Sets up and bins every triangle of every object, in draw order.
-pub(super) fn bin_all(objects: &[ObjectVertices], grid: &Grid, clip_from_world: Mat4) -> Vec<Chunk> {
+/// Sets up and bins every triangle of every object, in draw order, into
+/// `chunks` (whose memory is reused: fresh pages cost more than the copy
+/// into them, 10 % of a dragon frame).
+pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid: &Grid, clip_from_world: Mat4) {
     let mut work = Vec::new();
     for (o, obj) in objects.iter().enumerate() {
         let n = obj.geometry.triangles.len();
         work.extend((0..n.div_ceil(CHUNK)).map(|c| (o, c * CHUNK..((c + 1) * CHUNK).min(n))));
     }
-    work.into_par_iter()
-        .map(|(o, range)| {
-            let obj = &objects[o];
-            let g = obj.geometry;
-            let perspective = g.interpolation == Interpolation::Perspective;
-            let mut chunk = Chunk {
-                object: o,
-                perspective,
-                bins: vec![Vec::new(); grid.tiles_x * grid.tiles_y],
-                pieces: Vec::new(),
-            };
-            for t in range {
-                let tri = g.triangles[t];
-                let v = tri.map(|i| obj.window[i as usize]);
-                let outside = [v[0].outside, v[1].outside, v[2].outside];
-                if outside[0] & outside[1] & outside[2] != 0 {
-                    continue;
-                }
-                if outside[0] | outside[1] | outside[2] == 0 {
-                    let win = [v[0].win, v[1].win, v[2].win];
-                    let Some(f) = Footprint::new(&win, grid.width, grid.height) else { continue };
-                    if !culled(g.cull, f.front) && f.may_cover_a_centre() {
-                        let record =
-                            Record { win, triangle: t as u32, vertices: tri, material: g.triangle_materials[t] };
-                        bin_into(&mut chunk.bins, grid, &f, record);
-                    }
-                    continue;
-                }
-                // The rare triangle that crosses the near or far plane or the
-                // guard band: clipped exactly as the reference path clips it.
-                let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
-                clip_triangle(clip, !perspective, (grid.width, grid.height), |piece| {
-                    let win = piece.map(|c| WinVertex::new(c.clip, grid.width, grid.height));
-                    let Some(f) = Footprint::new(&win, grid.width, grid.height) else { return };
-                    let Some(s) = setup(piece, grid.width, grid.height, perspective) else { return };
-                    if !culled(g.cull, f.front) && f.may_cover_a_centre() {
-                        let record = Record {
-                            win,
-                            triangle: PIECE | chunk.pieces.len() as u32,
-                            vertices: tri,
-                            material: g.triangle_materials[t],
-                        };
-                        bin_into(&mut chunk.bins, grid, &f, record);
-                        chunk.pieces.push(Piece { triangle: t as u32, setup: s });
-                    }
-                });
+    chunks.truncate(work.len());
+    chunks.resize_with(work.len(), Chunk::default);
+    thread_local! {
+        /// A worker's unbinned records, kept from chunk to chunk (and frame
+        /// to frame), so that they stay in cache.
+        static UNBINNED: std::cell::RefCell<Vec<RasterTriangle>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
+        UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, objects, o, range, grid, clip_from_world))
+    });
+}
+
+kernel! {
+    /// Sets up and bins one chunk: the triangles `range` of object `o`.
+    fn set_up_chunk(
+        chunk: &mut Chunk,
+        unbinned: &mut Vec<RasterTriangle>,
+        objects: &[ObjectVertices],
+        o: usize,
+        range: std::ops::Range<usize>,
+        grid: &Grid,
+        clip_from_world: Mat4,
+    ) {
+        set_up_chunk_body(chunk, unbinned, objects, o, range, grid, clip_from_world)
+    }
+}
+
+#[inline(always)]
+fn set_up_chunk_body(
+    chunk: &mut Chunk,
+    unbinned: &mut Vec<RasterTriangle>,
+    objects: &[ObjectVertices],
+    o: usize,
+    range: std::ops::Range<usize>,
+    grid: &Grid,
+    clip_from_world: Mat4,
+) {
+    let obj = &objects[o];
+    let g = obj.geometry;
+    let perspective = g.interpolation == Interpolation::Perspective;
+    chunk.object = o;
+    chunk.shading.clear();
+    chunk.shading.reserve(range.len());
+    chunk.big.clear();
+    chunk.pieces.clear();
+    unbinned.clear();
+    let mut corners = setup8::Corners::default();
+    let mut group = range.start;
+    while group < range.end {
+        let count = (range.end - group).min(LANES);
+        for i in 0..LANES {
+            let t = group + i.min(count - 1);
+            let tri = g.triangles[t];
+            let v = [obj.window[tri[0] as usize], obj.window[tri[1] as usize], obj.window[tri[2] as usize]];
+            for (k, v) in v.iter().enumerate() {
+                corners.x[k][i] = v.win.x;
+                corners.y[k][i] = v.win.y;
+                corners.z[k][i] = v.win.z;
+                corners.inv_w[k][i] = if perspective { v.win.inv_w } else { 1.0 };
             }
-            chunk
-        })
-        .collect()
+            corners.valid[i] = i < count && (v[0].outside | v[1].outside | v[2].outside) == 0;
+        }
+        let set = setup8::set_up(&corners, grid.width, grid.height, g.cull);
+        for i in 0..count {
+            let t = group + i;
+            match set.outcome[i] {
+                Outcome::Dropped => {}
+                Outcome::Kept => {
+                    let mut raster = set.raster[i];
+                    raster.shading = chunk.shading.len() as u32;
+                    unbinned.push(raster);
+                    chunk.shading.push(setup8::shading(&set, i, g.triangles[t], g.triangle_materials[t]));
+                }
+                Outcome::Scalar => set_up_one(chunk, unbinned, obj, t, grid, clip_from_world),
+            }
+        }
+        group += count;
+    }
+    chunk.bin_into_tiles(unbinned, grid);
+}
+
+/// The scalar setup of triangle `t`: a large one, or one that needs
+/// clipping (crossing the near or far plane or the guard band), clipped
+/// exactly as the reference path clips it.
+#[inline(never)]
+fn set_up_one(
+    chunk: &mut Chunk,
+    unbinned: &mut Vec<RasterTriangle>,
+    obj: &ObjectVertices,
+    t: usize,
+    grid: &Grid,
+    clip_from_world: Mat4,
+) {
+    let g = obj.geometry;
+    let perspective = g.interpolation == Interpolation::Perspective;
+    let (w, h) = (grid.width, grid.height);
+    let tri = g.triangles[t];
+    let material = g.triangle_materials[t];
+    let v = tri.map(|i| obj.window[i as usize]);
+    let outside = [v[0].outside, v[1].outside, v[2].outside];
+    if outside[0] & outside[1] & outside[2] != 0 {
+        return;
+    }
+    if outside[0] | outside[1] | outside[2] == 0 {
+        let win = [v[0].win, v[1].win, v[2].win];
+        let Some(f) = Footprint::new(&win, w, h) else { return };
+        if culled(g.cull, f.front) || !f.may_cover_a_centre() {
+            return;
+        }
+        let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
+        let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
+        chunk.push(unbinned, s, inv_w, tri, material);
+        return;
+    }
+    let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
+    clip_triangle(clip, !perspective, (w, h), |piece| {
+        let win = piece.map(|c| WinVertex::new(c.clip, w, h));
+        let Some(f) = Footprint::new(&win, w, h) else { return };
+        let Some(s) = setup(piece, w, h, perspective) else { return };
+        if culled(g.cull, f.front) || !f.may_cover_a_centre() {
+            return;
+        }
+        let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
+        let index = chunk.pieces.len() as u32;
+        chunk.pieces.push(piece.map(|c| c.bary));
+        chunk.push(unbinned, s, inv_w, tri, material);
+        chunk.shading.last_mut().expect("just pushed").piece = index;
+    });
 }

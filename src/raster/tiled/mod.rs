@@ -21,8 +21,10 @@
 //! shading at rasterization time would light each pixel about twice.
 
 mod bin;
+mod setup8;
 mod shade;
 mod tile;
+mod triangle;
 
 use crate::framebuffer::Framebuffer;
 use crate::lighting::{Color, Environment};
@@ -34,6 +36,13 @@ use rayon::prelude::*;
 
 /// Tile side in samples.
 pub const TILE: usize = 64;
+
+/// Memory the fast path keeps between frames drawn into one framebuffer:
+/// the bins.
+#[derive(Default)]
+pub struct Workspace {
+    chunks: Vec<bin::Chunk>,
+}
 
 /// One object's output of the vertex stage.
 pub(crate) struct ObjectVertices<'a> {
@@ -63,14 +72,15 @@ pub fn draw(
         })
         .collect();
     let grid = bin::Grid::new(w, h);
-    let chunks = bin::bin_all(&vertices, &grid, clip_from_world);
+    let mut chunks = std::mem::take(&mut fb.workspace.0.chunks);
+    bin::bin_all(&mut chunks, &vertices, &grid, clip_from_world);
     let band_samples = TILE * w as usize;
     fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
-        tile::Scratch::default,
-        |scratch, (band, (color, depth))| {
+        || (tile::Scratch::default(), Vec::new()),
+        |(scratch, resolved), (band, (color, depth))| {
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
-                tile::rasterize(scratch, &chunks, &grid, t);
+                tile::rasterize(scratch, &chunks, t);
                 let job = shade::TileJob {
                     scratch,
                     chunks: &chunks,
@@ -80,8 +90,9 @@ pub fn draw(
                     background,
                     tile: t,
                 };
-                shade::shade_tile(&job, color, depth);
+                shade::shade_tile(&job, resolved, color, depth);
             }
         },
     );
+    fb.workspace.0.chunks = chunks;
 }

@@ -1,6 +1,13 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
 //! equation on eight samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
+//!
+//! It runs in two steps. First each triangle that won a sample of the tile
+//! is *resolved*: its shading record and its vertices' attributes are
+//! gathered into a tile-local list, in a loop of independent loads that
+//! the processor overlaps (fetching them sample by sample instead stalled
+//! on each cache miss, 40 % of the shading time). Then each sample reads
+//! only its resolved triangle.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
@@ -21,12 +28,129 @@ pub(super) struct TileJob<'a> {
     pub tile: TileRect,
 }
 
-/// Samples waiting to be lit together, with normals not yet normalized.
+/// A drawn triangle with what its fragments interpolate, per corner of
+/// what was rasterized (the mesh triangle, or a clipped piece of it, whose
+/// corners' attributes are interpolated here).
+#[derive(Clone, Copy)]
+pub(super) struct Resolved {
+    x0: i32,
+    y0: i32,
+    /// Per corner, the plane of its unnormalized interpolation weight.
+    lambda: [[f32; 3]; 3],
+    /// Phong: positions and normals (facing the viewer as the two-sided
+    /// rule says). Gouraud: the lit colors in `a`. Flat: the centroid in
+    /// `a[0]` and the facet normal in `b[0]`.
+    a: [Vec3; 3],
+    b: [Vec3; 3],
+    object: u32,
+    material: u32,
+    shading: Shading,
+}
+
+impl Resolved {
+    /// The corners' barycentric weights at the centre of pixel (x, y).
+    #[inline(always)]
+    fn weights(&self, x: i32, y: i32) -> [f32; 3] {
+        let (dx, dy) = ((x - self.x0) as f32, (y - self.y0) as f32);
+        let l0 = (self.lambda[0][0] + self.lambda[0][1] * dx) + self.lambda[0][2] * dy;
+        let l1 = (self.lambda[1][0] + self.lambda[1][1] * dx) + self.lambda[1][2] * dy;
+        let l2 = (self.lambda[2][0] + self.lambda[2][1] * dx) + self.lambda[2][2] * dy;
+        let inv = 1.0 / (l0 + l1 + l2);
+        [l0 * inv, l1 * inv, l2 * inv]
+    }
+}
+
+#[inline(always)]
+fn blend(v: &[Vec3; 3], w: [f32; 3]) -> Vec3 {
+    v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
+}
+
+/// Asks for the cache line holding `v`, without waiting for it.
+#[inline(always)]
+fn prefetch<T>(v: &T) {
+    // SAFETY: SSE is part of x86-64's baseline, and a prefetch reads
+    // nothing: it is a hint, valid for any address.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((v as *const T).cast())
+    };
+}
+
+/// Gathers what the tile's drawn triangles need for shading, in `out`.
+fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
+    out.clear();
+    let env = job.env;
+    let drawn = &job.scratch.drawn;
+    let record = |i: usize| {
+        let d = drawn[i];
+        &job.chunks[d.chunk as usize].shading[d.triangle as usize]
+    };
+    for (i, d) in drawn.iter().enumerate() {
+        // Two stages ahead: the record, then (once it has arrived) its
+        // vertices' attributes.
+        if i + 16 < drawn.len() {
+            prefetch(record(i + 16));
+        }
+        if i + 8 < drawn.len() {
+            let ahead = record(i + 8);
+            let g = job.objects[job.chunks[drawn[i + 8].chunk as usize].object].geometry;
+            for v in ahead.vertices {
+                prefetch(&g.positions[v as usize]);
+                prefetch(&g.normals[v as usize]);
+            }
+        }
+        let chunk = &job.chunks[d.chunk as usize];
+        let tri = &chunk.shading[d.triangle as usize];
+        let obj = &job.objects[chunk.object];
+        let g = obj.geometry;
+        let v = tri.vertices.map(|v| v as usize);
+        // The rule for the back of a two-sided surface.
+        let back = !tri.front && env.model.two_sided;
+        let (mut a, mut b) = ([Vec3::ZERO; 3], [Vec3::ZERO; 3]);
+        match g.shading {
+            Shading::Flat => {
+                let [p, q, r] = v.map(|i| g.positions[i]);
+                let n = (q - p).cross(r - p).normalize_or_zero();
+                a[0] = (p + q + r) / 3.0;
+                b[0] = if back { -n } else { n };
+            }
+            Shading::Gouraud => {
+                let side = usize::from(!tri.front);
+                a = v.map(|i| Vec3::from_array(obj.colors[i][side].to_array()));
+            }
+            Shading::Phong => {
+                a = v.map(|i| g.positions[i]);
+                b = v.map(|i| if back { -g.normals[i] } else { g.normals[i] });
+            }
+        }
+        if tri.piece != super::triangle::NO_INDEX && g.shading != Shading::Flat {
+            // A clipped piece: its corners' attributes, interpolated in the
+            // mesh triangle.
+            let corners = &chunk.pieces[tri.piece as usize];
+            let at = |v: &[Vec3; 3], k: usize| blend(v, corners[k].to_array());
+            (a, b) = ([0, 1, 2].map(|k| at(&a, k)), [0, 1, 2].map(|k| at(&b, k)));
+        }
+        out.push(Resolved {
+            x0: tri.x0,
+            y0: tri.y0,
+            lambda: tri.lambda,
+            a,
+            b,
+            object: chunk.object as u32,
+            material: tri.material,
+            shading: g.shading,
+        });
+    }
+}
+
+/// Samples waiting to be lit together, with normals not yet normalized,
+/// kept lane by lane in the layout the lighting reads (copying whole
+/// vectors in at flush time stalled on store forwarding).
 struct Batch<'a> {
     count: usize,
     target: [usize; LANES],
-    p: [Vec3; LANES],
-    n: [Vec3; LANES],
+    p: Vec3x8,
+    n: Vec3x8,
     material: [&'a Material; LANES],
 }
 
@@ -43,8 +167,8 @@ impl<'a> Batch<'a> {
     ) {
         let k = self.count;
         self.target[k] = target;
-        self.p[k] = p;
-        self.n[k] = n;
+        (self.p.x.0[k], self.p.y.0[k], self.p.z.0[k]) = (p.x, p.y, p.z);
+        (self.n.x.0[k], self.n.y.0[k], self.n.z.0[k]) = (n.x, n.y, n.z);
         self.material[k] = material;
         self.count += 1;
         if self.count == LANES {
@@ -57,18 +181,21 @@ impl<'a> Batch<'a> {
         if self.count == 0 {
             return;
         }
-        // Unused lanes repeat the first sample and are not written.
-        let lane = |i: usize| if i < self.count { i } else { 0 };
-        let p = Vec3x8::from_lanes(&std::array::from_fn(|i| self.p[lane(i)]));
+        // Unused lanes repeat the first sample and are not written. No
+        // closures here: they would not inherit the kernel's target features.
+        let mut same = true;
+        for i in self.count..LANES {
+            (self.p.x.0[i], self.p.y.0[i], self.p.z.0[i]) = (self.p.x.0[0], self.p.y.0[0], self.p.z.0[0]);
+            (self.n.x.0[i], self.n.y.0[i], self.n.z.0[i]) = (self.n.x.0[0], self.n.y.0[0], self.n.z.0[0]);
+            self.material[i] = self.material[0];
+        }
+        for i in 1..LANES {
+            same &= std::ptr::eq(self.material[i], self.material[0]);
+        }
         // Phong's interpolated normals are renormalized here, eight at once.
-        let n = Vec3x8::from_lanes(&std::array::from_fn(|i| self.n[lane(i)])).normalize_or_zero();
-        let first = self.material[0];
-        let m = if (1..self.count).all(|i| std::ptr::eq(self.material[i], first)) {
-            MaterialX8::splat(first)
-        } else {
-            MaterialX8::from_lanes(&std::array::from_fn(|i| self.material[lane(i)]))
-        };
-        let lit = shade_x8(p, n, &m, env);
+        let n = self.n.normalize_or_zero();
+        let m = if same { MaterialX8::splat(self.material[0]) } else { MaterialX8::from_lanes(&self.material) };
+        let lit = shade_x8(self.p, n, &m, env);
         for i in 0..self.count {
             color[self.target[i]] = lit.lane(i);
         }
@@ -76,68 +203,50 @@ impl<'a> Batch<'a> {
     }
 }
 
-/// The two-sided rule, as the reference shaders apply it.
-#[inline(always)]
-fn facing(n: Vec3, front: bool, env: &Environment) -> Vec3 {
-    if front || !env.model.two_sided { n } else { -n }
-}
-
 kernel! {
     /// Shades tile `job.tile` into its band of the framebuffer (`color` and
-    /// `depth` start at the tile's first row).
-    pub(super) fn shade_tile(job: &TileJob, color: &mut [Color], depth: &mut [f32]) {
-        shade_tile_body(job, color, depth)
+    /// `depth` start at the tile's first row); `resolved` is scratch space.
+    pub(super) fn shade_tile(job: &TileJob, resolved: &mut Vec<Resolved>, color: &mut [Color], depth: &mut [f32]) {
+        shade_tile_body(job, resolved, color, depth)
     }
 }
 
 #[inline(always)]
-fn shade_tile_body(job: &TileJob, color: &mut [Color], depth: &mut [f32]) {
-    let TileJob { scratch, chunks, objects, env, grid, background, tile: t } = *job;
+fn shade_tile_body(job: &TileJob, resolved: &mut Vec<Resolved>, color: &mut [Color], depth: &mut [f32]) {
+    resolve(job, resolved);
+    let TileJob { scratch, objects, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
     let mut batch = Batch {
         count: 0,
         target: [0; LANES],
-        p: [Vec3::ZERO; LANES],
-        n: [Vec3::ZERO; LANES],
+        p: Vec3x8::splat(Vec3::ZERO),
+        n: Vec3x8::splat(Vec3::ZERO),
         material: [&placeholder; LANES],
     };
+    let samples = (t.x1 - t.x0) as usize;
     for y in t.y0..t.y1 {
         let row = (y - t.y0) as usize;
-        for x in t.x0..t.x1 {
-            let local = row * TILE + (x - t.x0) as usize;
-            let target = row * width + x as usize;
-            let id = scratch.visible[local];
-            depth[target] = scratch.depth[local];
+        let (local_row, target_row) = (row * TILE, row * width + t.x0 as usize);
+        depth[target_row..target_row + samples].copy_from_slice(&scratch.depth[local_row..local_row + samples]);
+        for i in 0..samples {
+            let target = target_row + i;
+            let id = scratch.visible[local_row + i];
             if id == NONE {
                 color[target] = background;
                 continue;
             }
-            let s = &scratch.drawn[id as usize];
-            let chunk = &chunks[s.chunk as usize];
-            let record = &chunk.bins[t.index][s.position as usize];
-            let obj = &objects[chunk.object];
-            let g = obj.geometry;
-            let tri = record.vertices;
-            let material = &g.materials[record.material as usize];
-            match g.shading {
-                Shading::Flat => {
-                    let [a, b, c] = tri.map(|i| g.positions[i as usize]);
-                    let n = facing((b - a).cross(c - a).normalize_or_zero(), s.front, env);
-                    batch.push(target, (a + b + c) / 3.0, n, material, env, color);
-                }
+            let r = &resolved[id as usize];
+            let material = &objects[r.object as usize].geometry.materials[r.material as usize];
+            match r.shading {
+                Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, color),
                 Shading::Gouraud => {
-                    let b = s.weights.barycentrics(s.edges.map(|e| e.at(x, y)));
-                    let side = usize::from(!s.front);
-                    let [c0, c1, c2] = tri.map(|i| obj.colors[i as usize][side]);
-                    color[target] = c0 * b.x + c1 * b.y + c2 * b.z;
+                    let c = blend(&r.a, r.weights(t.x0 + i as i32, y));
+                    color[target] = Color::new(c.x, c.y, c.z);
                 }
                 Shading::Phong => {
-                    let b = s.weights.barycentrics(s.edges.map(|e| e.at(x, y)));
-                    let [i, j, k] = tri.map(|v| v as usize);
-                    let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
-                    let n = g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z;
-                    batch.push(target, p, facing(n, s.front, env), material, env, color);
+                    let w = r.weights(t.x0 + i as i32, y);
+                    batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, color);
                 }
             }
         }

@@ -1,24 +1,25 @@
 //! Rasterizing one tile into its visibility buffer.
 
 use super::TILE;
-use super::bin::{Chunk, Grid, TileRect};
-use crate::pipeline::setup::{Edge, SetupTriangle, Weights};
+use super::bin::{Chunk, TileRect};
+use super::triangle::{BIG, RasterTriangle};
+use crate::pipeline::setup::SetupTriangle;
+use crate::wide::{F32x8, I32x8, LANES, kernel};
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
 
-/// A triangle that won a sample of the tile: what shading needs of its
-/// setup, and where its record is in the tile's bins.
+/// A triangle that won a sample of the tile: its chunk, and the index of
+/// its shading record there.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Drawn {
-    pub edges: [Edge; 3],
-    pub weights: Weights,
-    pub front: bool,
     pub chunk: u32,
-    pub position: u32,
+    pub triangle: u32,
 }
 
-/// A worker's tile-local buffers, reused from tile to tile.
+/// A worker's tile-local buffers, reused from tile to tile. Rows are
+/// `TILE` samples apart; one run of eight lanes may reach past the last
+/// sample, hence the padding.
 pub(super) struct Scratch {
     pub depth: Vec<f32>,
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
@@ -28,72 +29,112 @@ pub(super) struct Scratch {
 
 impl Default for Scratch {
     fn default() -> Self {
-        Scratch { depth: vec![1.0; TILE * TILE], visible: vec![NONE; TILE * TILE], drawn: Vec::new() }
+        Scratch { depth: vec![1.0; TILE * TILE + LANES], visible: vec![NONE; TILE * TILE + LANES], drawn: Vec::new() }
     }
 }
 
-/// Rasterizes the tile's triangles, in draw order, with a less-than depth
-/// test: afterwards `visible` names each sample's front-most triangle (the
-/// first drawn, on a tie), exactly as drawing them in order would leave it.
-pub(super) fn rasterize(scratch: &mut Scratch, chunks: &[Chunk], grid: &Grid, t: TileRect) {
+kernel! {
+    /// Rasterizes the tile's triangles, in draw order, with a less-than
+    /// depth test: afterwards `visible` names each sample's front-most
+    /// triangle (the first drawn, on a tie), exactly as drawing them in
+    /// order would leave it.
+    pub(super) fn rasterize(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
+        rasterize_body(scratch, chunks, t)
+    }
+}
+
+#[inline(always)]
+fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     scratch.depth.fill(1.0);
     scratch.visible.fill(NONE);
     scratch.drawn.clear();
     for (c, chunk) in chunks.iter().enumerate() {
-        for (position, record) in chunk.bins[t.index].iter().enumerate() {
-            let Some((_, setup)) = chunk.setup(record, grid) else { continue };
+        for i in chunk.bin(t.index) {
+            let tri = &chunk.raster[i];
             let id = scratch.drawn.len() as u32;
-            if rasterize_triangle(scratch, &setup, t, id) {
-                scratch.drawn.push(Drawn {
-                    edges: setup.edges,
-                    weights: setup.weights,
-                    front: setup.front,
-                    chunk: c as u32,
-                    position: position as u32,
-                });
+            let won = if tri.shading & BIG == 0 {
+                rasterize_small(scratch, tri, t, id)
+            } else {
+                rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
+            };
+            if won {
+                scratch.drawn.push(Drawn { chunk: c as u32, triangle: tri.shading & !BIG });
             }
         }
     }
 }
 
-/// Depth-tests the triangle's covered samples in the tile; returns whether
-/// it won any. Branch-free per sample: with triangles of a few pixels,
-/// coverage is a coin toss that no branch predictor gets right.
+/// The depth test of eight neighbouring samples starting at `local` in the
+/// tile, of which those in `covered` are covered. Returns whether any won.
 #[inline(always)]
-fn rasterize_triangle(scratch: &mut Scratch, s: &SetupTriangle, t: TileRect, id: u32) -> bool {
+fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
+    let depth: &mut [f32; LANES] = (&mut scratch.depth[local..local + LANES]).try_into().expect("eight lanes");
+    let visible: &mut [u32; LANES] = (&mut scratch.visible[local..local + LANES]).try_into().expect("eight lanes");
+    let old = F32x8(*depth);
+    let pass = covered & z.lt(old);
+    *depth = pass.select(z, old).0;
+    *visible = pass.select_u32([id; LANES], *visible);
+    pass.any()
+}
+
+/// A triangle whose edge functions fit in i32: eight centres of a row at a
+/// time, coverage from the edge functions stepped exactly.
+#[inline(always)]
+fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
-    let [b0, b1, b2] = s.edges.map(|e| e.bias as f64);
-    let steps = s.edges.map(|e| e.step_x as f64);
+    let mut won = false;
+    let columns = I32x8::IOTA + I32x8::splat(x0 - s.x0);
+    // No closures here: they would not inherit the kernel's target features.
+    let [sx0, sx1, sx2] = s.step_x;
+    let (mut e0, mut e1, mut e2) = (
+        columns * sx0 + I32x8::splat(s.e[0] + s.step_y[0] * (y0 - s.y0)),
+        columns * sx1 + I32x8::splat(s.e[1] + s.step_y[1] * (y0 - s.y0)),
+        columns * sx2 + I32x8::splat(s.e[2] + s.step_y[2] * (y0 - s.y0)),
+    );
+    let (sy0, sy1, sy2) = (I32x8::splat(s.step_y[0]), I32x8::splat(s.step_y[1]), I32x8::splat(s.step_y[2]));
+    let (bx0, bx1, bx2) = (I32x8::splat(sx0 * 8), I32x8::splat(sx1 * 8), I32x8::splat(sx2 * 8));
+    for y in y0..=y1 {
+        let dyf = (y - s.y0) as f32;
+        let (mut r0, mut r1, mut r2) = (e0, e1, e2);
+        let mut x = x0;
+        while x <= x1 {
+            let step = x - x0;
+            let inside = (r0 | r1 | r2).non_negative() & (I32x8::IOTA + I32x8::splat(step)).le(x1 - x0);
+            let dx = (columns + I32x8::splat(step)).to_f32();
+            let z = (F32x8::splat(s.depth.z) + dx * s.depth.dzdx) + F32x8::splat(s.depth.dzdy * dyf);
+            let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
+            won |= depth_test(scratch, local, inside, z, id);
+            r0 = r0 + bx0;
+            r1 = r1 + bx1;
+            r2 = r2 + bx2;
+            x += LANES as i32;
+        }
+        e0 = e0 + sy0;
+        e1 = e1 + sy1;
+        e2 = e2 + sy2;
+    }
+    won
+}
+
+/// A large triangle: each row's covered span solved exactly (in i64), then
+/// depth-tested eight samples at a time.
+#[inline(always)]
+fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangle, t: TileRect, id: u32) -> bool {
+    let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let mut won = false;
     for y in y0..=y1 {
-        // Narrow rows test each centre; wide rows solve for the span. Both
-        // are the coverage rule of SetupTriangle.
-        let (a, b) = if x1 - x0 < 8 {
-            (x0, x1)
-        } else {
-            let (a, b) = s.span(y);
-            (a.max(x0), b.min(x1))
-        };
-        if a > b {
-            continue;
-        }
-        // Exact: edge functions are integers below 2^53.
-        let mut e = s.edges.map(|edge| edge.at(a, y) as f64);
-        let first = (y - t.y0) as usize * TILE + (a - t.x0) as usize;
-        let last = first + (b - a) as usize;
-        let depth = &mut scratch.depth[first..=last];
-        let visible = &mut scratch.visible[first..=last];
-        for (d, v) in depth.iter_mut().zip(visible.iter_mut()) {
-            let covered = (e[0] >= b0) & (e[1] >= b1) & (e[2] >= b2);
-            let z = s.depth_f64(e);
-            let pass = covered & (z < *d);
-            *d = if pass { z } else { *d };
-            *v = if pass { id } else { *v };
-            won |= pass;
-            for k in 0..3 {
-                e[k] += steps[k];
-            }
+        let (a, b) = setup.span(i64::from(y));
+        let (a, b) = (a.max(i64::from(t.x0)) as i32, b.min(i64::from(t.x1) - 1) as i32);
+        let dyf = (y - s.y0) as f32;
+        let mut x = a;
+        while x <= b {
+            let inside = (I32x8::IOTA + I32x8::splat(x)).le(b);
+            let dx = (I32x8::IOTA + I32x8::splat(x - s.x0)).to_f32();
+            let z = (F32x8::splat(s.depth.z) + dx * s.depth.dzdx) + F32x8::splat(s.depth.dzdy * dyf);
+            let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
+            won |= depth_test(scratch, local, inside, z, id);
+            x += LANES as i32;
         }
     }
     won

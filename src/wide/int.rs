@@ -1,0 +1,112 @@
+//! Eight i32 lanes: exact edge functions, eight pixel centres at once.
+#![allow(clippy::needless_range_loop)]
+
+use super::{F32x8, LANES, M32x8};
+use std::ops::{Add, BitOr, Mul};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(32))]
+pub struct I32x8(pub [i32; LANES]);
+
+impl I32x8 {
+    /// 0, 1, …, 7: the lane offsets of eight neighbouring columns.
+    pub const IOTA: I32x8 = I32x8([0, 1, 2, 3, 4, 5, 6, 7]);
+
+    #[inline(always)]
+    pub fn splat(v: i32) -> Self {
+        I32x8([v; LANES])
+    }
+
+    /// Set where the lane is `>= 0`.
+    #[inline(always)]
+    pub fn non_negative(self) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] >= 0 { u32::MAX } else { 0 };
+        }
+        M32x8(m)
+    }
+
+    /// Set where the lane is `<= v`.
+    #[inline(always)]
+    pub fn le(self, v: i32) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] <= v { u32::MAX } else { 0 };
+        }
+        M32x8(m)
+    }
+
+    #[inline(always)]
+    pub fn to_f32(self) -> F32x8 {
+        let mut r = [0f32; LANES];
+        for i in 0..LANES {
+            r[i] = self.0[i] as f32;
+        }
+        F32x8(r)
+    }
+}
+
+impl Add for I32x8 {
+    type Output = I32x8;
+    /// Wrapping, like the machine's lanes; the rasterizer's ranges are
+    /// chosen so that it never wraps.
+    #[inline(always)]
+    fn add(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].wrapping_add(o.0[i]);
+        }
+        I32x8(r)
+    }
+}
+
+impl Mul<i32> for I32x8 {
+    type Output = I32x8;
+    #[inline(always)]
+    fn mul(self, k: i32) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].wrapping_mul(k);
+        }
+        I32x8(r)
+    }
+}
+
+impl BitOr for I32x8 {
+    type Output = I32x8;
+    #[inline(always)]
+    fn bitor(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] |= o.0[i];
+        }
+        I32x8(r)
+    }
+}
+
+impl M32x8 {
+    /// `a` where the mask is set, else `b`, for u32 lanes.
+    #[inline(always)]
+    pub fn select_u32(self, a: [u32; LANES], b: [u32; LANES]) -> [u32; LANES] {
+        let mut r = [0u32; LANES];
+        for i in 0..LANES {
+            r[i] = (a[i] & self.0[i]) | (b[i] & !self.0[i]);
+        }
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_tests_and_steps() {
+        let e = I32x8::splat(-3) + I32x8::IOTA * 2;
+        assert_eq!(e.0, [-3, -1, 1, 3, 5, 7, 9, 11]);
+        assert_eq!(e.non_negative().0.map(|m| m != 0), [false, false, true, true, true, true, true, true]);
+        assert!(!(e | I32x8::splat(i32::MIN)).non_negative().any());
+        assert_eq!(I32x8::IOTA.le(2).0.map(|m| m != 0), [true, true, true, false, false, false, false, false]);
+    }
+}
