@@ -120,6 +120,9 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     let meshes = load_meshes(&scene)?;
     clock.lap("load meshes");
     let frame = Frame::new(&scene, &meshes)?;
+    // The frame holds its own copy of the geometry: the meshes' memory is
+    // free for drawing.
+    drop(meshes);
     frame.check_memory(available_memory())?;
     clock.lap("place geometry");
     if let Some((x, y)) = args.debug_pixel {
