@@ -12,6 +12,7 @@ mod mtl;
 mod normals;
 mod obj;
 mod ply;
+mod ply_lines;
 mod read;
 mod stl;
 mod text;

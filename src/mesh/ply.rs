@@ -6,6 +6,10 @@
 //! against the bytes left before anything is allocated, so a header that
 //! declares 10^12 vertices is an error, not an allocation failure.
 //!
+//! An ASCII body with one record per line (as writers lay it out) is read
+//! in parallel by [`super::ply_lines`]; anything else, and every error, is
+//! read token by token here.
+//!
 //! Hand-written: the PLY crates either build a generic property map per
 //! element (several times slower on the 871k-triangle dragon) or do not
 //! bound counts before allocating.
@@ -22,7 +26,7 @@ enum Format {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Scalar {
+pub(super) enum Scalar {
     I8,
     U8,
     I16,
@@ -59,23 +63,23 @@ impl Scalar {
 }
 
 #[derive(Clone, Debug)]
-struct Property {
-    name: String,
+pub(super) struct Property {
+    pub name: String,
     /// For a list, the type of its length; the item type is `value`.
-    list: Option<Scalar>,
-    value: Scalar,
+    pub list: Option<Scalar>,
+    pub value: Scalar,
 }
 
 #[derive(Clone, Debug)]
-struct Element {
-    name: String,
-    count: u64,
-    properties: Vec<Property>,
+pub(super) struct Element {
+    pub name: String,
+    pub count: u64,
+    pub properties: Vec<Property>,
 }
 
-struct Header {
+pub(super) struct Header {
     format: Format,
-    elements: Vec<Element>,
+    pub elements: Vec<Element>,
     /// Byte offset of the body, and the line it starts on.
     body: usize,
     body_line: usize,
@@ -230,6 +234,9 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
     let body = &bytes[header.body..];
     match header.format {
         Format::Ascii => {
+            if let Some(b) = super::ply_lines::read(&header, body) {
+                return Ok(mesh_of(b.positions, b.normals, b.triangles));
+            }
             read_body(&header, &mut Ascii { path, tokens: Tokens::new(body, header.body_line), line: header.body_line })
         }
         Format::Binary { big_endian } => read_body(&header, &mut Binary { path, bytes: body, pos: 0, big_endian }),
@@ -316,12 +323,14 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
     if !header.elements.iter().any(|e| e.name == "vertex") {
         return Err(r.error("no vertex element".into()));
     }
-    mesh.triangle_materials = vec![NO_MATERIAL; mesh.triangles.len()];
-    if !normals.is_empty() {
-        let corners = mesh.triangles.clone();
-        mesh.normals = Some(FileNormals { normals, corners });
-    }
-    Ok(mesh)
+    Ok(mesh_of(mesh.positions, normals, mesh.triangles))
+}
+
+/// The mesh of a PLY body's vertices (with their normals, if any) and
+/// triangles.
+fn mesh_of(positions: Vec<DVec3>, normals: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Mesh {
+    let normals = (!normals.is_empty()).then(|| FileNormals { normals, corners: triangles.clone() });
+    Mesh { positions, triangle_materials: vec![NO_MATERIAL; triangles.len()], triangles, normals, ..Mesh::default() }
 }
 
 /// Reads one record: scalars into `values`, list items through `item`
@@ -364,6 +373,68 @@ mod tests {
         assert_eq!(m.positions.len(), 4);
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert!(m.normals.is_none());
+    }
+
+    /// The token reader alone, as the parallel line reader's fallback.
+    fn by_tokens(bytes: &[u8]) -> Mesh {
+        let header = parse_header(Path::new("t.ply"), bytes).unwrap();
+        let body = &bytes[header.body..];
+        let path = Path::new("t.ply");
+        read_body(&header, &mut Ascii { path, tokens: Tokens::new(body, header.body_line), line: header.body_line })
+            .unwrap()
+    }
+
+    /// A PLY of a `rows`×`rows` grid, with normals, an extra property per
+    /// vertex and per face, and quads.
+    fn grid(rows: usize) -> String {
+        let mut s = format!(
+            "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float confidence\nproperty float nx\nproperty float ny\nproperty float nz\nelement face {}\nproperty uchar flags\nproperty list uchar int vertex_indices\nend_header\n",
+            rows * rows,
+            (rows - 1) * (rows - 1)
+        );
+        for i in 0..rows * rows {
+            let (x, y) = (i % rows, i / rows);
+            s += &format!("{} {} -0.0{} 1 0 0.{} 1\n", x as f64 * 0.001, y as f64 * 0.0137, i % 97, i % 10);
+        }
+        for i in 0..(rows - 1) * (rows - 1) {
+            let (x, y) = (i % (rows - 1), i / (rows - 1));
+            let v = y * rows + x;
+            s += &format!("7 4 {} {} {} {}\n", v, v + 1, v + rows + 1, v + rows);
+        }
+        s
+    }
+
+    #[test]
+    fn parallel_lines_equal_the_token_reader() {
+        // Large enough for many pieces of parallel work.
+        let text = grid(160);
+        assert!(text.len() > 4 * 256 * 1024);
+        let fast = parse(Path::new("t.ply"), text.as_bytes()).unwrap();
+        let slow = by_tokens(text.as_bytes());
+        assert_eq!(fast.positions, slow.positions);
+        assert_eq!(fast.triangles, slow.triangles);
+        assert_eq!(fast.normals.as_ref().map(|n| &n.normals), slow.normals.as_ref().map(|n| &n.normals));
+        assert_eq!(fast.positions.len(), 160 * 160);
+        assert_eq!(fast.triangles.len(), 2 * 159 * 159);
+        // Without a final newline, too.
+        let trimmed = parse(Path::new("t.ply"), text.trim_end().as_bytes()).unwrap();
+        assert_eq!(trimmed.triangles, slow.triangles);
+    }
+
+    #[test]
+    fn records_not_one_per_line_fall_back_to_tokens() {
+        let text = grid(40);
+        let line_broken = text.replacen("\n7 4 ", "\n7\n4 ", 3);
+        let blank_line = text.replacen("\n7 4 ", "\n\n7 4 ", 1);
+        let two_per_line = text.replacen("1\n7 4 ", "1 7 4 ", 1) + "7 4 0 1 41 40\n";
+        let reference = by_tokens(text.as_bytes());
+        for variant in [line_broken, blank_line, two_per_line] {
+            let header = parse_header(Path::new("t.ply"), variant.as_bytes()).unwrap();
+            assert!(super::super::ply_lines::read(&header, &variant.as_bytes()[header.body..]).is_none());
+            let m = parse(Path::new("t.ply"), variant.as_bytes()).unwrap();
+            assert_eq!(m.positions, reference.positions);
+            assert_eq!(m.triangles.len(), reference.triangles.len());
+        }
     }
 
     #[test]

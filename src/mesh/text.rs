@@ -59,17 +59,38 @@ impl<'a> Tokens<'a> {
     }
 }
 
-/// Parses an unsigned decimal integer quickly (PLY indices); `None` if the
-/// token is anything else. Falls back to [`number`] for forms like `3.0`.
+/// Parses a number quickly where it is a plain decimal of at most 15
+/// digits (`-0.0503644`, `437645`: what PLY writers print), else with
+/// [`number`]. The fast case is Clinger's: the digits as an integer `w <
+/// 2^53` and the power `10^k` with `k <= 22` are exact in f64, so the one
+/// correctly rounded division `w / 10^k` is the correctly rounded value,
+/// the same bits as `str::parse` gives.
 pub(super) fn index(word: &[u8]) -> Option<f64> {
-    if word.is_empty() || word.len() > 18 || !word.iter().all(u8::is_ascii_digit) {
+    const POW10: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
+    let (negative, digits) = match word.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, word),
+    };
+    let (mut w, mut count, mut fraction, mut point) = (0u64, 0usize, 0usize, false);
+    for &b in digits {
+        match b {
+            b'0'..=b'9' => {
+                w = w * 10 + u64::from(b - b'0');
+                count += 1;
+                fraction += usize::from(point);
+            }
+            b'.' if !point => point = true,
+            _ => return number(word),
+        }
+        if count > 15 {
+            return number(word);
+        }
+    }
+    if count == 0 {
         return number(word);
     }
-    let mut v: u64 = 0;
-    for &d in word {
-        v = v * 10 + u64::from(d - b'0');
-    }
-    Some(v as f64)
+    let v = w as f64 / POW10[fraction];
+    Some(if negative { -v } else { v })
 }
 
 #[cfg(test)]
@@ -94,5 +115,33 @@ mod tests {
         assert_eq!(index(b"12345"), Some(12345.0));
         assert_eq!(index(b"3.0"), Some(3.0));
         assert_eq!(index(b"-1"), Some(-1.0));
+        assert_eq!(index(b"-0").map(f64::to_bits), Some((-0.0f64).to_bits()));
+        for odd in [&b"."[..], b"-", b"1..2", b"1e5", b"+3", b"0.1234567890123456789", b"nan"] {
+            assert_eq!(index(odd).map(f64::to_bits), number(odd).map(f64::to_bits), "{odd:?}");
+        }
+    }
+
+    /// The fast decimal path gives the bits `str::parse` gives.
+    #[test]
+    fn decimals_round_as_std_does() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..200_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let digits = (seed % 16) as usize + 1;
+            let point = (seed >> 8) as usize % (digits + 1);
+            let mut s = String::new();
+            if seed & (1 << 40) != 0 {
+                s.push('-');
+            }
+            for i in 0..digits {
+                if i == point && i > 0 {
+                    s.push('.');
+                }
+                s.push(char::from(b'0' + ((seed >> (12 + 3 * (i % 16))) % 10) as u8));
+            }
+            assert_eq!(index(s.as_bytes()).map(f64::to_bits), s.parse::<f64>().ok().map(f64::to_bits), "{s}");
+        }
     }
 }

@@ -6,6 +6,7 @@ use crate::lighting::{Material, MaterialPatch};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
 use crate::scene::{Cull, Interpolation, NormalsMode, Object, Scene, Shading};
 use glam::{DMat3, DVec3, Vec3};
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// One object's geometry in world space.
@@ -37,13 +38,18 @@ enum NormalSource {
 /// The world bounding box of every vertex of the mesh, referenced or not,
 /// placed by the object's transform (f64).
 pub fn world_bounds(object: &Object, mesh: &Mesh) -> (DVec3, DVec3) {
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for p in &mesh.positions {
-        let w = object.world_from_object.transform_point3(*p);
-        lo = lo.min(w);
-        hi = hi.max(w);
-    }
-    (lo, hi)
+    let empty = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    // Minimum and maximum are exact, so any split gives the same bounds.
+    mesh.positions
+        .par_iter()
+        .fold(
+            || empty,
+            |(lo, hi), p| {
+                let w = object.world_from_object.transform_point3(*p);
+                (lo.min(w), hi.max(w))
+            },
+        )
+        .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
 
 impl ObjectGeometry {
@@ -97,10 +103,12 @@ impl ObjectGeometry {
         let m = object.world_from_object;
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
         let normal = |n: DVec3| (normal_matrix * n.normalize_or_zero()).normalize_or_zero().as_vec3();
-        let positions =
-            keys.iter().map(|&(p, _, _)| (m.transform_point3(mesh.positions[p as usize]) - origin).as_vec3()).collect();
+        let positions = keys
+            .par_iter()
+            .map(|&(p, _, _)| (m.transform_point3(mesh.positions[p as usize]) - origin).as_vec3())
+            .collect();
         let normals = keys
-            .iter()
+            .par_iter()
             .map(|&(_, n, _)| match n {
                 NormalSource::Computed(p) => normal(computed[p as usize]),
                 NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
@@ -109,9 +117,9 @@ impl ObjectGeometry {
         ObjectGeometry {
             positions,
             normals,
-            vertex_materials: keys.iter().map(|k| k.2).collect(),
+            vertex_materials: keys.par_iter().map(|k| k.2).collect(),
             triangles,
-            triangle_materials: (0..mesh.triangles.len()).map(material_of).collect(),
+            triangle_materials: (0..mesh.triangles.len()).into_par_iter().map(material_of).collect(),
             materials,
             shading: object.shading,
             interpolation: object.interpolation,
