@@ -68,6 +68,12 @@ impl Framebuffer {
         Ok(Framebuffer { width, height, color, depth, workspace: Workspace::default() })
     }
 
+    /// How long the stages of the fast rasterizer's last frame into this
+    /// framebuffer took (zero if it has drawn none).
+    pub fn fast_path_stages(&self) -> crate::raster::tiled::Stages {
+        self.workspace.0.stages
+    }
+
     /// Every sample back to `background` and the far plane.
     pub fn clear(&mut self, background: Color) {
         self.color.fill(background);

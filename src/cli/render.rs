@@ -57,7 +57,7 @@ enum ShadingArg {
     Phong,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum RasterizerArg {
     Tiled,
     Reference,
@@ -135,11 +135,14 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         print!("{}", super::explain::debug_pixel(&frame, &scene, x, y));
     }
     if let Some(n) = args.bench {
-        bench(&frame, n, args.rasterizer.into())?;
+        bench(&frame, n, args.rasterizer.into(), args.timings)?;
         clock.lap("bench");
     }
     let framebuffer = frame.draw_with(args.rasterizer.into())?;
     clock.lap("draw");
+    if args.timings && args.rasterizer == RasterizerArg::Tiled {
+        print_stages(&framebuffer);
+    }
     let image = framebuffer.resolve(frame.image.samples, frame.image.gamma);
     clock.lap("resolve");
     output::write_png(&args.output, &image)?;
@@ -223,7 +226,20 @@ pub(super) fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>,
 }
 
 /// One warm-up frame, then `n` timed frames; prints the oracle's format.
-fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer) -> Result<(), CliError> {
+/// With `--timings`: the fast path's stages in the frame just drawn.
+fn print_stages(fb: &crate::framebuffer::Framebuffer) {
+    let s = fb.fast_path_stages();
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1000.0;
+    eprintln!(
+        "lumina:   vertex stage {:.1} ms, setup and binning {:.1} ms; rasterization {:.1} ms and shading {:.1} ms of processor time over the workers",
+        ms(s.vertex),
+        ms(s.setup_and_binning),
+        ms(s.rasterization),
+        ms(s.shading)
+    );
+}
+
+fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result<(), CliError> {
     // As a GL context keeps its framebuffer, frames after the first reuse it.
     let mut fb = frame.draw_with(rasterizer)?;
     let mut ms = Vec::with_capacity(n as usize);
@@ -244,6 +260,9 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer) -> Result<(), CliError> 
         frame.triangles(),
         u64::from(w) * u64::from(h)
     );
+    if timings && rasterizer == Rasterizer::Tiled {
+        print_stages(&fb);
+    }
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! Setup and binning: which triangles each tile must rasterize.
 
 use super::setup8::{self, Outcome};
-use super::triangle::{BIG, RasterTriangle, ShadingTriangle, records};
+use super::triangle::{BinnedTriangle, RasterTriangle, ShadingTriangle, records};
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
@@ -69,13 +69,14 @@ pub(super) struct Chunk {
     pub object: usize,
     /// The bins: tile `t`'s triangles are `raster[offsets[t]..offsets[t + 1]]`,
     /// in draw order. A triangle whose bounds touch several tiles is copied
-    /// into each: rasterizing a tile then streams through memory instead of
-    /// gathering records from all over the chunk (measured 1.9× faster on
-    /// the dragon).
+    /// into each: rasterizing and shading a tile then stream through memory
+    /// instead of gathering records from all over the chunk (measured on
+    /// the dragon: rasterization 1.9× faster, shading's gather of drawn
+    /// triangles 2× faster).
     pub raster: Vec<RasterTriangle>,
-    offsets: Vec<u32>,
-    /// Per triangle, in draw order, what shading reads.
+    /// The shading records, at the same positions as `raster`.
     pub shading: Vec<ShadingTriangle>,
+    offsets: Vec<u32>,
     /// Full setups of the triangles too large for i32 edge functions.
     pub big: Vec<SetupTriangle>,
     /// Clipped pieces: each corner's barycentric coordinates in its mesh
@@ -84,7 +85,7 @@ pub(super) struct Chunk {
 }
 
 impl Chunk {
-    /// The range of `raster` binned into tile `t`.
+    /// The range of `raster` (and `shading`) binned into tile `t`.
     #[inline(always)]
     pub fn bin(&self, t: usize) -> std::ops::Range<usize> {
         self.offsets[t] as usize..self.offsets[t + 1] as usize
@@ -92,29 +93,27 @@ impl Chunk {
 
     fn push(
         &mut self,
-        unbinned: &mut Vec<RasterTriangle>,
+        unbinned: &mut Vec<BinnedTriangle>,
         s: SetupTriangle,
         inv_w: [f32; 3],
         vertices: [u32; 3],
         material: u32,
     ) {
-        let (raster, shading) =
-            records(&s, inv_w, vertices, material, self.shading.len() as u32, self.big.len() as u32);
-        if raster.shading & BIG != 0 {
+        let t = records(&s, inv_w, vertices, material, self.big.len() as u32);
+        if t.raster.is_big() {
             self.big.push(s);
         }
-        unbinned.push(raster);
-        self.shading.push(shading);
+        unbinned.push(t);
     }
 
     /// Sorts the raster records into the tiles their bounds touch (a
     /// counting sort, keeping draw order within each tile).
-    fn bin_into_tiles(&mut self, unbinned: &[RasterTriangle], grid: &Grid) {
+    fn bin_into_tiles(&mut self, unbinned: &[BinnedTriangle], grid: &Grid) {
         let offsets = &mut self.offsets;
         offsets.clear();
         offsets.resize(grid.tiles() + 1, 0);
         for t in unbinned {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
             for ty in ty0..=ty1 {
                 for c in &mut offsets[ty * grid.tiles_x + tx0 + 1..=ty * grid.tiles_x + tx1 + 1] {
                     *c += 1;
@@ -126,22 +125,29 @@ impl Chunk {
         }
         let mut next = offsets.clone();
         let total = offsets[grid.tiles()] as usize;
-        let binned = &mut self.raster;
-        binned.clear();
-        binned.reserve(total);
-        let spare = &mut binned.spare_capacity_mut()[..total];
+        let (raster, shading) = (&mut self.raster, &mut self.shading);
+        raster.clear();
+        raster.reserve(total);
+        shading.clear();
+        shading.reserve(total);
+        let (raster_spare, shading_spare) =
+            (&mut raster.spare_capacity_mut()[..total], &mut shading.spare_capacity_mut()[..total]);
         for t in unbinned {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
             for ty in ty0..=ty1 {
                 for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
-                    spare[*n as usize].write(*t);
+                    raster_spare[*n as usize].write(t.raster);
+                    shading_spare[*n as usize].write(t.shading);
                     *n += 1;
                 }
             }
         }
         // SAFETY: each of the first `total` slots was written exactly once:
         // over the loop, `next[k]` runs from offsets[k] to offsets[k + 1].
-        unsafe { binned.set_len(total) };
+        unsafe {
+            raster.set_len(total);
+            shading.set_len(total);
+        }
     }
 }
 
@@ -167,7 +173,7 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
     thread_local! {
         /// A worker's unbinned records, kept from chunk to chunk (and frame
         /// to frame), so that they stay in cache.
-        static UNBINNED: std::cell::RefCell<Vec<RasterTriangle>> = const { std::cell::RefCell::new(Vec::new()) };
+        static UNBINNED: std::cell::RefCell<Vec<BinnedTriangle>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, objects, o, range, grid, clip_from_world))
@@ -178,7 +184,7 @@ kernel! {
     /// Sets up and bins one chunk: the triangles `range` of object `o`.
     fn set_up_chunk(
         chunk: &mut Chunk,
-        unbinned: &mut Vec<RasterTriangle>,
+        unbinned: &mut Vec<BinnedTriangle>,
         objects: &[ObjectVertices],
         o: usize,
         range: std::ops::Range<usize>,
@@ -192,7 +198,7 @@ kernel! {
 #[inline(always)]
 fn set_up_chunk_body(
     chunk: &mut Chunk,
-    unbinned: &mut Vec<RasterTriangle>,
+    unbinned: &mut Vec<BinnedTriangle>,
     objects: &[ObjectVertices],
     o: usize,
     range: std::ops::Range<usize>,
@@ -203,8 +209,6 @@ fn set_up_chunk_body(
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
     chunk.object = o;
-    chunk.shading.clear();
-    chunk.shading.reserve(range.len());
     chunk.big.clear();
     chunk.pieces.clear();
     unbinned.clear();
@@ -229,12 +233,10 @@ fn set_up_chunk_body(
             let t = group + i;
             match set.outcome[i] {
                 Outcome::Dropped => {}
-                Outcome::Kept => {
-                    let mut raster = set.raster[i];
-                    raster.shading = chunk.shading.len() as u32;
-                    unbinned.push(raster);
-                    chunk.shading.push(setup8::shading(&set, i, g.triangles[t], g.triangle_materials[t]));
-                }
+                Outcome::Kept => unbinned.push(BinnedTriangle {
+                    raster: set.raster[i],
+                    shading: setup8::shading(&set, i, g.triangles[t], g.triangle_materials[t]),
+                }),
                 Outcome::Scalar => set_up_one(chunk, unbinned, obj, t, grid, clip_from_world),
             }
         }
@@ -249,7 +251,7 @@ fn set_up_chunk_body(
 #[inline(never)]
 fn set_up_one(
     chunk: &mut Chunk,
-    unbinned: &mut Vec<RasterTriangle>,
+    unbinned: &mut Vec<BinnedTriangle>,
     obj: &ObjectVertices,
     t: usize,
     grid: &Grid,
@@ -288,6 +290,6 @@ fn set_up_one(
         let index = chunk.pieces.len() as u32;
         chunk.pieces.push(piece.map(|c| c.bary));
         chunk.push(unbinned, s, inv_w, tri, material);
-        chunk.shading.last_mut().expect("just pushed").piece = index;
+        unbinned.last_mut().expect("just pushed").shading.piece = index;
     });
 }

@@ -33,15 +33,29 @@ use crate::pipeline::vertex::{self, WindowVertex};
 use crate::scene::Shading;
 use glam::Mat4;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 /// Tile side in samples.
 pub const TILE: usize = 64;
 
-/// Memory the fast path keeps between frames drawn into one framebuffer:
-/// the bins.
+/// Memory the fast path keeps between frames drawn into one framebuffer
+/// (the bins), and how long the last frame's stages took.
 #[derive(Default)]
 pub struct Workspace {
     chunks: Vec<bin::Chunk>,
+    pub stages: Stages,
+}
+
+/// The last frame's stages. Rasterization and shading run per tile on all
+/// workers: their figures are summed over the workers (processor time),
+/// the others are wall time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Stages {
+    pub vertex: Duration,
+    pub setup_and_binning: Duration,
+    pub rasterization: Duration,
+    pub shading: Duration,
 }
 
 /// One object's output of the vertex stage.
@@ -63,6 +77,7 @@ pub fn draw(
     fb: &mut Framebuffer,
 ) {
     let (w, h) = (fb.width, fb.height);
+    let start = Instant::now();
     let vertices: Vec<ObjectVertices> = objects
         .iter()
         .map(|g| {
@@ -71,16 +86,21 @@ pub fn draw(
             ObjectVertices { geometry: g, window, colors }
         })
         .collect();
+    let vertex = start.elapsed();
     let grid = bin::Grid::new(w, h);
     let mut chunks = std::mem::take(&mut fb.workspace.0.chunks);
     bin::bin_all(&mut chunks, &vertices, &grid, clip_from_world);
+    let setup_and_binning = start.elapsed() - vertex;
+    let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let band_samples = TILE * w as usize;
     fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
         || (tile::Scratch::default(), Vec::new()),
         |(scratch, resolved), (band, (color, depth))| {
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
+                let t0 = Instant::now();
                 tile::rasterize(scratch, &chunks, t);
+                let t1 = Instant::now();
                 let job = shade::TileJob {
                     scratch,
                     chunks: &chunks,
@@ -91,8 +111,16 @@ pub fn draw(
                     tile: t,
                 };
                 shade::shade_tile(&job, resolved, color, depth);
+                raster_ns.fetch_add((t1 - t0).as_nanos() as u64, Ordering::Relaxed);
+                shade_ns.fetch_add(t1.elapsed().as_nanos() as u64, Ordering::Relaxed);
             }
         },
     );
     fb.workspace.0.chunks = chunks;
+    fb.workspace.0.stages = Stages {
+        vertex,
+        setup_and_binning,
+        rasterization: Duration::from_nanos(raster_ns.into_inner()),
+        shading: Duration::from_nanos(shade_ns.into_inner()),
+    };
 }

@@ -164,7 +164,6 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         step_x: [0; 3],
         step_y: [0; 3],
         depth: DepthPlane { z: 0.0, dzdx: 0.0, dzdy: 0.0 },
-        shading: 0,
     }; LANES];
     for i in 0..LANES {
         outcome[i] = if !c.valid[i] || !small[i] {
@@ -183,7 +182,6 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
             step_x: [step_x[0][i], step_x[1][i], step_x[2][i]],
             step_y: [step_y[0][i], step_y[1][i], step_y[2][i]],
             depth: depth[i],
-            shading: 0,
         };
     }
     Setup { outcome, raster, lambda, front }
@@ -258,8 +256,9 @@ mod tests {
                     continue;
                 };
                 let s = setup_footprint(&f, *w, [Vec3::X, Vec3::Y, Vec3::Z], true);
-                let (raster, shading) = records(&s, w.map(|v| v.inv_w), [0, 1, 2], 0, 0, 0);
-                if raster.shading & crate::raster::tiled::triangle::BIG != 0 {
+                let t = records(&s, w.map(|v| v.inv_w), [0, 1, 2], 0, 0);
+                let (raster, shading) = (t.raster, t.shading);
+                if raster.is_big() {
                     assert_eq!(outcome, Outcome::Scalar, "a large triangle goes to the scalar setup");
                     continue;
                 }

@@ -2,15 +2,15 @@
 
 use super::TILE;
 use super::bin::{Chunk, TileRect};
-use super::triangle::{BIG, RasterTriangle};
+use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
 use crate::wide::{F32x8, I32x8, LANES, kernel};
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
 
-/// A triangle that won a sample of the tile: its chunk, and the index of
-/// its shading record there.
+/// A triangle that won a sample of the tile: its chunk, and its position
+/// in the chunk's bins.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Drawn {
     pub chunk: u32,
@@ -52,13 +52,13 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
         for i in chunk.bin(t.index) {
             let tri = &chunk.raster[i];
             let id = scratch.drawn.len() as u32;
-            let won = if tri.shading & BIG == 0 {
-                rasterize_small(scratch, tri, t, id)
-            } else {
+            let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
+            } else {
+                rasterize_small(scratch, tri, t, id)
             };
             if won {
-                scratch.drawn.push(Drawn { chunk: c as u32, triangle: tri.shading & !BIG });
+                scratch.drawn.push(Drawn { chunk: c as u32, triangle: i as u32 });
             }
         }
     }

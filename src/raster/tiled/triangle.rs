@@ -1,6 +1,9 @@
-//! The fast path's triangle records, written once at binning: what
-//! rasterization reads (copied into each tile's bin) and what shading reads
-//! (kept once per triangle, for the triangles that win a sample).
+//! The fast path's triangle records, written once at setup and copied into
+//! the bins of the tiles a triangle touches: what rasterization reads (one
+//! cache line), and what shading reads for the triangles that win a sample,
+//! in a parallel array. Binned, both passes read a tile's triangles in
+//! order, from memory laid out in that order; apart, rasterization streams
+//! only the half it needs.
 
 use crate::pipeline::setup::{DepthPlane, ONE, SetupTriangle};
 
@@ -8,10 +11,6 @@ use crate::pipeline::setup::{DepthPlane, ONE, SetupTriangle};
 /// edge functions: within such a triangle's bounds every edge function
 /// relative to the bounds' corner is below `2 · 2^14 · 2^14 = 2^29`.
 pub(super) const SMALL_EXTENT: i64 = 1 << 14;
-
-/// [`RasterTriangle::shading`] bit: too large for i32 edge functions; its
-/// full setup is in the chunk's `big` list.
-pub(super) const BIG: u32 = 1 << 31;
 
 /// No index ([`ShadingTriangle::piece`]).
 pub(super) const NO_INDEX: u32 = u32::MAX;
@@ -25,25 +24,39 @@ pub(super) struct RasterTriangle {
     pub y0: i32,
     pub x1: i32,
     pub y1: i32,
-    /// Unless [`BIG`]: each edge function minus its bias at the centre of
-    /// pixel (x0, y0), so that a centre is covered where all three are
-    /// `>= 0`, and the edge functions' steps per column and per row. For a
-    /// [`BIG`] triangle, `e[0]` is the index of its full setup in the
-    /// chunk's `big` list.
+    /// Each edge function minus its bias at the centre of pixel (x0, y0),
+    /// so that a centre is covered where all three are `>= 0`, and the edge
+    /// functions' steps per column and per row: for a triangle small
+    /// enough for i32 edge functions. For a larger one (see
+    /// [`RasterTriangle::is_big`]) the steps are zero and `e[0]` is the
+    /// index of its full setup in the chunk's `big` list.
     pub e: [i32; 3],
     pub step_x: [i32; 3],
     pub step_y: [i32; 3],
     pub depth: DepthPlane,
-    /// Index of the triangle's [`ShadingTriangle`] in its chunk, with
-    /// [`BIG`] set for a large triangle.
-    pub shading: u32,
+}
+
+impl RasterTriangle {
+    /// Too large for i32 edge functions. (A triangle with area has no edge
+    /// whose steps are both zero, so zero steps can mark this.)
+    #[inline(always)]
+    pub fn is_big(&self) -> bool {
+        self.step_x[0] == 0 && self.step_y[0] == 0
+    }
+}
+
+/// A set-up triangle, both records.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BinnedTriangle {
+    pub raster: RasterTriangle,
+    pub shading: ShadingTriangle,
 }
 
 /// What shading a triangle's samples reads.
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
+#[repr(C)]
 pub(super) struct ShadingTriangle {
-    /// The pixel (x0, y0) the planes start from.
+    /// The pixel the planes start from.
     pub x0: i32,
     pub y0: i32,
     /// Per vertex of the mesh triangle (in its own order), the plane of its
@@ -61,9 +74,8 @@ pub(super) struct ShadingTriangle {
     pub piece: u32,
 }
 
-/// Both records of a set-up triangle (or clipped piece) whose shading
-/// record will be at `index` (and, if it is big, whose full setup will be
-/// at `big` in the chunk's list). `inv_w` is per corner in the order given to
+/// The record of a set-up triangle (or clipped piece), whose full setup, if
+/// it is big, will be at `big` in the chunk's list. `inv_w` is per corner in the order given to
 /// setup (1 for screen-linear interpolation).
 #[inline(always)]
 pub(super) fn records(
@@ -71,9 +83,8 @@ pub(super) fn records(
     inv_w: [f32; 3],
     vertices: [u32; 3],
     material: u32,
-    index: u32,
     big: u32,
-) -> (RasterTriangle, ShadingTriangle) {
+) -> BinnedTriangle {
     let (x0, y0) = (s.x0, s.y0);
     // The corners' extent: an edge's step_y is its dx times ONE, its
     // step_x its -dy times ONE.
@@ -90,7 +101,6 @@ pub(super) fn records(
         step_x: if small { s.edges.map(|edge| edge.step_x as i32) } else { [0; 3] },
         step_y: if small { s.edges.map(|edge| edge.step_y as i32) } else { [0; 3] },
         depth: s.depth,
-        shading: index | if small { 0 } else { BIG },
     };
     // Setup ordered the corners counter-clockwise (swapping 1 and 2 of a
     // front face); the weights go back to the given order.
@@ -102,5 +112,5 @@ pub(super) fn records(
     });
     let shading =
         ShadingTriangle { x0: x0 as i32, y0: y0 as i32, lambda, vertices, material, front: s.front, piece: NO_INDEX };
-    (raster, shading)
+    BinnedTriangle { raster, shading }
 }
