@@ -86,6 +86,13 @@ pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> 
     let Some((format, gz)) = MeshFormat::of(path) else {
         return Err(MeshError::at(path, "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)"));
     };
+    if format == MeshFormat::Ply && gz {
+        // Parsed while it is inflated (see ply_lines).
+        let file = std::io::BufReader::new(read::open(path)?);
+        let mesh = ply_lines::read_gz_streaming(path, file, read::MAX_FILE_BYTES, |bytes| ply::parse(path, bytes))?;
+        mesh.check(path)?;
+        return Ok(mesh);
+    }
     let bytes = read::read_file(path, gz)?;
     parse(format, path, &bytes, warnings)
 }

@@ -81,11 +81,17 @@ pub(super) struct Header {
     format: Format,
     pub elements: Vec<Element>,
     /// Byte offset of the body, and the line it starts on.
-    body: usize,
+    pub body: usize,
     body_line: usize,
 }
 
-fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header, MeshError> {
+impl Header {
+    pub(super) fn is_ascii(&self) -> bool {
+        self.format == Format::Ascii
+    }
+}
+
+pub(super) fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header, MeshError> {
     if !bytes.starts_with(b"ply") {
         return Err(MeshError::at(path, "not a PLY file (no 'ply' magic)"));
     }
@@ -328,7 +334,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
 
 /// The mesh of a PLY body's vertices (with their normals, if any) and
 /// triangles.
-fn mesh_of(positions: Vec<DVec3>, normals: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Mesh {
+pub(super) fn mesh_of(positions: Vec<DVec3>, normals: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Mesh {
     let normals = (!normals.is_empty()).then(|| FileNormals { normals, corners: triangles.clone() });
     Mesh { positions, triangle_materials: vec![NO_MATERIAL; triangles.len()], triangles, normals, ..Mesh::default() }
 }

@@ -5,6 +5,10 @@
 //! parsed in parallel and joined in order, so the mesh is the same whatever
 //! the number of threads.
 //!
+//! A gzipped file is parsed while it is inflated ([`read_gz_streaming`]):
+//! each piece of whole lines is parsed by a worker as soon as it is out of
+//! the decoder.
+//!
 //! Only the well-formed case is taken here: any line that is not exactly
 //! one record as the header describes (a record split over lines, a blank
 //! line, a bad number, an index out of range, too few lines) makes [`read`]
@@ -12,10 +16,15 @@
 //! file again and reports the problem with its line. Values are parsed by
 //! the same functions as there, so both readers give the same mesh.
 
-use super::ply::{Element, Header};
-use super::{fan, text};
+use super::ply::{Element, Header, mesh_of, parse_header};
+use super::read::io_reason;
+use super::{Mesh, MeshError, fan, text};
+use flate2::read::MultiGzDecoder;
 use glam::DVec3;
 use rayon::prelude::*;
+use std::io::Read;
+use std::path::Path;
+use std::sync::Arc;
 
 /// Bytes per piece of parallel work (about 10,000 lines of the dragon).
 const PIECE_BYTES: usize = 256 * 1024;
@@ -40,9 +49,10 @@ struct Layout<'a> {
     list: Option<usize>,
 }
 
-/// Reads the body (see the module's documentation); `None` where the
-/// token reader must.
-pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
+/// How to read each element's records, the number of records (lines) in
+/// all, and the number of vertices; `None` if the elements are not what
+/// the fast reader takes.
+fn layouts(header: &Header) -> Option<(Vec<Layout<'_>>, u64, u64)> {
     let vertex_count = header.elements.iter().find(|e| e.name == "vertex")?.count;
     let mut layouts = Vec::new();
     let mut line = 0u64;
@@ -70,7 +80,29 @@ pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
         line = line.checked_add(element.count)?;
         layouts.push(layout);
     }
-    let records = line;
+    Some((layouts, line, vertex_count))
+}
+
+/// The pieces' bodies joined in order; `None` if any piece failed.
+fn join(parts: impl IntoIterator<Item = Option<Body>>) -> Option<Body> {
+    let mut out = Body::default();
+    for part in parts {
+        let part = part?;
+        out.positions.extend_from_slice(&part.positions);
+        out.normals.extend_from_slice(&part.normals);
+        out.triangles.extend_from_slice(&part.triangles);
+    }
+    Some(out)
+}
+
+fn newlines(bytes: &[u8]) -> u64 {
+    bytes.iter().filter(|&&b| b == b'\n').count() as u64
+}
+
+/// Reads the body (see the module's documentation); `None` where the
+/// token reader must.
+pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
+    let (layouts, records, vertex_count) = layouts(header)?;
     // Pieces of whole lines.
     let mut cuts = vec![0];
     while let Some(&last) = cuts.last() {
@@ -85,10 +117,10 @@ pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
     }
     cuts.push(body.len());
     let pieces: Vec<&[u8]> = cuts.windows(2).map(|w| &body[w[0]..w[1]]).collect();
-    let newlines: Vec<u64> = pieces.par_iter().map(|p| p.iter().filter(|&&b| b == b'\n').count() as u64).collect();
+    let counts: Vec<u64> = pieces.par_iter().map(|p| newlines(p)).collect();
     let mut first = Vec::with_capacity(pieces.len());
     let mut total = 0u64;
-    for n in &newlines {
+    for n in &counts {
         first.push(total);
         total += n;
     }
@@ -103,14 +135,127 @@ pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
         .filter(|(_, first)| *first < records)
         .map(|(piece, first)| read_piece(piece, first, records, &layouts, vertex_count))
         .collect();
-    let mut out = Body::default();
-    for part in parts {
-        let part = part?;
-        out.positions.extend_from_slice(&part.positions);
-        out.normals.extend_from_slice(&part.normals);
-        out.triangles.extend_from_slice(&part.triangles);
+    join(parts)
+}
+
+/// A gzipped PLY file, read while it is inflated: this thread inflates
+/// pieces of whole lines, and the other workers parse each piece of an
+/// ASCII body as soon as it is whole (the dragon's inflate alone takes as
+/// long as parsing on one core). Anything the fast reader does not take —
+/// a binary body, a record not on one line, any error — is read again from
+/// the whole inflated file by `fallback`, as without streaming.
+pub(super) fn read_gz_streaming(
+    path: &Path,
+    input: impl Read + Send,
+    limit: u64,
+    fallback: impl FnOnce(&[u8]) -> Result<Mesh, MeshError>,
+) -> Result<Mesh, MeshError> {
+    let mut gz = MultiGzDecoder::new(input).take(limit + 1);
+    let inflate_error = |e: std::io::Error| MeshError::at(path, format!("cannot inflate gzip data: {}", io_reason(&e)));
+    let too_large = || MeshError::at(path, format!("larger than the {} GiB lumina reads", limit >> 30));
+    // Whole-line pieces of the inflated data, in order.
+    let mut pieces: Vec<Arc<Vec<u8>>> = Vec::new();
+    let mut carry = Vec::new();
+    let mut total = 0u64;
+    let mut eof = false;
+    // Inflates the next piece: PIECE_BYTES or more, up to a line's end.
+    let mut next_piece = |carry: &mut Vec<u8>| -> Result<Option<Vec<u8>>, MeshError> {
+        if eof {
+            return Ok(None);
+        }
+        let mut buf = std::mem::take(carry);
+        let start = buf.len();
+        buf.resize(start + PIECE_BYTES, 0);
+        let mut filled = start;
+        while filled < buf.len() {
+            match gz.read(&mut buf[filled..]) {
+                Ok(0) => {
+                    eof = true;
+                    break;
+                }
+                Ok(n) => filled += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(inflate_error(e)),
+            }
+        }
+        buf.truncate(filled);
+        total += (filled - start) as u64;
+        if total > limit {
+            return Err(too_large());
+        }
+        if !eof && let Some(end) = buf.iter().rposition(|&b| b == b'\n') {
+            carry.extend_from_slice(&buf[end + 1..]);
+            buf.truncate(end + 1);
+        }
+        Ok((!buf.is_empty()).then_some(buf))
+    };
+    // The header: pieces until one holds its end.
+    let mut head = Vec::new();
+    let header = loop {
+        match next_piece(&mut carry)? {
+            Some(piece) => head.extend_from_slice(&piece),
+            None => break None,
+        }
+        if let Some(end) = find(&head, b"end_header\n") {
+            break parse_header(path, &head[..end + b"end_header\n".len()]).ok();
+        }
+        if head.len() > 1 << 20 {
+            break None;
+        }
+    };
+    let fast = header.as_ref().filter(|h| h.is_ascii()).and_then(layouts);
+    let Some((layouts, records, vertex_count)) = fast else {
+        // Not streamed: inflate the rest and read it whole.
+        while let Some(piece) = next_piece(&mut carry)? {
+            head.extend_from_slice(&piece);
+        }
+        return fallback(&head);
+    };
+    let body_start = header.as_ref().map_or(0, |h| h.body);
+    let mut parts: Vec<Option<Body>> = Vec::new();
+    let mut lines = 0u64;
+    let results = std::sync::Mutex::new(Vec::new());
+    rayon::scope(|scope| -> Result<(), MeshError> {
+        let mut piece = head.split_off(body_start);
+        loop {
+            if !piece.is_empty() {
+                let first = lines;
+                lines += newlines(&piece);
+                let piece = Arc::new(piece);
+                pieces.push(Arc::clone(&piece));
+                let index = pieces.len() - 1;
+                if first < records {
+                    let (layouts, results) = (&layouts, &results);
+                    scope.spawn(move |_| {
+                        let part = read_piece(&piece, first, records, layouts, vertex_count);
+                        results.lock().expect("no panics while held").push((index, part));
+                    });
+                }
+            }
+            match next_piece(&mut carry)? {
+                Some(p) => piece = p,
+                None => return Ok(()),
+            }
+        }
+    })?;
+    let last_ends_line = pieces.last().and_then(|p| p.last()).is_none_or(|&b| b == b'\n');
+    lines += u64::from(!last_ends_line);
+    let mut results = results.into_inner().expect("no panics while held");
+    results.sort_by_key(|(index, _)| *index);
+    parts.extend(results.into_iter().map(|(_, part)| part));
+    match join(parts).filter(|_| lines >= records) {
+        Some(body) => Ok(mesh_of(body.positions, body.normals, body.triangles)),
+        None => {
+            for piece in &pieces {
+                head.extend_from_slice(piece);
+            }
+            fallback(&head)
+        }
     }
-    Some(out)
+}
+
+fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+    haystack.windows(needle.len()).position(|w| w == needle)
 }
 
 /// The next whitespace-separated token of the line at `bytes[*pos..]`,
@@ -189,4 +334,68 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
         }
     }
     Some(body)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use flate2::{Compression, write::GzEncoder};
+    use std::io::Write;
+
+    fn gzip(bytes: &[u8]) -> Vec<u8> {
+        let mut e = GzEncoder::new(Vec::new(), Compression::fast());
+        e.write_all(bytes).unwrap();
+        e.finish().unwrap()
+    }
+
+    /// A PLY of an n×n grid of quads, written one record per line.
+    fn grid(n: usize) -> String {
+        let mut s = format!(
+            "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+            n * n,
+            (n - 1) * (n - 1)
+        );
+        for i in 0..n * n {
+            s += &format!("{} {} 0.{}\n", (i % n) as f64 * 0.01, (i / n) as f64 * 0.01, i % 89);
+        }
+        for i in 0..(n - 1) * (n - 1) {
+            let v = (i / (n - 1)) * n + i % (n - 1);
+            s += &format!("4 {} {} {} {}\n", v, v + 1, v + n + 1, v + n);
+        }
+        s
+    }
+
+    fn streamed(bytes: &[u8]) -> Result<Mesh, MeshError> {
+        let path = Path::new("s.ply.gz");
+        read_gz_streaming(path, &gzip(bytes)[..], 1 << 30, |all| super::super::ply::parse(path, all))
+    }
+
+    #[test]
+    fn streaming_equals_reading_whole() {
+        let text = grid(200);
+        assert!(text.len() > 3 * PIECE_BYTES, "several pieces");
+        let whole = super::super::ply::parse(Path::new("s.ply"), text.as_bytes()).unwrap();
+        let m = streamed(text.as_bytes()).unwrap();
+        assert_eq!(m.positions, whole.positions);
+        assert_eq!(m.triangles, whole.triangles);
+        assert_eq!(m.triangles.len(), 2 * 199 * 199);
+        // A record over two lines is read by the token reader.
+        let split = text.replacen("\n4 ", "\n4\n", 1);
+        assert_eq!(streamed(split.as_bytes()).unwrap().triangles, whole.triangles);
+    }
+
+    #[test]
+    fn streaming_errors_are_the_whole_files_errors() {
+        let text = grid(40);
+        let bad = text.replacen("\n4 0 1 41 40\n", "\n4 0 1 41 4000\n", 1);
+        let want = super::super::ply::parse(Path::new("s.ply.gz"), bad.as_bytes()).unwrap_err();
+        assert_eq!(streamed(bad.as_bytes()).unwrap_err(), want);
+        let gz = gzip(text.as_bytes());
+        let path = Path::new("s.ply.gz");
+        let truncated =
+            read_gz_streaming(path, &gz[..gz.len() / 2], 1 << 30, |all| super::super::ply::parse(path, all));
+        assert!(truncated.unwrap_err().reason.starts_with("cannot inflate gzip data"));
+        let small_limit = read_gz_streaming(path, &gz[..], 1000, |all| super::super::ply::parse(path, all));
+        assert!(small_limit.unwrap_err().reason.starts_with("larger than"));
+    }
 }

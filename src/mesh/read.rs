@@ -10,9 +10,12 @@ use std::path::Path;
 /// and that stops a small gzip bomb from exhausting memory.
 pub const MAX_FILE_BYTES: u64 = 4 << 30;
 
+pub(super) fn open(path: &Path) -> Result<std::fs::File, MeshError> {
+    std::fs::File::open(path).map_err(|e| MeshError::at(path, format!("cannot open mesh file: {}", io_reason(&e))))
+}
+
 pub(super) fn read_file(path: &Path, gz: bool) -> Result<Vec<u8>, MeshError> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| MeshError::at(path, format!("cannot open mesh file: {}", io_reason(&e))))?;
+    let file = open(path)?;
     let size = file.metadata().map(|m| m.len()).unwrap_or(0);
     let mut bytes = Vec::new();
     let result = if gz {
