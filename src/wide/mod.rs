@@ -217,6 +217,19 @@ impl Not for M32x8 {
     }
 }
 
+/// Asks for the cache line holding `v`, without waiting for it: for the
+/// fast path's reads that hop between short runs of records, which the
+/// hardware's own prefetcher does not foresee.
+#[inline(always)]
+pub fn prefetch<T>(v: &T) {
+    // SAFETY: SSE is part of x86-64's baseline, and a prefetch reads
+    // nothing: it is a hint, valid for any address.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((v as *const T).cast())
+    };
+}
+
 /// Whether the kernels run their AVX2 build: the CPU has AVX2 and the
 /// environment variable `LUMINA_NO_AVX2` is not set (a switch for checking
 /// that both builds give the same bits). Decided once per process.

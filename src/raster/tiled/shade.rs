@@ -14,7 +14,7 @@ use super::tile::{NONE, Scratch};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialX8, shade_x8};
 use crate::scene::Shading;
-use crate::wide::{LANES, Vec3x8, kernel};
+use crate::wide::{LANES, Vec3x8, kernel, prefetch};
 use glam::Vec3;
 
 /// Everything shading a tile reads.
@@ -63,17 +63,6 @@ impl Resolved {
 #[inline(always)]
 fn blend(v: &[Vec3; 3], w: [f32; 3]) -> Vec3 {
     v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
-}
-
-/// Asks for the cache line holding `v`, without waiting for it.
-#[inline(always)]
-fn prefetch<T>(v: &T) {
-    // SAFETY: SSE is part of x86-64's baseline, and a prefetch reads
-    // nothing: it is a hint, valid for any address.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((v as *const T).cast())
-    };
 }
 
 /// Gathers what the tile's drawn triangles need for shading, in `out`.

@@ -4,7 +4,10 @@ use super::TILE;
 use super::bin::{Chunk, TileRect};
 use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
-use crate::wide::{F32x8, I32x8, LANES, kernel};
+use crate::wide::{F32x8, I32x8, LANES, kernel, prefetch};
+
+/// How many records ahead rasterization prefetches.
+const AHEAD: usize = 4;
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
@@ -49,7 +52,19 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     scratch.visible.fill(NONE);
     scratch.drawn.clear();
     for (c, chunk) in chunks.iter().enumerate() {
-        for i in chunk.bin(t.index) {
+        // Each chunk's bin is a short run: ask for the next run's head now,
+        // and for records a few ahead within this one.
+        if let Some(next) = chunks.get(c + 1) {
+            let run = next.bin(t.index);
+            for i in run.start..run.end.min(run.start + AHEAD) {
+                prefetch(&next.raster[i]);
+            }
+        }
+        let run = chunk.bin(t.index);
+        for i in run.clone() {
+            if i + AHEAD < run.end {
+                prefetch(&chunk.raster[i + AHEAD]);
+            }
             let tri = &chunk.raster[i];
             let id = scratch.drawn.len() as u32;
             let won = if tri.is_big() {
