@@ -6,7 +6,7 @@ use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::{Cull, Interpolation};
-use crate::wide::{LANES, kernel};
+use crate::wide::{LANES, kernel, prefetch};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
@@ -216,6 +216,13 @@ fn set_up_chunk_body(
     let mut group = range.start;
     while group < range.end {
         let count = (range.end - group).min(LANES);
+        // The vertices of the group after next, asked for now: the mesh's
+        // vertex order only roughly follows its triangle order.
+        for t in (group + 2 * LANES..range.end).take(LANES) {
+            for v in g.triangles[t] {
+                prefetch(&obj.window[v as usize]);
+            }
+        }
         for i in 0..LANES {
             let t = group + i.min(count - 1);
             let tri = g.triangles[t];
