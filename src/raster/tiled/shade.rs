@@ -82,10 +82,14 @@ fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
         }
         if i + 8 < drawn.len() {
             let ahead = record(i + 8);
-            let g = job.objects[job.chunks[drawn[i + 8].chunk as usize].object].geometry;
+            let obj = &job.objects[job.chunks[drawn[i + 8].chunk as usize].object];
             for v in ahead.vertices {
-                prefetch(&g.positions[v as usize]);
-                prefetch(&g.normals[v as usize]);
+                if obj.geometry.shading == Shading::Gouraud {
+                    prefetch(&obj.colors[v as usize]);
+                } else {
+                    prefetch(&obj.geometry.positions[v as usize]);
+                    prefetch(&obj.geometry.normals[v as usize]);
+                }
             }
         }
         let chunk = &job.chunks[d.chunk as usize];
