@@ -21,8 +21,8 @@ pub(super) struct Drawn {
 }
 
 /// A worker's tile-local buffers, reused from tile to tile. Rows are
-/// `TILE` samples apart; one run of eight lanes may reach past the last
-/// sample, hence the padding.
+/// `TILE` samples apart; a run of eight lanes, or two runs of four on
+/// neighbouring rows, may reach past the last sample, hence the padding.
 pub(super) struct Scratch {
     pub depth: Vec<f32>,
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
@@ -32,7 +32,8 @@ pub(super) struct Scratch {
 
 impl Default for Scratch {
     fn default() -> Self {
-        Scratch { depth: vec![1.0; TILE * TILE + LANES], visible: vec![NONE; TILE * TILE + LANES], drawn: Vec::new() }
+        let n = TILE * TILE + TILE + LANES;
+        Scratch { depth: vec![1.0; n], visible: vec![NONE; n], drawn: Vec::new() }
     }
 }
 
@@ -69,6 +70,8 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
             let id = scratch.drawn.len() as u32;
             let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
+            } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
+                rasterize_narrow(scratch, tri, t, id)
             } else {
                 rasterize_small(scratch, tri, t, id)
             };
@@ -90,6 +93,65 @@ fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, 
     *depth = pass.select(z, old).0;
     *visible = pass.select_u32([id; LANES], *visible);
     pass.any()
+}
+
+/// The depth test of four samples at `local` and the four below them.
+#[inline(always)]
+fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
+    let below = local + TILE;
+    let mut old = [0f32; LANES];
+    let mut visible = [0u32; LANES];
+    old[..4].copy_from_slice(&scratch.depth[local..local + 4]);
+    old[4..].copy_from_slice(&scratch.depth[below..below + 4]);
+    visible[..4].copy_from_slice(&scratch.visible[local..local + 4]);
+    visible[4..].copy_from_slice(&scratch.visible[below..below + 4]);
+    let old = F32x8(old);
+    let pass = covered & z.lt(old);
+    let depth = pass.select(z, old).0;
+    let visible = pass.select_u32([id; LANES], visible);
+    scratch.depth[local..local + 4].copy_from_slice(&depth[..4]);
+    scratch.depth[below..below + 4].copy_from_slice(&depth[4..]);
+    scratch.visible[local..local + 4].copy_from_slice(&visible[..4]);
+    scratch.visible[below..below + 4].copy_from_slice(&visible[4..]);
+    pass.any()
+}
+
+/// Lanes of a block of four columns by two rows.
+const COLUMN: I32x8 = I32x8([0, 1, 2, 3, 0, 1, 2, 3]);
+const ROW: I32x8 = I32x8([0, 0, 0, 0, 1, 1, 1, 1]);
+
+/// A small triangle at most four samples wide in the tile (most of them,
+/// on a dense mesh): two rows at a time, so that a triangle of three rows
+/// takes two steps, not three.
+#[inline(always)]
+fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32) -> bool {
+    let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
+    let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+    let column = COLUMN + I32x8::splat(x0 - s.x0);
+    let mut row = ROW + I32x8::splat(y0 - s.y0);
+    // No closures here: they would not inherit the kernel's target features.
+    let (mut e0, mut e1, mut e2) = (
+        column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
+        column * s.step_x[1] + row * s.step_y[1] + I32x8::splat(s.e[1]),
+        column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
+    );
+    let (d0, d1, d2) = (I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2]));
+    let in_columns = COLUMN.le(x1 - x0);
+    let z_row = F32x8::splat(s.depth.z) + column.to_f32() * s.depth.dzdx;
+    let mut won = false;
+    let mut y = y0;
+    while y <= y1 {
+        let inside = (e0 | e1 | e2).non_negative() & in_columns & (ROW + I32x8::splat(y)).le(y1);
+        let z = z_row + row.to_f32() * s.depth.dzdy;
+        let local = (y - t.y0) as usize * TILE + (x0 - t.x0) as usize;
+        won |= depth_test_2x4(scratch, local, inside, z, id);
+        e0 = e0 + d0;
+        e1 = e1 + d1;
+        e2 = e2 + d2;
+        row = row + I32x8::splat(2);
+        y += 2;
+    }
+    won
 }
 
 /// A triangle whose edge functions fit in i32: eight centres of a row at a
