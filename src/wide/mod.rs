@@ -230,6 +230,38 @@ pub fn prefetch<T>(v: &T) {
     };
 }
 
+/// Writes `value`, one aligned 64-byte cache line, into `dst` with
+/// streaming stores: the line is not read first, and does not displace
+/// the cache (the fast path's bins are written once and read much later).
+/// Call [`stream_fence`] before other threads read what was written.
+#[inline(always)]
+pub fn stream_line<T: Copy>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
+    const { assert!(size_of::<T>() == 64 && align_of::<T>() == 64, "one aligned cache line") };
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{__m128i, _mm_loadu_si128, _mm_stream_si128};
+        let (from, to) = ((value as *const T).cast::<__m128i>(), dst.as_mut_ptr().cast::<__m128i>());
+        for k in 0..4 {
+            // SAFETY: SSE2 is part of x86-64's baseline; `to` is 64-byte
+            // aligned (T's alignment) and both are 64 bytes long, so the
+            // four 16-byte halves are in bounds and the stores aligned.
+            unsafe { _mm_stream_si128(to.add(k), _mm_loadu_si128(from.add(k))) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    dst.write(*value);
+}
+
+/// Orders earlier [`stream_line`] stores before later stores.
+#[inline(always)]
+pub fn stream_fence() {
+    // SAFETY: SSE is part of x86-64's baseline; a fence has no operands.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_sfence()
+    };
+}
+
 /// Whether the kernels run their AVX2 build: the CPU has AVX2 and the
 /// environment variable `LUMINA_NO_AVX2` is not set (a switch for checking
 /// that both builds give the same bits). Decided once per process.

@@ -6,7 +6,7 @@ use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::{Cull, Interpolation};
-use crate::wide::{LANES, kernel, prefetch};
+use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
@@ -136,12 +136,13 @@ impl Chunk {
             let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
             for ty in ty0..=ty1 {
                 for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
-                    raster_spare[*n as usize].write(t.raster);
-                    shading_spare[*n as usize].write(t.shading);
+                    stream_line(&mut raster_spare[*n as usize], &t.raster);
+                    stream_line(&mut shading_spare[*n as usize], &t.shading);
                     *n += 1;
                 }
             }
         }
+        stream_fence();
         // SAFETY: each of the first `total` slots was written exactly once:
         // over the loop, `next[k]` runs from offsets[k] to offsets[k + 1].
         unsafe {

@@ -13,7 +13,7 @@
 //! [`setup_footprint`]: crate::pipeline::setup::setup_footprint
 #![allow(clippy::needless_range_loop)]
 
-use super::triangle::{NO_INDEX, RasterTriangle, SMALL_EXTENT, ShadingTriangle};
+use super::triangle::{RasterTriangle, SMALL_EXTENT, ShadingTriangle};
 use crate::pipeline::setup::{DepthPlane, ONE};
 use crate::scene::Cull;
 use crate::wide::LANES;
@@ -190,15 +190,7 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
 /// The shading record of a kept lane.
 #[inline(always)]
 pub(super) fn shading(s: &Setup, i: usize, vertices: [u32; 3], material: u32) -> ShadingTriangle {
-    ShadingTriangle {
-        x0: s.raster[i].x0,
-        y0: s.raster[i].y0,
-        lambda: s.lambda[i],
-        vertices,
-        material,
-        front: s.front[i],
-        piece: NO_INDEX,
-    }
+    ShadingTriangle::new(s.raster[i].x0, s.raster[i].y0, s.lambda[i], vertices, material, s.front[i])
 }
 
 #[cfg(test)]
@@ -268,7 +260,7 @@ mod tests {
                 assert_eq!((r.e, r.step_x, r.step_y), (raster.e, raster.step_x, raster.step_y));
                 assert_eq!(r.depth, s.depth, "the depth plane the reference rasterizer uses");
                 assert_eq!(lanes.lambda[i], shading.lambda);
-                assert_eq!(lanes.front[i], shading.front);
+                assert_eq!(lanes.front[i], shading.front());
                 kept += 1;
             }
         }

@@ -98,7 +98,7 @@ fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
         let g = obj.geometry;
         let v = tri.vertices.map(|v| v as usize);
         // The rule for the back of a two-sided surface.
-        let back = !tri.front && env.model.two_sided;
+        let back = !tri.front() && env.model.two_sided;
         let (mut a, mut b) = ([Vec3::ZERO; 3], [Vec3::ZERO; 3]);
         match g.shading {
             Shading::Flat => {
@@ -108,7 +108,7 @@ fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
                 b[0] = if back { -n } else { n };
             }
             Shading::Gouraud => {
-                let side = usize::from(!tri.front);
+                let side = usize::from(!tri.front());
                 a = v.map(|i| Vec3::from_array(obj.colors[i][side].to_array()));
             }
             Shading::Phong => {
@@ -130,7 +130,7 @@ fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
             a,
             b,
             object: chunk.object as u32,
-            material: tri.material,
+            material: tri.material(),
             shading: g.shading,
         });
     }

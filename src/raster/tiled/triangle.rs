@@ -15,9 +15,9 @@ pub(super) const SMALL_EXTENT: i64 = 1 << 14;
 /// No index ([`ShadingTriangle::piece`]).
 pub(super) const NO_INDEX: u32 = u32::MAX;
 
-/// What rasterizing a triangle reads.
+/// What rasterizing a triangle reads: one cache line.
 #[derive(Clone, Copy, Debug)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub(super) struct RasterTriangle {
     /// Inclusive pixel bounds, clipped to the viewport.
     pub x0: i32,
@@ -52,9 +52,9 @@ pub(super) struct BinnedTriangle {
     pub shading: ShadingTriangle,
 }
 
-/// What shading a triangle's samples reads.
+/// What shading a triangle's samples reads: one cache line.
 #[derive(Clone, Copy, Debug)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub(super) struct ShadingTriangle {
     /// The pixel the planes start from.
     pub x0: i32,
@@ -67,11 +67,35 @@ pub(super) struct ShadingTriangle {
     pub lambda: [[f32; 3]; 3],
     /// The mesh triangle's vertices, in its own order.
     pub vertices: [u32; 3],
-    pub material: u32,
-    pub front: bool,
+    /// The material's index, with [`FRONT`] set for a counter-clockwise
+    /// triangle (so that the record is one cache line).
+    material: u32,
     /// Index in the chunk's `pieces` list for a clipped piece, or
     /// [`NO_INDEX`].
     pub piece: u32,
+}
+
+/// [`ShadingTriangle`]'s bit for a front face.
+const FRONT: u32 = 1 << 31;
+
+const _: () = assert!(size_of::<RasterTriangle>() == 64 && size_of::<ShadingTriangle>() == 64, "cache lines");
+
+impl ShadingTriangle {
+    pub fn new(x0: i32, y0: i32, lambda: [[f32; 3]; 3], vertices: [u32; 3], material: u32, front: bool) -> Self {
+        debug_assert!(material < FRONT, "material indices are below 2^31");
+        let material = material | if front { FRONT } else { 0 };
+        ShadingTriangle { x0, y0, lambda, vertices, material, piece: NO_INDEX }
+    }
+
+    #[inline(always)]
+    pub fn material(&self) -> u32 {
+        self.material & !FRONT
+    }
+
+    #[inline(always)]
+    pub fn front(&self) -> bool {
+        self.material & FRONT != 0
+    }
 }
 
 /// The record of a set-up triangle (or clipped piece), whose full setup, if
@@ -110,7 +134,6 @@ pub(super) fn records(
         let (k, w) = (order[j], f64::from(inv_w[j]) * inv_area);
         [(at[k] as f64 * w) as f32, (s.edges[k].step_x as f64 * w) as f32, (s.edges[k].step_y as f64 * w) as f32]
     });
-    let shading =
-        ShadingTriangle { x0: x0 as i32, y0: y0 as i32, lambda, vertices, material, front: s.front, piece: NO_INDEX };
+    let shading = ShadingTriangle::new(x0 as i32, y0 as i32, lambda, vertices, material, s.front);
     BinnedTriangle { raster, shading }
 }
