@@ -94,8 +94,8 @@ pub fn draw(
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let band_samples = TILE * w as usize;
     fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
-        || (tile::Scratch::default(), Vec::new()),
-        |(scratch, resolved), (band, (color, depth))| {
+        || (tile::Scratch::default(), shade::ShadeScratch::default()),
+        |(scratch, shade_scratch), (band, (color, depth))| {
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
                 let t0 = Instant::now();
@@ -110,7 +110,7 @@ pub fn draw(
                     background,
                     tile: t,
                 };
-                shade::shade_tile(&job, resolved, color, depth);
+                shade::shade_tile(&job, shade_scratch, color, depth);
                 raster_ns.fetch_add((t1 - t0).as_nanos() as u64, Ordering::Relaxed);
                 shade_ns.fetch_add(t1.elapsed().as_nanos() as u64, Ordering::Relaxed);
             }

@@ -2,12 +2,12 @@
 //! equation on eight samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
 //!
-//! It runs in two steps. First each triangle that won a sample of the tile
-//! is *resolved*: its shading record and its vertices' attributes are
-//! gathered into a tile-local list, in a loop of independent loads that
-//! the processor overlaps (fetching them sample by sample instead stalled
-//! on each cache miss, 40 % of the shading time). Then each sample reads
-//! only its resolved triangle.
+//! It runs in two steps. First each triangle that some sample of the tile
+//! still shows is *resolved*: its shading record and its vertices'
+//! attributes are gathered into a tile-local list, in a loop of
+//! independent, prefetched loads (fetching them sample by sample instead
+//! stalled on each cache miss). Then each sample reads only its resolved
+//! triangle.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
@@ -32,7 +32,7 @@ pub(super) struct TileJob<'a> {
 /// what was rasterized (the mesh triangle, or a clipped piece of it, whose
 /// corners' attributes are interpolated here).
 #[derive(Clone, Copy)]
-pub(super) struct Resolved {
+struct Resolved {
     x0: i32,
     y0: i32,
     /// Per corner, the plane of its unnormalized interpolation weight.
@@ -65,24 +65,59 @@ fn blend(v: &[Vec3; 3], w: [f32; 3]) -> Vec3 {
     v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
 }
 
-/// Gathers what the tile's drawn triangles need for shading, in `out`.
-fn resolve(job: &TileJob, out: &mut Vec<Resolved>) {
+/// A worker's shading scratch space, reused from tile to tile.
+#[derive(Default)]
+pub(super) struct ShadeScratch {
+    /// The drawn triangles still visible somewhere in the tile, resolved.
+    resolved: Vec<Resolved>,
+    /// Per drawn triangle, its index in `resolved` (NONE if it lost every
+    /// sample it won), and one more slot that NONE samples map to.
+    remap: Vec<u32>,
+    /// The drawn triangles to resolve, in draw order.
+    order: Vec<u32>,
+}
+
+/// Finds the drawn triangles that some sample still shows: on the dragon,
+/// only 39 % of those that ever won a sample (the file's faces run back to
+/// front), so resolving only those is most of the saving of deferring.
+fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
+    let drawn = scratch.drawn.len();
+    shade.remap.clear();
+    shade.remap.resize(drawn + 1, NONE);
+    for &v in &scratch.visible[..TILE * TILE] {
+        // NONE lands in the spare last slot: no branch per sample.
+        shade.remap[(v as usize).min(drawn)] = 0;
+    }
+    shade.order.clear();
+    for d in 0..drawn {
+        if shade.remap[d] != NONE {
+            shade.remap[d] = shade.order.len() as u32;
+            shade.order.push(d as u32);
+        }
+    }
+}
+
+/// Gathers what the visible drawn triangles need for shading.
+fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
+    let out = &mut shade.resolved;
     out.clear();
     let env = job.env;
     let drawn = &job.scratch.drawn;
+    let order = &shade.order;
     let record = |i: usize| {
-        let d = drawn[i];
+        let d = drawn[order[i] as usize];
         &job.chunks[d.chunk as usize].shading[d.triangle as usize]
     };
-    for (i, d) in drawn.iter().enumerate() {
+    for (i, &o) in order.iter().enumerate() {
+        let d = &drawn[o as usize];
         // Two stages ahead: the record, then (once it has arrived) its
         // vertices' attributes.
-        if i + 16 < drawn.len() {
+        if i + 16 < order.len() {
             prefetch(record(i + 16));
         }
-        if i + 8 < drawn.len() {
+        if i + 8 < order.len() {
             let ahead = record(i + 8);
-            let obj = &job.objects[job.chunks[drawn[i + 8].chunk as usize].object];
+            let obj = &job.objects[job.chunks[drawn[order[i + 8] as usize].chunk as usize].object];
             for v in ahead.vertices {
                 if obj.geometry.shading == Shading::Gouraud {
                     prefetch(&obj.colors[v as usize]);
@@ -198,15 +233,17 @@ impl<'a> Batch<'a> {
 
 kernel! {
     /// Shades tile `job.tile` into its band of the framebuffer (`color` and
-    /// `depth` start at the tile's first row); `resolved` is scratch space.
-    pub(super) fn shade_tile(job: &TileJob, resolved: &mut Vec<Resolved>, color: &mut [Color], depth: &mut [f32]) {
-        shade_tile_body(job, resolved, color, depth)
+    /// `depth` start at the tile's first row).
+    pub(super) fn shade_tile(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
+        shade_tile_body(job, shade, color, depth)
     }
 }
 
 #[inline(always)]
-fn shade_tile_body(job: &TileJob, resolved: &mut Vec<Resolved>, color: &mut [Color], depth: &mut [f32]) {
-    resolve(job, resolved);
+fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
+    find_visible(job.scratch, shade);
+    resolve(job, shade);
+    let (resolved, remap) = (&shade.resolved, &shade.remap);
     let TileJob { scratch, objects, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
@@ -229,7 +266,7 @@ fn shade_tile_body(job: &TileJob, resolved: &mut Vec<Resolved>, color: &mut [Col
                 color[target] = background;
                 continue;
             }
-            let r = &resolved[id as usize];
+            let r = &resolved[remap[id as usize] as usize];
             let material = &objects[r.object as usize].geometry.materials[r.material as usize];
             match r.shading {
                 Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, color),
