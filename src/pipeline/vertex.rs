@@ -46,6 +46,19 @@ pub struct WindowVertex {
 /// Each vertex's window position and outcode, from its world position:
 /// the vertex stage of the fast path, in one pass.
 pub fn window_vertices(g: &ObjectGeometry, clip_from_world: Mat4, width: u32, height: u32) -> Vec<WindowVertex> {
+    let mut out = Vec::new();
+    window_vertices_into(g, clip_from_world, width, height, &mut out);
+    out
+}
+
+/// [`window_vertices`] into `out`, reusing its memory.
+pub fn window_vertices_into(
+    g: &ObjectGeometry,
+    clip_from_world: Mat4,
+    width: u32,
+    height: u32,
+    out: &mut Vec<WindowVertex>,
+) {
     let planes = super::clip::planes((width, height));
     g.positions
         .par_iter()
@@ -64,14 +77,22 @@ pub fn window_vertices(g: &ObjectGeometry, clip_from_world: Mat4, width: u32, he
             let win = if outside == 0 { WinVertex::new(c, width, height) } else { hidden };
             WindowVertex { win, outside }
         })
-        .collect()
+        .collect_into_vec(out);
 }
 
 /// [`gouraud_colors`] eight vertices at a time, with the lighting equation
 /// on eight lanes: the fast path's vertex lighting.
 pub fn gouraud_colors_x8(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> {
+    let mut out = Vec::new();
+    gouraud_colors_x8_into(g, env, &mut out);
+    out
+}
+
+/// [`gouraud_colors_x8`] into `out`, reusing its memory.
+pub fn gouraud_colors_x8_into(g: &ObjectGeometry, env: &Environment, out: &mut Vec<[Color; 2]>) {
     let n = g.positions.len();
-    let mut out = vec![[Color::BLACK; 2]; n];
+    out.clear();
+    out.resize(n, [Color::BLACK; 2]);
     out.par_chunks_mut(LANES).enumerate().for_each(|(chunk, colors)| {
         let base = chunk * LANES;
         let lane = |i: usize| (base + i).min(n - 1);
@@ -84,5 +105,4 @@ pub fn gouraud_colors_x8(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2
             *c = [front.lane(i), back.lane(i)];
         }
     });
-    out
 }

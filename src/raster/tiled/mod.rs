@@ -40,10 +40,13 @@ use std::time::{Duration, Instant};
 pub const TILE: usize = 64;
 
 /// Memory the fast path keeps between frames drawn into one framebuffer
-/// (the bins), and how long the last frame's stages took.
+/// (the vertex stage's output and the bins: fresh pages cost more than
+/// the work written into them), and how long the last frame's stages took.
 #[derive(Default)]
 pub struct Workspace {
     chunks: Vec<bin::Chunk>,
+    /// Per object, the vertex stage's output buffers.
+    vertices: Vec<(Vec<WindowVertex>, Vec<[Color; 2]>)>,
     pub stages: Stages,
 }
 
@@ -78,11 +81,18 @@ pub fn draw(
 ) {
     let (w, h) = (fb.width, fb.height);
     let start = Instant::now();
+    let mut buffers = std::mem::take(&mut fb.workspace.0.vertices);
+    buffers.resize_with(objects.len(), Default::default);
     let vertices: Vec<ObjectVertices> = objects
         .iter()
-        .map(|g| {
-            let window = vertex::window_vertices(g, clip_from_world, w, h);
-            let colors = if g.shading == Shading::Gouraud { vertex::gouraud_colors_x8(g, env) } else { vec![] };
+        .zip(buffers.drain(..))
+        .map(|(g, (mut window, mut colors))| {
+            vertex::window_vertices_into(g, clip_from_world, w, h, &mut window);
+            if g.shading == Shading::Gouraud {
+                vertex::gouraud_colors_x8_into(g, env, &mut colors);
+            } else {
+                colors.clear();
+            }
             ObjectVertices { geometry: g, window, colors }
         })
         .collect();
@@ -117,6 +127,7 @@ pub fn draw(
         },
     );
     fb.workspace.0.chunks = chunks;
+    fb.workspace.0.vertices = vertices.into_iter().map(|v| (v.window, v.colors)).collect();
     fb.workspace.0.stages = Stages {
         vertex,
         setup_and_binning,
