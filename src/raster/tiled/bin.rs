@@ -14,6 +14,10 @@ use rayon::prelude::*;
 /// image) does not depend on the number of threads.
 const CHUNK: usize = 16 * 1024;
 
+/// Bins of frames with more triangle records than this are written with
+/// streaming stores: 16 MiB, four times a core's L2 cache.
+const STREAM_ABOVE_BYTES: usize = 16 << 20;
+
 /// The tile grid over the sample grid.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Grid {
@@ -108,7 +112,7 @@ impl Chunk {
 
     /// Sorts the raster records into the tiles their bounds touch (a
     /// counting sort, keeping draw order within each tile).
-    fn bin_into_tiles(&mut self, unbinned: &[BinnedTriangle], grid: &Grid) {
+    fn bin_into_tiles(&mut self, unbinned: &[BinnedTriangle], grid: &Grid, stream: bool) {
         let offsets = &mut self.offsets;
         offsets.clear();
         offsets.resize(grid.tiles() + 1, 0);
@@ -136,8 +140,13 @@ impl Chunk {
             let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
             for ty in ty0..=ty1 {
                 for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
-                    stream_line(&mut raster_spare[*n as usize], &t.raster);
-                    stream_line(&mut shading_spare[*n as usize], &t.shading);
+                    if stream {
+                        stream_line(&mut raster_spare[*n as usize], &t.raster);
+                        stream_line(&mut shading_spare[*n as usize], &t.shading);
+                    } else {
+                        raster_spare[*n as usize].write(t.raster);
+                        shading_spare[*n as usize].write(t.shading);
+                    }
                     *n += 1;
                 }
             }
@@ -169,6 +178,13 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
         let n = obj.geometry.triangles.len();
         work.extend((0..n.div_ceil(CHUNK)).map(|c| (o, c * CHUNK..((c + 1) * CHUNK).min(n))));
     }
+    // Bins far larger than the caches are written with streaming stores
+    // (the stores then need not read each line first: setup and binning of
+    // the dragon 38 -> 33 ms); bins that fit are written normally, so that
+    // they are still in cache when the tiles read them (the bunny's frame
+    // measured 10 % slower streamed).
+    let triangles: usize = objects.iter().map(|o| o.geometry.triangles.len()).sum();
+    let stream = triangles * size_of::<BinnedTriangle>() > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
     chunks.resize_with(work.len(), Chunk::default);
     thread_local! {
@@ -177,8 +193,19 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
         static UNBINNED: std::cell::RefCell<Vec<BinnedTriangle>> = const { std::cell::RefCell::new(Vec::new()) };
     }
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
-        UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, objects, o, range, grid, clip_from_world))
+        let frame = FrameBinning { objects, grid, clip_from_world, stream };
+        UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, &frame, o, range))
     });
+}
+
+/// What setting up any chunk of the frame reads.
+#[derive(Clone, Copy)]
+pub(super) struct FrameBinning<'a> {
+    objects: &'a [ObjectVertices<'a>],
+    grid: &'a Grid,
+    clip_from_world: Mat4,
+    /// Write the bins with streaming stores.
+    stream: bool,
 }
 
 kernel! {
@@ -186,13 +213,11 @@ kernel! {
     fn set_up_chunk(
         chunk: &mut Chunk,
         unbinned: &mut Vec<BinnedTriangle>,
-        objects: &[ObjectVertices],
+        frame: &FrameBinning,
         o: usize,
         range: std::ops::Range<usize>,
-        grid: &Grid,
-        clip_from_world: Mat4,
     ) {
-        set_up_chunk_body(chunk, unbinned, objects, o, range, grid, clip_from_world)
+        set_up_chunk_body(chunk, unbinned, frame, o, range)
     }
 }
 
@@ -200,12 +225,11 @@ kernel! {
 fn set_up_chunk_body(
     chunk: &mut Chunk,
     unbinned: &mut Vec<BinnedTriangle>,
-    objects: &[ObjectVertices],
+    frame: &FrameBinning,
     o: usize,
     range: std::ops::Range<usize>,
-    grid: &Grid,
-    clip_from_world: Mat4,
 ) {
+    let FrameBinning { objects, grid, clip_from_world, stream } = *frame;
     let obj = &objects[o];
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
@@ -250,7 +274,7 @@ fn set_up_chunk_body(
         }
         group += count;
     }
-    chunk.bin_into_tiles(unbinned, grid);
+    chunk.bin_into_tiles(unbinned, grid, stream);
 }
 
 /// The scalar setup of triangle `t`: a large one, or one that needs
