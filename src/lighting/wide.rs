@@ -3,31 +3,34 @@
 //! shades with it; tests hold it to the scalar equation.
 
 use super::{Color, Environment, LightKind, Material, SpecularModel, Viewer};
-use crate::wide::{F32x8, LANES, Vec3x8};
+use crate::wide::{F32s, LANES, Vec3s};
 
-/// Eight colors.
+/// `N` colors.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ColorX8 {
-    pub r: F32x8,
-    pub g: F32x8,
-    pub b: F32x8,
+pub struct ColorS<const N: usize> {
+    pub r: F32s<N>,
+    pub g: F32s<N>,
+    pub b: F32s<N>,
 }
 
-impl ColorX8 {
+/// Eight colors.
+pub type ColorX8 = ColorS<LANES>;
+
+impl<const N: usize> ColorS<N> {
     #[inline(always)]
     pub fn splat(c: Color) -> Self {
-        ColorX8 { r: F32x8::splat(c.r), g: F32x8::splat(c.g), b: F32x8::splat(c.b) }
+        ColorS { r: F32s::<N>::splat(c.r), g: F32s::<N>::splat(c.g), b: F32s::<N>::splat(c.b) }
     }
 
     #[inline(always)]
-    pub fn from_lanes(c: &[Color; LANES]) -> Self {
-        let (mut r, mut g, mut b) = ([0f32; LANES], [0f32; LANES], [0f32; LANES]);
-        for i in 0..LANES {
+    pub fn from_lanes(c: &[Color; N]) -> Self {
+        let (mut r, mut g, mut b) = ([0f32; N], [0f32; N], [0f32; N]);
+        for i in 0..N {
             r[i] = c[i].r;
             g[i] = c[i].g;
             b[i] = c[i].b;
         }
-        ColorX8 { r: F32x8(r), g: F32x8(g), b: F32x8(b) }
+        ColorS { r: F32s(r), g: F32s(g), b: F32s(b) }
     }
 
     #[inline(always)]
@@ -37,54 +40,64 @@ impl ColorX8 {
 
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
-        ColorX8 { r: self.r * o.r, g: self.g * o.g, b: self.b * o.b }
+        ColorS { r: self.r * o.r, g: self.g * o.g, b: self.b * o.b }
     }
 
     #[inline(always)]
-    fn scale(self, k: F32x8) -> Self {
-        ColorX8 { r: self.r * k, g: self.g * k, b: self.b * k }
+    fn scale(self, k: F32s<N>) -> Self {
+        ColorS { r: self.r * k, g: self.g * k, b: self.b * k }
     }
 
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        ColorX8 { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b }
+        ColorS { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b }
     }
 }
 
-/// Eight materials, one per lane.
+/// `N` materials, one per lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MaterialX8 {
-    pub emission: ColorX8,
-    pub ambient: ColorX8,
-    pub diffuse: ColorX8,
-    pub specular: ColorX8,
-    pub shininess: F32x8,
+pub struct MaterialS<const N: usize> {
+    pub emission: ColorS<N>,
+    pub ambient: ColorS<N>,
+    pub diffuse: ColorS<N>,
+    pub specular: ColorS<N>,
+    pub shininess: F32s<N>,
 }
 
-impl MaterialX8 {
+/// Eight materials.
+pub type MaterialX8 = MaterialS<LANES>;
+
+impl<const N: usize> MaterialS<N> {
     #[inline(always)]
     pub fn splat(m: &Material) -> Self {
-        MaterialX8 {
-            emission: ColorX8::splat(m.emission),
-            ambient: ColorX8::splat(m.ambient),
-            diffuse: ColorX8::splat(m.diffuse),
-            specular: ColorX8::splat(m.specular),
-            shininess: F32x8::splat(m.shininess),
+        MaterialS {
+            emission: ColorS::<N>::splat(m.emission),
+            ambient: ColorS::<N>::splat(m.ambient),
+            diffuse: ColorS::<N>::splat(m.diffuse),
+            specular: ColorS::<N>::splat(m.specular),
+            shininess: F32s::<N>::splat(m.shininess),
         }
     }
 
     #[inline(always)]
-    pub fn from_lanes(m: &[&Material; LANES]) -> Self {
-        let mut shininess = [0f32; LANES];
-        for i in 0..LANES {
+    pub fn from_lanes(m: &[&Material; N]) -> Self {
+        // No closures here: they would not inherit a kernel's target features.
+        let (mut emission, mut ambient, mut diffuse, mut specular) =
+            ([Color::BLACK; N], [Color::BLACK; N], [Color::BLACK; N], [Color::BLACK; N]);
+        let mut shininess = [0f32; N];
+        for i in 0..N {
+            emission[i] = m[i].emission;
+            ambient[i] = m[i].ambient;
+            diffuse[i] = m[i].diffuse;
+            specular[i] = m[i].specular;
             shininess[i] = m[i].shininess;
         }
-        MaterialX8 {
-            emission: ColorX8::from_lanes(&m.map(|m| m.emission)),
-            ambient: ColorX8::from_lanes(&m.map(|m| m.ambient)),
-            diffuse: ColorX8::from_lanes(&m.map(|m| m.diffuse)),
-            specular: ColorX8::from_lanes(&m.map(|m| m.specular)),
-            shininess: F32x8(shininess),
+        MaterialS {
+            emission: ColorS::from_lanes(&emission),
+            ambient: ColorS::from_lanes(&ambient),
+            diffuse: ColorS::from_lanes(&diffuse),
+            specular: ColorS::from_lanes(&specular),
+            shininess: F32s(shininess),
         }
     }
 }
@@ -98,30 +111,36 @@ impl MaterialX8 {
 ///                                 + f_i * spec_i * s_m * s_i )
 /// ```
 #[inline(always)]
-pub fn shade_x8(p: Vec3x8, n: Vec3x8, m: &MaterialX8, env: &Environment) -> ColorX8 {
-    let zero = F32x8::ZERO;
+pub fn shade_x8(p: Vec3s<LANES>, n: Vec3s<LANES>, m: &MaterialX8, env: &Environment) -> ColorX8 {
+    shade_lanes(p, n, m, env)
+}
+
+/// [`shade_x8`] on `N` lanes.
+#[inline(always)]
+pub fn shade_lanes<const N: usize>(p: Vec3s<N>, n: Vec3s<N>, m: &MaterialS<N>, env: &Environment) -> ColorS<N> {
+    let zero = F32s::<N>::ZERO;
     let v = match env.viewer {
-        Viewer::Local { eye } => (Vec3x8::splat(eye) - p).normalize_or_zero(),
-        Viewer::Infinite { toward_viewer } => Vec3x8::splat(toward_viewer),
+        Viewer::Local { eye } => (Vec3s::<N>::splat(eye) - p).normalize_or_zero(),
+        Viewer::Infinite { toward_viewer } => Vec3s::<N>::splat(toward_viewer),
     };
-    let mut color = m.emission.add(m.ambient.mul(ColorX8::splat(env.model.global_ambient)));
+    let mut color = m.emission.add(m.ambient.mul(ColorS::<N>::splat(env.model.global_ambient)));
     for light in &env.lights {
         let (l, reach) = match light.kind {
-            LightKind::Directional { direction } => (Vec3x8::splat(-direction), F32x8::ONE),
+            LightKind::Directional { direction } => (Vec3s::<N>::splat(-direction), F32s::<N>::ONE),
             LightKind::Point { position } | LightKind::Spot { position, .. } => {
-                let to_light = Vec3x8::splat(position) - p;
+                let to_light = Vec3s::<N>::splat(position) - p;
                 let d = to_light.length();
                 let has_direction = d.gt(zero);
-                let inv_d = F32x8::ONE / d;
+                let inv_d = F32s::<N>::ONE / d;
                 let l = to_light * has_direction.select(inv_d, zero);
                 let [kc, kl, kq] = light.attenuation;
-                let mut att = F32x8::ONE / (F32x8::splat(kc) + d * kl + d * d * kq);
+                let mut att = F32s::<N>::ONE / (F32s::<N>::splat(kc) + d * kl + d * d * kq);
                 if env.model.clamp_attenuation {
-                    att = att.min(F32x8::ONE);
+                    att = att.min(F32s::<N>::ONE);
                 }
                 if let LightKind::Spot { direction, cos_cutoff, exponent, .. } = light.kind {
-                    let c = (-l).dot(Vec3x8::splat(direction));
-                    let spot = c.lt(F32x8::splat(cos_cutoff)).select(zero, c.pow0(F32x8::splat(exponent)));
+                    let c = (-l).dot(Vec3s::<N>::splat(direction));
+                    let spot = c.lt(F32s::<N>::splat(cos_cutoff)).select(zero, c.pow0(F32s::<N>::splat(exponent)));
                     att = att * spot;
                 }
                 (l, att)
@@ -140,18 +159,19 @@ pub fn shade_x8(p: Vec3x8, n: Vec3x8, m: &MaterialX8, env: &Environment) -> Colo
         let spec = facing.select(cosine.max(zero).pow0(m.shininess), zero);
         let term = m
             .ambient
-            .mul(ColorX8::splat(light.ambient))
-            .add(m.diffuse.mul(ColorX8::splat(light.diffuse)).scale(n_dot_l.max(zero)))
-            .add(m.specular.mul(ColorX8::splat(light.specular)).scale(spec));
+            .mul(ColorS::<N>::splat(light.ambient))
+            .add(m.diffuse.mul(ColorS::<N>::splat(light.diffuse)).scale(n_dot_l.max(zero)))
+            .add(m.specular.mul(ColorS::<N>::splat(light.specular)).scale(spec));
         color = color.add(term.scale(reach));
     }
-    ColorX8 { r: color.r.clamp01(), g: color.g.clamp01(), b: color.b.clamp01() }
+    ColorS { r: color.r.clamp01(), g: color.g.clamp01(), b: color.b.clamp01() }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::lighting::{Light, LightingModel, shade};
+    use crate::wide::Vec3x8;
     use glam::Vec3;
 
     fn lights() -> Vec<Light> {

@@ -1,7 +1,7 @@
 //! Eight i32 lanes: exact edge functions, eight pixel centres at once.
 #![allow(clippy::needless_range_loop)]
 
-use super::{F32x8, LANES, M32x8};
+use super::{F32s, F32x8, LANES, M32s, M32x8};
 use std::ops::{Add, BitOr, Mul};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,7 +24,7 @@ impl I32x8 {
         for i in 0..LANES {
             m[i] = if self.0[i] >= 0 { u32::MAX } else { 0 };
         }
-        M32x8(m)
+        M32s(m)
     }
 
     /// Set where the lane is `<= v`.
@@ -34,7 +34,7 @@ impl I32x8 {
         for i in 0..LANES {
             m[i] = if self.0[i] <= v { u32::MAX } else { 0 };
         }
-        M32x8(m)
+        M32s(m)
     }
 
     #[inline(always)]
@@ -43,7 +43,7 @@ impl I32x8 {
         for i in 0..LANES {
             r[i] = self.0[i] as f32;
         }
-        F32x8(r)
+        F32s(r)
     }
 }
 

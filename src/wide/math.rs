@@ -2,7 +2,7 @@
 //! IEEE basic operations only, so that every SIMD width and the scalar twin
 //! agree bit for bit.
 
-use super::{F32x8, LANES};
+use super::{F32s, F32x8};
 
 const SQRT_2: f32 = std::f32::consts::SQRT_2;
 
@@ -10,10 +10,10 @@ const SQRT_2: f32 = std::f32::consts::SQRT_2;
 /// [√½, √2), then log2 m = (2 / ln 2) · atanh(t) with t = (m − 1)/(m + 1),
 /// |t| ≤ 0.172, by its odd series to t^9 (truncation < 4e-10).
 #[inline(always)]
-fn log2(x: F32x8) -> F32x8 {
-    let mut k = [0f32; LANES];
-    let mut m = [0f32; LANES];
-    for i in 0..LANES {
+fn log2<const N: usize>(x: F32s<N>) -> F32s<N> {
+    let mut k = [0f32; N];
+    let mut m = [0f32; N];
+    for i in 0..N {
         let bits = x.0[i].to_bits();
         let big = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000) > SQRT_2;
         // The mantissa in [1, 2), halved (and the exponent raised) above √2.
@@ -21,21 +21,21 @@ fn log2(x: F32x8) -> F32x8 {
         m[i] = f32::from_bits((bits & 0x007f_ffff) | if big { 0x3f00_0000 } else { 0x3f80_0000 });
         k[i] = exponent as f32;
     }
-    let m = F32x8(m);
+    let m = F32s(m);
     let t = (m - 1.0) / (m + 1.0);
     let t2 = t * t;
     let series = t * ((t2 * ((t2 * ((t2 * ((t2 * (2.0 / 9.0)) + 2.0 / 7.0)) + 2.0 / 5.0)) + 2.0 / 3.0)) + 2.0);
-    F32x8(k) + series * std::f32::consts::LOG2_E
+    F32s(k) + series * std::f32::consts::LOG2_E
 }
 
 /// 2^x for x in [−127, 127]: x = n + f with n = floor(x + ½) and f in
 /// [−½, ½], 2^f by the Cephes `exp2f` polynomial (relative error ~1e-7),
 /// 2^n by the exponent bits.
 #[inline(always)]
-fn exp2(x: F32x8) -> F32x8 {
-    let mut n = [0f32; LANES];
-    let mut scale = [0f32; LANES];
-    for i in 0..LANES {
+fn exp2<const N: usize>(x: F32s<N>) -> F32s<N> {
+    let mut n = [0f32; N];
+    let mut scale = [0f32; N];
+    for i in 0..N {
         // floor by truncation, corrected below zero (no libm call: x86-64's
         // baseline has no SIMD floor).
         let r = x.0[i] + 0.5;
@@ -44,26 +44,26 @@ fn exp2(x: F32x8) -> F32x8 {
         n[i] = fl as f32;
         scale[i] = f32::from_bits(((fl + 127) as u32) << 23);
     }
-    let f = x - F32x8(n);
+    let f = x - F32s(n);
     let p = f
         * ((f
             * ((f * ((f * ((f * ((f * 1.535_336_2e-4) + 1.339_887_4e-3)) + 9.618_437e-3)) + 5.550_332_5e-2))
                 + 0.240_226_48))
             + std::f32::consts::LN_2);
-    (p + 1.0) * F32x8(scale)
+    (p + 1.0) * F32s(scale)
 }
 
 /// `x^e` lane by lane, for `x >= 0` and finite `e >= 0`, with `0^0 = 1`;
 /// bases below 2^-126 count as 0, results below 2^-126 flush to 0.
 #[inline(always)]
-pub fn pow0(x: F32x8, e: F32x8) -> F32x8 {
-    let tiny = F32x8::splat(f32::MIN_POSITIVE);
+pub fn pow0<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
+    let tiny = F32s::<N>::splat(f32::MIN_POSITIVE);
     let positive = x.ge(tiny);
-    let y = e * log2(positive.select(x, F32x8::ONE));
-    let underflow = y.lt(F32x8::splat(-126.0));
-    let clamped = y.max(F32x8::splat(-127.0)).min(F32x8::splat(127.0));
-    let r = underflow.select(F32x8::ZERO, exp2(clamped));
-    let at_zero = e.eq(F32x8::ZERO).select(F32x8::ONE, F32x8::ZERO);
+    let y = e * log2(positive.select(x, F32s::<N>::ONE));
+    let underflow = y.lt(F32s::<N>::splat(-126.0));
+    let clamped = y.max(F32s::<N>::splat(-127.0)).min(F32s::<N>::splat(127.0));
+    let r = underflow.select(F32s::<N>::ZERO, exp2(clamped));
+    let at_zero = e.eq(F32s::<N>::ZERO).select(F32s::<N>::ONE, F32s::<N>::ZERO);
     positive.select(r, at_zero)
 }
 
@@ -75,6 +75,7 @@ pub fn pow0_scalar(x: f32, e: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wide::LANES;
 
     #[test]
     fn pow_matches_std_for_the_lighting_range() {
@@ -111,8 +112,8 @@ mod tests {
 
     #[test]
     fn lanes_equal_the_scalar_twin() {
-        let x = F32x8([0.0, 1e-30, 0.1, 0.5, 0.7, 0.9, 0.999, 1.0]);
-        let e = F32x8([0.0, 1.0, 3.0, 30.0, 0.0, 128.0, 1000.0, 7.0]);
+        let x = F32s([0.0, 1e-30, 0.1, 0.5, 0.7, 0.9, 0.999, 1.0]);
+        let e = F32s([0.0, 1.0, 3.0, 30.0, 0.0, 128.0, 1000.0, 7.0]);
         let v = pow0(x, e);
         for i in 0..LANES {
             assert_eq!(v.0[i].to_bits(), pow0_scalar(x.0[i], e.0[i]).to_bits());

@@ -21,97 +21,101 @@ mod vec3;
 
 pub use int::I32x8;
 pub use math::pow0_scalar;
-pub use vec3::Vec3x8;
+pub use vec3::{Vec3s, Vec3x8};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 pub const LANES: usize = 8;
 
-/// Eight f32 lanes.
+/// `N` f32 lanes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(32))]
-pub struct F32x8(pub [f32; LANES]);
+pub struct F32s<const N: usize>(pub [f32; N]);
 
 /// A lane mask: all bits set (true) or clear (false) per lane.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C, align(32))]
-pub struct M32x8(pub [u32; LANES]);
+pub struct M32s<const N: usize>(pub [u32; N]);
 
-impl F32x8 {
-    pub const ZERO: F32x8 = F32x8([0.0; LANES]);
-    pub const ONE: F32x8 = F32x8([1.0; LANES]);
+/// Eight f32 lanes, the fast path's usual width.
+pub type F32x8 = F32s<LANES>;
+pub type M32x8 = M32s<LANES>;
+
+impl<const N: usize> F32s<N> {
+    pub const ZERO: Self = F32s([0.0; N]);
+    pub const ONE: Self = F32s([1.0; N]);
 
     #[inline(always)]
     pub fn splat(v: f32) -> Self {
-        F32x8([v; LANES])
+        F32s([v; N])
     }
 
     #[inline(always)]
     pub fn sqrt(self) -> Self {
         let mut o = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             o[i] = self.0[i].sqrt();
         }
-        F32x8(o)
+        F32s(o)
     }
 
     /// The lane-wise maximum (`o` where either is NaN).
     #[inline(always)]
     pub fn max(self, o: Self) -> Self {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] = if self.0[i] > o.0[i] { self.0[i] } else { o.0[i] };
         }
-        F32x8(r)
+        F32s(r)
     }
 
     /// The lane-wise minimum (`o` where either is NaN).
     #[inline(always)]
     pub fn min(self, o: Self) -> Self {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] = if self.0[i] < o.0[i] { self.0[i] } else { o.0[i] };
         }
-        F32x8(r)
+        F32s(r)
     }
 
     #[inline(always)]
-    pub fn lt(self, o: Self) -> M32x8 {
-        let mut m = [0u32; LANES];
-        for i in 0..LANES {
+    pub fn lt(self, o: Self) -> M32s<N> {
+        let mut m = [0u32; N];
+        for i in 0..N {
             m[i] = if self.0[i] < o.0[i] { u32::MAX } else { 0 };
         }
-        M32x8(m)
+        M32s(m)
     }
 
     #[inline(always)]
-    pub fn gt(self, o: Self) -> M32x8 {
+    pub fn gt(self, o: Self) -> M32s<N> {
         o.lt(self)
     }
 
     #[inline(always)]
-    pub fn ge(self, o: Self) -> M32x8 {
-        let mut m = [0u32; LANES];
-        for i in 0..LANES {
+    pub fn ge(self, o: Self) -> M32s<N> {
+        let mut m = [0u32; N];
+        for i in 0..N {
             m[i] = if self.0[i] >= o.0[i] { u32::MAX } else { 0 };
         }
-        M32x8(m)
+        M32s(m)
     }
 
     #[inline(always)]
-    pub fn eq(self, o: Self) -> M32x8 {
-        let mut m = [0u32; LANES];
-        for i in 0..LANES {
+    pub fn eq(self, o: Self) -> M32s<N> {
+        let mut m = [0u32; N];
+        for i in 0..N {
             m[i] = if self.0[i] == o.0[i] { u32::MAX } else { 0 };
         }
-        M32x8(m)
+        M32s(m)
     }
 
     /// Clamped to `[0, 1]`; NaN becomes 0.
     #[inline(always)]
     pub fn clamp01(self) -> Self {
-        let positive = self.gt(F32x8::ZERO);
-        positive.select(self.min(F32x8::ONE), F32x8::ZERO)
+        let positive = self.gt(Self::ZERO);
+        positive.select(self.min(Self::ONE), Self::ZERO)
     }
 
     /// `x^e` for `x >= 0` with `0^0 = 1`, to about 2e-6 (see `math`).
@@ -121,21 +125,21 @@ impl F32x8 {
     }
 }
 
-impl M32x8 {
+impl<const N: usize> M32s<N> {
     /// `a` where the mask is set, else `b`.
     #[inline(always)]
-    pub fn select(self, a: F32x8, b: F32x8) -> F32x8 {
-        let mut r = [0f32; LANES];
-        for i in 0..LANES {
+    pub fn select(self, a: F32s<N>, b: F32s<N>) -> F32s<N> {
+        let mut r = [0f32; N];
+        for i in 0..N {
             r[i] = f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]));
         }
-        F32x8(r)
+        F32s(r)
     }
 
     #[inline(always)]
     pub fn any(self) -> bool {
         let mut acc = 0;
-        for i in 0..LANES {
+        for i in 0..N {
             acc |= self.0[i];
         }
         acc != 0
@@ -144,22 +148,22 @@ impl M32x8 {
 
 macro_rules! binary {
     ($trait:ident, $fn:ident, $op:tt) => {
-        impl $trait for F32x8 {
-            type Output = F32x8;
+        impl<const N: usize> $trait for F32s<N> {
+            type Output = F32s<N>;
             #[inline(always)]
-            fn $fn(self, o: F32x8) -> F32x8 {
+            fn $fn(self, o: F32s<N>) -> F32s<N> {
                 let mut r = self.0;
-                for i in 0..LANES {
+                for i in 0..N {
                     r[i] = self.0[i] $op o.0[i];
                 }
-                F32x8(r)
+                F32s(r)
             }
         }
-        impl $trait<f32> for F32x8 {
-            type Output = F32x8;
+        impl<const N: usize> $trait<f32> for F32s<N> {
+            type Output = F32s<N>;
             #[inline(always)]
-            fn $fn(self, o: f32) -> F32x8 {
-                self $op F32x8::splat(o)
+            fn $fn(self, o: f32) -> F32s<N> {
+                self $op F32s::<N>::splat(o)
             }
         }
     };
@@ -169,51 +173,51 @@ binary!(Sub, sub, -);
 binary!(Mul, mul, *);
 binary!(Div, div, /);
 
-impl Neg for F32x8 {
-    type Output = F32x8;
+impl<const N: usize> Neg for F32s<N> {
+    type Output = F32s<N>;
     #[inline(always)]
-    fn neg(self) -> F32x8 {
+    fn neg(self) -> F32s<N> {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] = -self.0[i];
         }
-        F32x8(r)
+        F32s(r)
     }
 }
 
-impl BitAnd for M32x8 {
-    type Output = M32x8;
+impl<const N: usize> BitAnd for M32s<N> {
+    type Output = M32s<N>;
     #[inline(always)]
-    fn bitand(self, o: M32x8) -> M32x8 {
+    fn bitand(self, o: M32s<N>) -> M32s<N> {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] &= o.0[i];
         }
-        M32x8(r)
+        M32s(r)
     }
 }
 
-impl BitOr for M32x8 {
-    type Output = M32x8;
+impl<const N: usize> BitOr for M32s<N> {
+    type Output = M32s<N>;
     #[inline(always)]
-    fn bitor(self, o: M32x8) -> M32x8 {
+    fn bitor(self, o: M32s<N>) -> M32s<N> {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] |= o.0[i];
         }
-        M32x8(r)
+        M32s(r)
     }
 }
 
-impl Not for M32x8 {
-    type Output = M32x8;
+impl<const N: usize> Not for M32s<N> {
+    type Output = M32s<N>;
     #[inline(always)]
-    fn not(self) -> M32x8 {
+    fn not(self) -> M32s<N> {
         let mut r = self.0;
-        for i in 0..LANES {
+        for i in 0..N {
             r[i] = !r[i];
         }
-        M32x8(r)
+        M32s(r)
     }
 }
 
@@ -313,7 +317,7 @@ mod tests {
 
     #[test]
     fn select_and_compare() {
-        let a = F32x8([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+        let a = F32s([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
         let m = a.lt(F32x8::splat(4.0));
         let s = m.select(F32x8::ONE, F32x8::ZERO);
         assert_eq!(s.0, [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
@@ -322,7 +326,7 @@ mod tests {
 
     #[test]
     fn clamp_handles_nan() {
-        let v = F32x8([f32::NAN, -1.0, 0.5, 2.0, 0.0, 1.0, f32::INFINITY, f32::NEG_INFINITY]);
+        let v = F32s([f32::NAN, -1.0, 0.5, 2.0, 0.0, 1.0, f32::INFINITY, f32::NEG_INFINITY]);
         assert_eq!(v.clamp01().0, [0.0, 0.0, 0.5, 1.0, 0.0, 1.0, 1.0, 0.0]);
     }
 }

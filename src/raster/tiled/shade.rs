@@ -12,9 +12,9 @@
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::{ObjectVertices, TILE};
-use crate::lighting::{Color, Environment, Material, MaterialX8, shade_x8};
+use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
-use crate::wide::{LANES, Vec3x8, kernel, prefetch};
+use crate::wide::{LANES, Vec3s, kernel, prefetch};
 use glam::Vec3;
 
 /// Everything shading a tile reads.
@@ -173,14 +173,19 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
 
 /// Samples waiting to be lit together, with normals not yet normalized,
 /// kept lane by lane in the layout the lighting reads (copying whole
-/// vectors in at flush time stalled on store forwarding).
+/// vectors in at flush time stalled on store forwarding). Sixteen at a
+/// time: each operation of the lighting equation then covers two vectors
+/// of eight, independent of each other, which the processor overlaps.
 struct Batch<'a> {
     count: usize,
-    target: [usize; LANES],
-    p: Vec3x8,
-    n: Vec3x8,
-    material: [&'a Material; LANES],
+    target: [usize; BATCH],
+    p: Vec3s<BATCH>,
+    n: Vec3s<BATCH>,
+    material: [&'a Material; BATCH],
 }
+
+/// Samples lit at once.
+const BATCH: usize = 2 * LANES;
 
 impl<'a> Batch<'a> {
     #[inline(always)]
@@ -199,7 +204,7 @@ impl<'a> Batch<'a> {
         (self.n.x.0[k], self.n.y.0[k], self.n.z.0[k]) = (n.x, n.y, n.z);
         self.material[k] = material;
         self.count += 1;
-        if self.count == LANES {
+        if self.count == BATCH {
             self.flush(env, color);
         }
     }
@@ -212,18 +217,22 @@ impl<'a> Batch<'a> {
         // Unused lanes repeat the first sample and are not written. No
         // closures here: they would not inherit the kernel's target features.
         let mut same = true;
-        for i in self.count..LANES {
+        for i in self.count..BATCH {
             (self.p.x.0[i], self.p.y.0[i], self.p.z.0[i]) = (self.p.x.0[0], self.p.y.0[0], self.p.z.0[0]);
             (self.n.x.0[i], self.n.y.0[i], self.n.z.0[i]) = (self.n.x.0[0], self.n.y.0[0], self.n.z.0[0]);
             self.material[i] = self.material[0];
         }
-        for i in 1..LANES {
+        for i in 1..BATCH {
             same &= std::ptr::eq(self.material[i], self.material[0]);
         }
         // Phong's interpolated normals are renormalized here, eight at once.
         let n = self.n.normalize_or_zero();
-        let m = if same { MaterialX8::splat(self.material[0]) } else { MaterialX8::from_lanes(&self.material) };
-        let lit = shade_x8(self.p, n, &m, env);
+        let m = if same {
+            MaterialS::<BATCH>::splat(self.material[0])
+        } else {
+            MaterialS::<BATCH>::from_lanes(&self.material)
+        };
+        let lit = shade_lanes(self.p, n, &m, env);
         for i in 0..self.count {
             color[self.target[i]] = lit.lane(i);
         }
@@ -249,10 +258,10 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
     let placeholder = Material::default();
     let mut batch = Batch {
         count: 0,
-        target: [0; LANES],
-        p: Vec3x8::splat(Vec3::ZERO),
-        n: Vec3x8::splat(Vec3::ZERO),
-        material: [&placeholder; LANES],
+        target: [0; BATCH],
+        p: Vec3s::splat(Vec3::ZERO),
+        n: Vec3s::splat(Vec3::ZERO),
+        material: [&placeholder; BATCH],
     };
     let samples = (t.x1 - t.x0) as usize;
     for y in t.y0..t.y1 {

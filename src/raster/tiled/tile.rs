@@ -4,7 +4,7 @@ use super::TILE;
 use super::bin::{Chunk, TileRect};
 use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
-use crate::wide::{F32x8, I32x8, LANES, kernel, prefetch};
+use crate::wide::{F32s, F32x8, I32x8, LANES, kernel, prefetch};
 
 /// How many records ahead rasterization prefetches.
 const AHEAD: usize = 4;
@@ -88,7 +88,7 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
 fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
     let depth: &mut [f32; LANES] = (&mut scratch.depth[local..local + LANES]).try_into().expect("eight lanes");
     let visible: &mut [u32; LANES] = (&mut scratch.visible[local..local + LANES]).try_into().expect("eight lanes");
-    let old = F32x8(*depth);
+    let old = F32s(*depth);
     let pass = covered & z.lt(old);
     *depth = pass.select(z, old).0;
     *visible = pass.select_u32([id; LANES], *visible);
@@ -105,7 +105,7 @@ fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32
     old[4..].copy_from_slice(&scratch.depth[below..below + 4]);
     visible[..4].copy_from_slice(&scratch.visible[local..local + 4]);
     visible[4..].copy_from_slice(&scratch.visible[below..below + 4]);
-    let old = F32x8(old);
+    let old = F32s(old);
     let pass = covered & z.lt(old);
     let depth = pass.select(z, old).0;
     let visible = pass.select_u32([id; LANES], visible);
