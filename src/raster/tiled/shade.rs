@@ -173,9 +173,12 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
 
 /// Samples waiting to be lit together, with normals not yet normalized,
 /// kept lane by lane in the layout the lighting reads (copying whole
-/// vectors in at flush time stalled on store forwarding). Sixteen at a
-/// time: each operation of the lighting equation then covers two vectors
-/// of eight, independent of each other, which the processor overlaps.
+/// vectors in at flush time stalled on store forwarding). Thirty-two at a
+/// time: each operation of the lighting equation then covers four vectors
+/// of eight, independent of each other, which the processor overlaps
+/// (measured on the dragon's shading, one thread: 8 lanes 48.4 ms, 16
+/// lanes 43.9, 32 lanes 38.7, 64 lanes 37.9; the bunny, whose tiles end in
+/// more part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
 struct Batch<'a> {
     count: usize,
     target: [usize; BATCH],
@@ -185,7 +188,7 @@ struct Batch<'a> {
 }
 
 /// Samples lit at once.
-const BATCH: usize = 2 * LANES;
+const BATCH: usize = 4 * LANES;
 
 impl<'a> Batch<'a> {
     #[inline(always)]
