@@ -4,8 +4,8 @@
 
 use super::geometry::ObjectGeometry;
 use super::setup::WinVertex;
-use crate::lighting::{Color, Environment, MaterialX8, shade, shade_x8};
-use crate::wide::{LANES, Vec3x8};
+use crate::lighting::{Color, Environment, MaterialS, shade, shade_lanes};
+use crate::wide::{LANES, Vec3s, kernel};
 use glam::{Mat4, Vec4};
 use rayon::prelude::*;
 
@@ -93,16 +93,39 @@ pub fn gouraud_colors_x8_into(g: &ObjectGeometry, env: &Environment, out: &mut V
     let n = g.positions.len();
     out.clear();
     out.resize(n, [Color::BLACK; 2]);
-    out.par_chunks_mut(LANES).enumerate().for_each(|(chunk, colors)| {
-        let base = chunk * LANES;
-        let lane = |i: usize| (base + i).min(n - 1);
-        let p = Vec3x8::from_lanes(&std::array::from_fn(|i| g.positions[lane(i)]));
-        let normal = Vec3x8::from_lanes(&std::array::from_fn(|i| g.normals[lane(i)]));
-        let m = MaterialX8::from_lanes(&std::array::from_fn(|i| &g.materials[g.vertex_materials[lane(i)] as usize]));
-        let front = shade_x8(p, normal, &m, env);
-        let back = if env.model.two_sided { shade_x8(p, -normal, &m, env) } else { front };
+    out.par_chunks_mut(VERTEX_BATCH).enumerate().with_min_len(256).for_each(|(chunk, colors)| {
+        light_vertices(g, env, chunk * VERTEX_BATCH, colors);
+    });
+}
+
+/// Vertices lit at once: four vectors of eight, whose chains of operations
+/// overlap (as in the tiled shading).
+const VERTEX_BATCH: usize = 4 * LANES;
+
+kernel! {
+    /// Lights vertices `base..` into `colors` (at most [`VERTEX_BATCH`]).
+    fn light_vertices(g: &ObjectGeometry, env: &Environment, base: usize, colors: &mut [[Color; 2]]) {
+        // Lanes past the end repeat the last vertex. No closures here: they
+        // would not inherit the kernel's target features.
+        let last = g.positions.len() - 1;
+        let (mut p, mut normal) = ([glam::Vec3::ZERO; VERTEX_BATCH], [glam::Vec3::ZERO; VERTEX_BATCH]);
+        let mut material = [&g.materials[0]; VERTEX_BATCH];
+        for i in 0..VERTEX_BATCH {
+            let v = (base + i).min(last);
+            p[i] = g.positions[v];
+            normal[i] = g.normals[v];
+            material[i] = &g.materials[g.vertex_materials[v] as usize];
+        }
+        let (p, normal) = (Vec3s::from_lanes(&p), Vec3s::from_lanes(&normal));
+        let mut same = true;
+        for m in &material {
+            same &= std::ptr::eq(*m, material[0]);
+        }
+        let m = if same { MaterialS::splat(material[0]) } else { MaterialS::from_lanes(&material) };
+        let front = shade_lanes(p, normal, &m, env);
+        let back = if env.model.two_sided { shade_lanes(p, -normal, &m, env) } else { front };
         for (i, c) in colors.iter_mut().enumerate() {
             *c = [front.lane(i), back.lane(i)];
         }
-    });
+    }
 }
