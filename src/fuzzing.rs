@@ -48,6 +48,18 @@ pub fn mtl(data: &[u8]) {
 
 pub fn ply(data: &[u8]) {
     parse(MeshFormat::Ply, "fuzz.ply", data);
+    // The parallel line reader (taken when it can) and the token reader
+    // give the same mesh, or the same error.
+    let path = Path::new("fuzz.ply");
+    let bits = |m: &Mesh| {
+        let v = |p: &[DVec3]| p.iter().map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>();
+        (v(&m.positions), m.triangles.clone(), m.normals.as_ref().map(|n| (v(&n.normals), n.corners.clone())))
+    };
+    match (mesh::ply::parse(path, data), mesh::ply::parse_by_tokens(path, data)) {
+        (Ok(a), Ok(b)) => assert!(bits(&a) == bits(&b), "the two PLY readers disagree"),
+        (Err(a), Err(b)) => assert_eq!(a, b),
+        (a, b) => panic!("the two PLY readers disagree: {:?} / {:?}", a.map(|_| ()), b.map(|_| ())),
+    }
 }
 
 /// A fixed binary header (the first byte picks the endianness) over the

@@ -11,7 +11,7 @@ mod error;
 mod mtl;
 mod normals;
 mod obj;
-mod ply;
+pub(crate) mod ply;
 mod ply_lines;
 mod read;
 mod stl;

@@ -235,12 +235,22 @@ impl Values for Binary<'_> {
     }
 }
 
-pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+    parse_with(path, bytes, true)
+}
+
+/// [`parse`] with the token reader only: what the parallel line reader must
+/// agree with (the fuzz target checks it).
+pub(crate) fn parse_by_tokens(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+    parse_with(path, bytes, false)
+}
+
+fn parse_with(path: &Path, bytes: &[u8], lines: bool) -> Result<Mesh, MeshError> {
     let header = parse_header(path, bytes)?;
     let body = &bytes[header.body..];
     match header.format {
         Format::Ascii => {
-            if let Some(b) = super::ply_lines::read(&header, body) {
+            if let Some(b) = super::ply_lines::read(&header, body).filter(|_| lines) {
                 return Ok(mesh_of(b.positions, b.normals, b.triangles));
             }
             read_body(&header, &mut Ascii { path, tokens: Tokens::new(body, header.body_line), line: header.body_line })
