@@ -44,15 +44,9 @@ pub struct WindowVertex {
 }
 
 /// Each vertex's window position and outcode, from its world position:
-/// the vertex stage of the fast path, in one pass.
-pub fn window_vertices(g: &ObjectGeometry, clip_from_world: Mat4, width: u32, height: u32) -> Vec<WindowVertex> {
-    let mut out = Vec::new();
-    window_vertices_into(g, clip_from_world, width, height, &mut out);
-    out
-}
-
-/// [`window_vertices`] into `out`, reusing its memory.
-pub fn window_vertices_into(
+/// the vertex stage of the fast path, in one pass, into `out` (reusing its
+/// memory).
+pub fn window_vertices(
     g: &ObjectGeometry,
     clip_from_world: Mat4,
     width: u32,
@@ -80,16 +74,9 @@ pub fn window_vertices_into(
         .collect_into_vec(out);
 }
 
-/// [`gouraud_colors`] eight vertices at a time, with the lighting equation
-/// on eight lanes: the fast path's vertex lighting.
-pub fn gouraud_colors_x8(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> {
-    let mut out = Vec::new();
-    gouraud_colors_x8_into(g, env, &mut out);
-    out
-}
-
-/// [`gouraud_colors_x8`] into `out`, reusing its memory.
-pub fn gouraud_colors_x8_into(g: &ObjectGeometry, env: &Environment, out: &mut Vec<[Color; 2]>) {
+/// [`gouraud_colors`] with the lighting equation on many lanes, into `out`
+/// (reusing its memory): the fast path's vertex lighting.
+pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<[Color; 2]>) {
     let n = g.positions.len();
     out.clear();
     out.resize(n, [Color::BLACK; 2]);

@@ -87,9 +87,9 @@ pub fn draw(
         .iter()
         .zip(buffers.drain(..))
         .map(|(g, (mut window, mut colors))| {
-            vertex::window_vertices_into(g, clip_from_world, w, h, &mut window);
+            vertex::window_vertices(g, clip_from_world, w, h, &mut window);
             if g.shading == Shading::Gouraud {
-                vertex::gouraud_colors_x8_into(g, env, &mut colors);
+                vertex::gouraud_colors_wide(g, env, &mut colors);
             } else {
                 colors.clear();
             }
