@@ -25,7 +25,7 @@ use crate::framebuffer::{BYTES_PER_SAMPLE, Framebuffer, Image};
 use crate::lighting::{Environment, Light, Viewer};
 use crate::mesh::Mesh;
 use crate::raster::{Rasterizer, reference, tiled};
-use crate::scene::{Camera, Cull, ImageSettings, Interpolation, Scene, Shading};
+use crate::scene::{Camera, ImageSettings, Interpolation, Scene, Shading};
 use geometry::ObjectGeometry;
 use glam::{DMat4, DVec3, Mat4};
 use shader::{Flat, FragmentShader, Gouraud, Phong};
@@ -174,11 +174,7 @@ fn draw_object(g: &ObjectGeometry, clip: &[glam::Vec4], fb: &mut Framebuffer, mu
             let Some(s) = setup::setup(piece, w, h, perspective) else {
                 return;
             };
-            let culled = match g.cull {
-                Cull::None => false,
-                Cull::Back => !s.front,
-                Cull::Front => s.front,
-            };
+            let culled = g.cull.culls(s.front);
             if !culled {
                 shader.begin(t, s.front);
                 reference::draw(&s, fb, |bary| shader.fragment(bary));

@@ -6,7 +6,7 @@ use super::Frame;
 use super::clip::clip_triangle;
 use super::setup::setup;
 use super::vertex;
-use crate::scene::{Cull, Interpolation};
+use crate::scene::Interpolation;
 use glam::Vec3;
 
 /// The front-most fragment at a sample.
@@ -31,11 +31,7 @@ impl Frame {
             for (t, tri) in g.triangles.iter().enumerate() {
                 clip_triangle(tri.map(|i| clip[i as usize]), !perspective, (w, h), |piece| {
                     let Some(s) = setup(piece, w, h, perspective) else { return };
-                    let culled = match g.cull {
-                        Cull::None => false,
-                        Cull::Back => !s.front,
-                        Cull::Front => s.front,
-                    };
+                    let culled = g.cull.culls(s.front);
                     let (x, y) = (i64::from(x), i64::from(y));
                     if culled || !(s.x0..=s.x1).contains(&x) || !(s.y0..=s.y1).contains(&y) || !s.covers(x, y) {
                         return;

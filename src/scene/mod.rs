@@ -141,6 +141,19 @@ pub enum Cull {
     Front,
 }
 
+impl Cull {
+    /// Whether a triangle of this facing (counter-clockwise on screen when
+    /// `front`) is culled.
+    #[inline(always)]
+    pub fn culls(self, front: bool) -> bool {
+        match self {
+            Cull::None => false,
+            Cull::Back => !front,
+            Cull::Front => front,
+        }
+    }
+}
+
 /// Where vertex normals come from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum NormalsMode {

@@ -5,7 +5,7 @@ use super::triangle::{BinnedTriangle, RasterTriangle, ShadingTriangle, records};
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
-use crate::scene::{Cull, Interpolation};
+use crate::scene::Interpolation;
 use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
@@ -161,14 +161,6 @@ impl Chunk {
     }
 }
 
-fn culled(cull: Cull, front: bool) -> bool {
-    match cull {
-        Cull::None => false,
-        Cull::Back => !front,
-        Cull::Front => front,
-    }
-}
-
 /// Sets up and bins every triangle of every object, in draw order, into
 /// `chunks` (whose memory is reused: fresh pages cost more than the copy
 /// into them, 10 % of a dragon frame).
@@ -302,7 +294,7 @@ fn set_up_one(
     if outside[0] | outside[1] | outside[2] == 0 {
         let win = [v[0].win, v[1].win, v[2].win];
         let Some(f) = Footprint::new(&win, w, h) else { return };
-        if culled(g.cull, f.front) || !f.may_cover_a_centre() {
+        if g.cull.culls(f.front) || !f.may_cover_a_centre() {
             return;
         }
         let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
@@ -315,7 +307,7 @@ fn set_up_one(
         let win = piece.map(|c| WinVertex::new(c.clip, w, h));
         let Some(f) = Footprint::new(&win, w, h) else { return };
         let Some(s) = setup(piece, w, h, perspective) else { return };
-        if culled(g.cull, f.front) || !f.may_cover_a_centre() {
+        if g.cull.culls(f.front) || !f.may_cover_a_centre() {
             return;
         }
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };

@@ -84,11 +84,7 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         y0[i] = ((min_y + HALF - 1) >> 8).max(0);
         x1[i] = ((max_x - HALF) >> 8).min(w1);
         y1[i] = ((max_y - HALF) >> 8).min(h1);
-        let culled = match cull {
-            Cull::None => false,
-            Cull::Back => !f,
-            Cull::Front => f,
-        };
+        let culled = cull.culls(f);
         keep[i] = c.valid[i] & (a != 0.0) & !culled & (x0[i] <= x1[i]) & (y0[i] <= y1[i]);
         small[i] = (max_x - min_x <= SMALL_EXTENT as i32) & (max_y - min_y <= SMALL_EXTENT as i32);
     }
@@ -234,11 +230,7 @@ mod tests {
             let lanes = set_up(&c, width as u32, height as u32, cull);
             for (i, w) in win.iter().enumerate() {
                 let scalar = Footprint::new(w, width as u32, height as u32).filter(|f| {
-                    let culled = match cull {
-                        Cull::None => false,
-                        Cull::Back => !f.front,
-                        Cull::Front => f.front,
-                    };
+                    let culled = cull.culls(f.front);
                     !culled && f.may_cover_a_centre()
                 });
                 let outcome = lanes.outcome[i];
