@@ -7,6 +7,7 @@ use std::ops::{Add, AddAssign, Mul};
 /// direction cannot be mixed up, and apart from [`crate::color::Rgb`], the
 /// f64 device color of the color library.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Color {
     pub r: f32,
     pub g: f32,

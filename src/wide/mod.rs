@@ -17,10 +17,12 @@
 
 mod int;
 mod math;
+mod memory;
 mod vec3;
 
 pub use int::I32x8;
 pub use math::pow0_scalar;
+pub use memory::{Plain, prefetch, stream_copy, stream_fence, stream_line};
 pub use vec3::{Vec3s, Vec3x8};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -219,51 +221,6 @@ impl<const N: usize> Not for M32s<N> {
         }
         M32s(r)
     }
-}
-
-/// Asks for the cache line holding `v`, without waiting for it: for the
-/// fast path's reads that hop between short runs of records, which the
-/// hardware's own prefetcher does not foresee.
-#[inline(always)]
-pub fn prefetch<T>(v: &T) {
-    // SAFETY: SSE is part of x86-64's baseline, and a prefetch reads
-    // nothing: it is a hint, valid for any address.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((v as *const T).cast())
-    };
-}
-
-/// Writes `value`, one aligned 64-byte cache line, into `dst` with
-/// streaming stores: the line is not read first, and does not displace
-/// the cache (the fast path's bins are written once and read much later).
-/// Call [`stream_fence`] before other threads read what was written.
-#[inline(always)]
-pub fn stream_line<T: Copy>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
-    const { assert!(size_of::<T>() == 64 && align_of::<T>() == 64, "one aligned cache line") };
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{__m128i, _mm_loadu_si128, _mm_stream_si128};
-        let (from, to) = ((value as *const T).cast::<__m128i>(), dst.as_mut_ptr().cast::<__m128i>());
-        for k in 0..4 {
-            // SAFETY: SSE2 is part of x86-64's baseline; `to` is 64-byte
-            // aligned (T's alignment) and both are 64 bytes long, so the
-            // four 16-byte halves are in bounds and the stores aligned.
-            unsafe { _mm_stream_si128(to.add(k), _mm_loadu_si128(from.add(k))) };
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    dst.write(*value);
-}
-
-/// Orders earlier [`stream_line`] stores before later stores.
-#[inline(always)]
-pub fn stream_fence() {
-    // SAFETY: SSE is part of x86-64's baseline; a fence has no operands.
-    #[cfg(target_arch = "x86_64")]
-    unsafe {
-        std::arch::x86_64::_mm_sfence()
-    };
 }
 
 /// Whether the kernels run their AVX2 build: the CPU has AVX2 and the

@@ -14,7 +14,7 @@ use super::tile::{NONE, Scratch};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
-use crate::wide::{LANES, Vec3s, kernel, prefetch};
+use crate::wide::{LANES, Vec3s, kernel, prefetch, stream_copy, stream_fence};
 use glam::Vec3;
 
 /// Everything shading a tile reads.
@@ -75,6 +75,8 @@ pub(super) struct ShadeScratch {
     remap: Vec<u32>,
     /// The drawn triangles to resolve, in draw order.
     order: Vec<u32>,
+    /// The tile's colors, rows `TILE` apart, written out once shaded.
+    color: Vec<Color>,
 }
 
 /// Finds the drawn triangles that some sample still shows: on the dragon,
@@ -266,32 +268,41 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
         n: Vec3s::splat(Vec3::ZERO),
         material: [&placeholder; BATCH],
     };
+    // Shaded into the tile-local buffer, then streamed out (see
+    // `stream_copy`): on the dragon at 1080p, normal stores into the
+    // framebuffer were a third of the shading stage.
+    let local = &mut shade.color;
+    local.resize(TILE * TILE, background);
     let samples = (t.x1 - t.x0) as usize;
     for y in t.y0..t.y1 {
-        let row = (y - t.y0) as usize;
-        let (local_row, target_row) = (row * TILE, row * width + t.x0 as usize);
-        depth[target_row..target_row + samples].copy_from_slice(&scratch.depth[local_row..local_row + samples]);
+        let row = (y - t.y0) as usize * TILE;
         for i in 0..samples {
-            let target = target_row + i;
-            let id = scratch.visible[local_row + i];
+            let target = row + i;
+            let id = scratch.visible[target];
             if id == NONE {
-                color[target] = background;
+                local[target] = background;
                 continue;
             }
             let r = &resolved[remap[id as usize] as usize];
             let material = &objects[r.object as usize].geometry.materials[r.material as usize];
             match r.shading {
-                Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, color),
+                Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, local),
                 Shading::Gouraud => {
                     let c = blend(&r.a, r.weights(t.x0 + i as i32, y));
-                    color[target] = Color::new(c.x, c.y, c.z);
+                    local[target] = Color::new(c.x, c.y, c.z);
                 }
                 Shading::Phong => {
                     let w = r.weights(t.x0 + i as i32, y);
-                    batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, color);
+                    batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, local);
                 }
             }
         }
     }
-    batch.flush(env, color);
+    batch.flush(env, local);
+    for row in 0..(t.y1 - t.y0) as usize {
+        let (from, to) = (row * TILE, row * width + t.x0 as usize);
+        stream_copy(&mut color[to..to + samples], &local[from..from + samples]);
+        stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
+    }
+    stream_fence();
 }
