@@ -2,7 +2,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::{F32s, F32x8, LANES, M32s, M32x8};
-use std::ops::{Add, BitOr, Mul};
+use std::ops::{Add, BitAnd, BitOr, Mul, Shl, Shr, Sub};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(C, align(32))]
@@ -35,6 +35,44 @@ impl I32x8 {
             m[i] = if self.0[i] <= v { u32::MAX } else { 0 };
         }
         M32s(m)
+    }
+
+    /// Set where the lane is `< o`.
+    #[inline(always)]
+    pub fn lt(self, o: I32x8) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] < o.0[i] { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+
+    /// Set where the lane equals `o`.
+    #[inline(always)]
+    pub fn eq(self, o: I32x8) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] == o.0[i] { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+
+    #[inline(always)]
+    pub fn min(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].min(o.0[i]);
+        }
+        I32x8(r)
+    }
+
+    #[inline(always)]
+    pub fn max(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].max(o.0[i]);
+        }
+        I32x8(r)
     }
 
     #[inline(always)]
@@ -73,6 +111,70 @@ impl Mul<i32> for I32x8 {
     }
 }
 
+impl Shr<u32> for I32x8 {
+    type Output = I32x8;
+    /// Arithmetic: a floor division by `2^k`.
+    #[inline(always)]
+    fn shr(self, k: u32) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] >>= k;
+        }
+        I32x8(r)
+    }
+}
+
+impl Shl<u32> for I32x8 {
+    type Output = I32x8;
+    /// Wrapping, like the machine's lanes.
+    #[inline(always)]
+    fn shl(self, k: u32) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].wrapping_shl(k);
+        }
+        I32x8(r)
+    }
+}
+
+impl Sub for I32x8 {
+    type Output = I32x8;
+    /// Wrapping, like [`Add`].
+    #[inline(always)]
+    fn sub(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].wrapping_sub(o.0[i]);
+        }
+        I32x8(r)
+    }
+}
+
+impl Mul for I32x8 {
+    type Output = I32x8;
+    /// Wrapping: the low 32 bits of each product.
+    #[inline(always)]
+    fn mul(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].wrapping_mul(o.0[i]);
+        }
+        I32x8(r)
+    }
+}
+
+impl BitAnd for I32x8 {
+    type Output = I32x8;
+    #[inline(always)]
+    fn bitand(self, o: I32x8) -> I32x8 {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] &= o.0[i];
+        }
+        I32x8(r)
+    }
+}
+
 impl BitOr for I32x8 {
     type Output = I32x8;
     #[inline(always)]
@@ -86,6 +188,32 @@ impl BitOr for I32x8 {
 }
 
 impl M32x8 {
+    /// From one flag per lane.
+    #[inline(always)]
+    pub fn from_bools(b: [bool; LANES]) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if b[i] { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+
+    /// Whether lane `i` is set.
+    #[inline(always)]
+    pub fn lane(self, i: usize) -> bool {
+        self.0[i] != 0
+    }
+
+    /// `a` where the mask is set, else `b`, for i32 lanes.
+    #[inline(always)]
+    pub fn select_i32(self, a: I32x8, b: I32x8) -> I32x8 {
+        let mut r = [0i32; LANES];
+        for i in 0..LANES {
+            r[i] = (a.0[i] & self.0[i] as i32) | (b.0[i] & !self.0[i] as i32);
+        }
+        I32x8(r)
+    }
+
     /// `a` where the mask is set, else `b`, for u32 lanes.
     #[inline(always)]
     pub fn select_u32(self, a: [u32; LANES], b: [u32; LANES]) -> [u32; LANES] {

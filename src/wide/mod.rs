@@ -15,11 +15,13 @@
 //! `needless_range_loop` allowance).
 #![allow(clippy::needless_range_loop)]
 
+mod f64;
 mod int;
 mod math;
 mod memory;
 mod vec3;
 
+pub use f64::F64x8;
 pub use int::I32x8;
 pub use math::pow0_scalar;
 pub use memory::{Plain, prefetch, stream_copy, stream_fence, stream_line};
@@ -128,6 +130,22 @@ impl<const N: usize> F32s<N> {
 }
 
 impl<const N: usize> M32s<N> {
+    /// Every lane `v`.
+    #[inline(always)]
+    pub fn splat(v: bool) -> Self {
+        M32s([if v { u32::MAX } else { 0 }; N])
+    }
+
+    /// `a`'s lanes where the mask is set, else `b`'s.
+    #[inline(always)]
+    pub fn select_mask(self, a: M32s<N>, b: M32s<N>) -> M32s<N> {
+        let mut r = [0u32; N];
+        for i in 0..N {
+            r[i] = (a.0[i] & self.0[i]) | (b.0[i] & !self.0[i]);
+        }
+        M32s(r)
+    }
+
     /// `a` where the mask is set, else `b`.
     #[inline(always)]
     pub fn select(self, a: F32s<N>, b: F32s<N>) -> F32s<N> {

@@ -255,10 +255,10 @@ fn set_up_chunk_body(
         let set = setup8::set_up(&corners, grid.width, grid.height, g.cull);
         for i in 0..count {
             let t = group + i;
-            match set.outcome[i] {
+            match set.outcome(i) {
                 Outcome::Dropped => {}
                 Outcome::Kept => unbinned.push(BinnedTriangle {
-                    raster: set.raster[i],
+                    raster: set.raster(i),
                     shading: setup8::shading(&set, i, g.triangles[t], g.triangle_materials[t]),
                 }),
                 Outcome::Scalar => set_up_one(chunk, unbinned, obj, t, grid, clip_from_world),

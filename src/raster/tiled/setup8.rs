@@ -16,7 +16,7 @@
 use super::triangle::{RasterTriangle, SMALL_EXTENT, ShadingTriangle};
 use crate::pipeline::setup::{DepthPlane, ONE};
 use crate::scene::Cull;
-use crate::wide::LANES;
+use crate::wide::{F32s, F32x8, F64x8, I32x8, LANES, M32x8};
 
 const HALF: i32 = (ONE / 2) as i32;
 
@@ -42,151 +42,178 @@ pub(super) enum Outcome {
     Scalar,
 }
 
-/// The set-up lanes.
+/// The set-up lanes, lane by lane as computed; [`Setup::raster`] and
+/// [`Setup::lambda`] put together one lane's records, for the kept lanes
+/// only.
 pub(super) struct Setup {
-    pub outcome: [Outcome; LANES],
-    pub raster: [RasterTriangle; LANES],
-    pub lambda: [[[f32; 3]; 3]; LANES],
-    pub front: [bool; LANES],
+    kept: M32x8,
+    /// Lanes for the scalar setup.
+    scalar: M32x8,
+    front: M32x8,
+    bounds: [I32x8; 4],
+    e: [I32x8; 3],
+    step_x: [I32x8; 3],
+    step_y: [I32x8; 3],
+    /// The depth plane: z, dz/dx, dz/dy.
+    depth: [F32x8; 3],
+    /// Per vertex of the mesh triangle: at (x0, y0), per column, per row.
+    lambda: [[F32x8; 3]; 3],
 }
 
-/// Sets up eight triangles (see the module's documentation).
-#[inline(always)]
-pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup {
-    let (w1, h1) = (width as i32 - 1, height as i32 - 1);
-    let mut area = [0f64; LANES];
-    let mut front = [false; LANES];
-    // Corners 1 and 2 swapped for a front face, so the area is positive.
-    let (mut x, mut y, mut z) = ([[0i32; LANES]; 3], [[0i32; LANES]; 3], [[0f64; LANES]; 3]);
-    let (mut x0, mut y0, mut x1, mut y1) = ([0i32; LANES], [0i32; LANES], [0i32; LANES], [0i32; LANES]);
-    let mut keep = [false; LANES];
-    let mut small = [false; LANES];
-    for i in 0..LANES {
-        let (ax, ay, bx, by, cx, cy) = (c.x[0][i], c.y[0][i], c.x[1][i], c.y[1][i], c.x[2][i], c.y[2][i]);
-        let a = (bx - ax) as f64 * (cy - ay) as f64 - (by - ay) as f64 * (cx - ax) as f64;
-        let f = a < 0.0;
-        front[i] = f;
-        area[i] = a.abs();
-        x[0][i] = ax;
-        y[0][i] = ay;
-        x[1][i] = if f { cx } else { bx };
-        y[1][i] = if f { cy } else { by };
-        x[2][i] = if f { bx } else { cx };
-        y[2][i] = if f { by } else { cy };
-        z[0][i] = f64::from(c.z[0][i]);
-        z[1][i] = f64::from(if f { c.z[2][i] } else { c.z[1][i] });
-        z[2][i] = f64::from(if f { c.z[1][i] } else { c.z[2][i] });
-        let (min_x, max_x) = (ax.min(bx).min(cx), ax.max(bx).max(cx));
-        let (min_y, max_y) = (ay.min(by).min(cy), ay.max(by).max(cy));
-        // First and last pixel whose centre lies within the bounds
-        // (arithmetic shifts are floor divisions by ONE).
-        x0[i] = ((min_x + HALF - 1) >> 8).max(0);
-        y0[i] = ((min_y + HALF - 1) >> 8).max(0);
-        x1[i] = ((max_x - HALF) >> 8).min(w1);
-        y1[i] = ((max_y - HALF) >> 8).min(h1);
-        let culled = cull.culls(f);
-        keep[i] = c.valid[i] & (a != 0.0) & !culled & (x0[i] <= x1[i]) & (y0[i] <= y1[i]);
-        small[i] = (max_x - min_x <= SMALL_EXTENT as i32) & (max_y - min_y <= SMALL_EXTENT as i32);
-    }
-    // Edge k runs between the corners other than k; E at the centre of
-    // (x0, y0), exact in i32 for a small triangle.
-    let mut at = [[0i32; LANES]; 3];
-    let mut bias = [[0i32; LANES]; 3];
-    let mut step_x = [[0i32; LANES]; 3];
-    let mut step_y = [[0i32; LANES]; 3];
-    for (k, (a, b)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
-        for i in 0..LANES {
-            let (dx, dy) = (x[b][i] - x[a][i], y[b][i] - y[a][i]);
-            let (px, py) = ((x0[i] << 8) + HALF, (y0[i] << 8) + HALF);
-            at[k][i] = dx.wrapping_mul(py - y[a][i]).wrapping_sub(dy.wrapping_mul(px - x[a][i]));
-            let top_left = (dy < 0) | ((dy == 0) & (dx > 0));
-            bias[k][i] = i32::from(!top_left);
-            step_x[k][i] = -dy << 8;
-            step_y[k][i] = dx << 8;
-        }
-    }
-    // Bounds of at most four centres: does the triangle cover one?
-    for i in 0..LANES {
-        let (w, h) = (x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
-        let mut covers = w * h > 4;
-        for j in 0..4 {
-            let (dx, dy) = match w {
-                1 => (0, j),
-                2 => (j & 1, j >> 1),
-                _ => (j, 0),
-            };
-            let mut inside = j < w * h;
-            for k in 0..3 {
-                let e =
-                    at[k][i].wrapping_add(step_x[k][i].wrapping_mul(dx)).wrapping_add(step_y[k][i].wrapping_mul(dy));
-                inside &= e >= bias[k][i];
-            }
-            covers |= inside;
-        }
-        keep[i] &= covers;
-    }
-    // The depth plane, as setup_footprint computes it.
-    let mut depth = [DepthPlane { z: 0.0, dzdx: 0.0, dzdy: 0.0 }; LANES];
-    let mut lambda = [[[0f32; 3]; 3]; LANES];
-    for i in 0..LANES {
-        let inv_area = 1.0 / area[i];
-        let dz = [(z[1][i] - z[0][i]) * inv_area, (z[2][i] - z[0][i]) * inv_area];
-        // No closures here: they would not inherit the kernel's target
-        // features.
-        depth[i] = DepthPlane {
-            z: (z[0][i] + (f64::from(at[1][i]) * dz[0] + f64::from(at[2][i]) * dz[1])) as f32,
-            dzdx: (f64::from(step_x[1][i]) * dz[0] + f64::from(step_x[2][i]) * dz[1]) as f32,
-            dzdy: (f64::from(step_y[1][i]) * dz[0] + f64::from(step_y[2][i]) * dz[1]) as f32,
-        };
-        // Interpolation weights per vertex in the mesh's order: vertex 1 is
-        // corner 2 of a front face, and vertex 2 corner 1.
-        for j in 0..3 {
-            let k = if front[i] && j > 0 { 3 - j } else { j };
-            let w = f64::from(c.inv_w[j][i]) * inv_area;
-            lambda[i][j] = [
-                (f64::from(at[k][i]) * w) as f32,
-                (f64::from(step_x[k][i]) * w) as f32,
-                (f64::from(step_y[k][i]) * w) as f32,
-            ];
-        }
-    }
-    let mut outcome = [Outcome::Dropped; LANES];
-    let mut raster = [RasterTriangle {
-        x0: 0,
-        y0: 0,
-        x1: 0,
-        y1: 0,
-        e: [0; 3],
-        step_x: [0; 3],
-        step_y: [0; 3],
-        depth: DepthPlane { z: 0.0, dzdx: 0.0, dzdy: 0.0 },
-    }; LANES];
-    for i in 0..LANES {
-        outcome[i] = if !c.valid[i] || !small[i] {
+impl Setup {
+    #[inline(always)]
+    pub fn outcome(&self, i: usize) -> Outcome {
+        if self.scalar.lane(i) {
             Outcome::Scalar
-        } else if keep[i] {
+        } else if self.kept.lane(i) {
             Outcome::Kept
         } else {
             Outcome::Dropped
-        };
-        raster[i] = RasterTriangle {
-            x0: x0[i],
-            y0: y0[i],
-            x1: x1[i],
-            y1: y1[i],
-            e: [at[0][i] - bias[0][i], at[1][i] - bias[1][i], at[2][i] - bias[2][i]],
-            step_x: [step_x[0][i], step_x[1][i], step_x[2][i]],
-            step_y: [step_y[0][i], step_y[1][i], step_y[2][i]],
-            depth: depth[i],
-        };
+        }
     }
-    Setup { outcome, raster, lambda, front }
+
+    #[inline(always)]
+    pub fn front(&self, i: usize) -> bool {
+        self.front.lane(i)
+    }
+
+    /// Lane `i`'s raster record.
+    #[inline(always)]
+    pub fn raster(&self, i: usize) -> RasterTriangle {
+        let [x0, y0, x1, y1] = self.bounds;
+        let [e, sx, sy] = [self.e, self.step_x, self.step_y];
+        RasterTriangle {
+            x0: x0.0[i],
+            y0: y0.0[i],
+            x1: x1.0[i],
+            y1: y1.0[i],
+            e: [e[0].0[i], e[1].0[i], e[2].0[i]],
+            step_x: [sx[0].0[i], sx[1].0[i], sx[2].0[i]],
+            step_y: [sy[0].0[i], sy[1].0[i], sy[2].0[i]],
+            depth: DepthPlane { z: self.depth[0].0[i], dzdx: self.depth[1].0[i], dzdy: self.depth[2].0[i] },
+        }
+    }
+
+    /// Lane `i`'s interpolation weights (see [`ShadingTriangle::lambda`]).
+    #[inline(always)]
+    pub fn lambda(&self, i: usize) -> [[f32; 3]; 3] {
+        let l = &self.lambda;
+        [
+            [l[0][0].0[i], l[0][1].0[i], l[0][2].0[i]],
+            [l[1][0].0[i], l[1][1].0[i], l[1][2].0[i]],
+            [l[2][0].0[i], l[2][1].0[i], l[2][2].0[i]],
+        ]
+    }
+}
+
+/// Sets up eight triangles (see the module's documentation). Each line is
+/// an operation on all eight lanes; no closures, which would not inherit a
+/// kernel's target features.
+#[inline(always)]
+pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup {
+    let (ax, ay, bx, by, cx, cy) =
+        (I32x8(c.x[0]), I32x8(c.y[0]), I32x8(c.x[1]), I32x8(c.y[1]), I32x8(c.x[2]), I32x8(c.y[2]));
+    let area =
+        F64x8::from_i32(bx - ax) * F64x8::from_i32(cy - ay) - F64x8::from_i32(by - ay) * F64x8::from_i32(cx - ax);
+    let front = area.negative();
+    // Corners 1 and 2 swapped for a front face, so the area is positive.
+    let x = [ax, front.select_i32(cx, bx), front.select_i32(bx, cx)];
+    let y = [ay, front.select_i32(cy, by), front.select_i32(by, cy)];
+    let (z1, z2) = (F32s(c.z[1]), F32s(c.z[2]));
+    let z =
+        [F64x8::from_f32(F32s(c.z[0])), F64x8::from_f32(front.select(z2, z1)), F64x8::from_f32(front.select(z1, z2))];
+    let (min_x, max_x) = (ax.min(bx).min(cx), ax.max(bx).max(cx));
+    let (min_y, max_y) = (ay.min(by).min(cy), ay.max(by).max(cy));
+    // First and last pixel whose centre lies within the bounds
+    // (arithmetic shifts are floor divisions by ONE).
+    let (half, zero) = (I32x8::splat(HALF), I32x8::splat(0));
+    let x0 = ((min_x + I32x8::splat(HALF - 1)) >> 8).max(zero);
+    let y0 = ((min_y + I32x8::splat(HALF - 1)) >> 8).max(zero);
+    let x1 = ((max_x - half) >> 8).min(I32x8::splat(width as i32 - 1));
+    let y1 = ((max_y - half) >> 8).min(I32x8::splat(height as i32 - 1));
+    let culled = front.select_mask(M32x8::splat(cull.culls(true)), M32x8::splat(cull.culls(false)));
+    let mut keep = M32x8::from_bools(c.valid) & area.non_zero() & !culled & !x1.lt(x0) & !y1.lt(y0);
+    let extent = I32x8::splat(SMALL_EXTENT as i32 + 1);
+    let small = (max_x - min_x).lt(extent) & (max_y - min_y).lt(extent);
+    // Edge k runs between the corners other than k; E at the centre of
+    // (x0, y0), exact in i32 for a small triangle.
+    let (px, py) = ((x0 << 8) + half, (y0 << 8) + half);
+    let mut at = [zero; 3];
+    let mut bias = [zero; 3];
+    let mut step_x = [zero; 3];
+    let mut step_y = [zero; 3];
+    for (k, (a, b)) in [(1, 2), (2, 0), (0, 1)].into_iter().enumerate() {
+        let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
+        at[k] = dx * (py - y[a]) - dy * (px - x[a]);
+        let top_left = dy.lt(zero) | (dy.eq(zero) & zero.lt(dx));
+        bias[k] = top_left.select_i32(zero, I32x8::splat(1));
+        step_x[k] = (zero - dy) << 8;
+        step_y[k] = dx << 8;
+    }
+    // Bounds of at most four centres: does the triangle cover one? The
+    // j-th centre of a column, a 2×2 square or a row.
+    let (w, h) = (x1 - x0 + I32x8::splat(1), y1 - y0 + I32x8::splat(1));
+    let n = w * h;
+    let (one_column, two_columns) = (w.eq(I32x8::splat(1)), w.eq(I32x8::splat(2)));
+    let mut covers = I32x8::splat(4).lt(n);
+    for j in 0..4 {
+        let (j, square) = (I32x8::splat(j), (I32x8::splat(j & 1), I32x8::splat(j >> 1)));
+        let dx = one_column.select_i32(zero, two_columns.select_i32(square.0, j));
+        let dy = one_column.select_i32(j, two_columns.select_i32(square.1, zero));
+        let mut inside = j.lt(n);
+        for k in 0..3 {
+            inside = inside & !(at[k] + step_x[k] * dx + step_y[k] * dy).lt(bias[k]);
+        }
+        covers = covers | inside;
+    }
+    keep = keep & covers;
+    // The depth plane, as setup_footprint computes it.
+    let inv_area = F64x8::splat(1.0) / area.abs();
+    let dz = [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area];
+    let depth = [
+        (z[0] + (F64x8::from_i32(at[1]) * dz[0] + F64x8::from_i32(at[2]) * dz[1])).to_f32(),
+        (F64x8::from_i32(step_x[1]) * dz[0] + F64x8::from_i32(step_x[2]) * dz[1]).to_f32(),
+        (F64x8::from_i32(step_y[1]) * dz[0] + F64x8::from_i32(step_y[2]) * dz[1]).to_f32(),
+    ];
+    // Interpolation weights per vertex in the mesh's order: vertex 1 is
+    // corner 2 of a front face, and vertex 2 corner 1.
+    let mut lambda = [[F32x8::ZERO; 3]; 3];
+    for j in 0..3 {
+        let w = F64x8::from_f32(F32s(c.inv_w[j])) * inv_area;
+        lambda[j] = [
+            (F64x8::from_i32(vertex_edge(j, front, &at)) * w).to_f32(),
+            (F64x8::from_i32(vertex_edge(j, front, &step_x)) * w).to_f32(),
+            (F64x8::from_i32(vertex_edge(j, front, &step_y)) * w).to_f32(),
+        ];
+    }
+    Setup {
+        kept: keep,
+        scalar: !(M32x8::from_bools(c.valid) & small),
+        front,
+        bounds: [x0, y0, x1, y1],
+        e: [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]],
+        step_x,
+        step_y,
+        depth,
+        lambda,
+    }
+}
+
+/// Of per-edge lanes `v`, those of the edge opposite mesh vertex `j`.
+#[inline(always)]
+fn vertex_edge(j: usize, front: M32x8, v: &[I32x8; 3]) -> I32x8 {
+    match j {
+        0 => v[0],
+        1 => front.select_i32(v[2], v[1]),
+        _ => front.select_i32(v[1], v[2]),
+    }
 }
 
 /// The shading record of a kept lane.
 #[inline(always)]
 pub(super) fn shading(s: &Setup, i: usize, vertices: [u32; 3], material: u32) -> ShadingTriangle {
-    ShadingTriangle::new(s.raster[i].x0, s.raster[i].y0, s.lambda[i], vertices, material, s.front[i])
+    let r = s.raster(i);
+    ShadingTriangle::new(r.x0, r.y0, s.lambda(i), vertices, material, s.front(i))
 }
 
 #[cfg(test)]
@@ -233,7 +260,7 @@ mod tests {
                     let culled = cull.culls(f.front);
                     !culled && f.may_cover_a_centre()
                 });
-                let outcome = lanes.outcome[i];
+                let outcome = lanes.outcome(i);
                 let Some(f) = scalar else {
                     assert_ne!(outcome, Outcome::Kept, "lane {i} of round {round}: {w:?}");
                     dropped += 1;
@@ -247,12 +274,12 @@ mod tests {
                     continue;
                 }
                 assert_eq!(outcome, Outcome::Kept, "lane {i} of round {round}: {w:?}");
-                let r = lanes.raster[i];
+                let r = lanes.raster(i);
                 assert_eq!([r.x0, r.y0, r.x1, r.y1], [raster.x0, raster.y0, raster.x1, raster.y1]);
                 assert_eq!((r.e, r.step_x, r.step_y), (raster.e, raster.step_x, raster.step_y));
                 assert_eq!(r.depth, s.depth, "the depth plane the reference rasterizer uses");
-                assert_eq!(lanes.lambda[i], shading.lambda);
-                assert_eq!(lanes.front[i], shading.front());
+                assert_eq!(lanes.lambda(i), shading.lambda);
+                assert_eq!(lanes.front(i), shading.front());
                 kept += 1;
             }
         }

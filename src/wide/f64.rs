@@ -1,0 +1,119 @@
+//! Eight f64 lanes: the setup's exact products (twice a triangle's area
+//! from fixed-point corners) and the planes derived from them, computed as
+//! the scalar setup computes them, so that both give the same bits.
+#![allow(clippy::needless_range_loop)]
+
+use super::{F32s, F32x8, I32x8, LANES, M32s, M32x8};
+use std::ops::{Add, Div, Mul, Sub};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub struct F64x8(pub [f64; LANES]);
+
+impl F64x8 {
+    #[inline(always)]
+    pub fn splat(v: f64) -> Self {
+        F64x8([v; LANES])
+    }
+
+    /// Exact: every i32 is an f64.
+    #[inline(always)]
+    pub fn from_i32(v: I32x8) -> Self {
+        let mut r = [0f64; LANES];
+        for i in 0..LANES {
+            r[i] = f64::from(v.0[i]);
+        }
+        F64x8(r)
+    }
+
+    /// Exact: every f32 is an f64.
+    #[inline(always)]
+    pub fn from_f32(v: F32x8) -> Self {
+        let mut r = [0f64; LANES];
+        for i in 0..LANES {
+            r[i] = f64::from(v.0[i]);
+        }
+        F64x8(r)
+    }
+
+    /// Rounded to the nearest f32, as `as f32` rounds.
+    #[inline(always)]
+    pub fn to_f32(self) -> F32x8 {
+        let mut r = [0f32; LANES];
+        for i in 0..LANES {
+            r[i] = self.0[i] as f32;
+        }
+        F32s(r)
+    }
+
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].abs();
+        }
+        F64x8(r)
+    }
+
+    /// Set where the lane is `< 0`.
+    #[inline(always)]
+    pub fn negative(self) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] < 0.0 { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+
+    /// Set where the lane is not zero.
+    #[inline(always)]
+    pub fn non_zero(self) -> M32x8 {
+        let mut m = [0u32; LANES];
+        for i in 0..LANES {
+            m[i] = if self.0[i] != 0.0 { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+}
+
+macro_rules! binary {
+    ($trait:ident, $fn:ident, $op:tt) => {
+        impl $trait for F64x8 {
+            type Output = F64x8;
+            #[inline(always)]
+            fn $fn(self, o: F64x8) -> F64x8 {
+                let mut r = self.0;
+                for i in 0..LANES {
+                    r[i] = self.0[i] $op o.0[i];
+                }
+                F64x8(r)
+            }
+        }
+    };
+}
+binary!(Add, add, +);
+binary!(Sub, sub, -);
+binary!(Mul, mul, *);
+binary!(Div, div, /);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_are_the_scalar_operations() {
+        let a = F64x8::from_i32(I32x8([1 << 25, -(1 << 25), 3, -7, 0, 1, 2, 3]));
+        let b = F64x8::from_f32(F32s([0.1, 2.5, -1.0, 1e-8, 0.0, -0.0, 7.0, 1.0]));
+        let got = ((a * b - b) / (a + F64x8::splat(0.5))).to_f32();
+        for i in 0..LANES {
+            let want = ((a.0[i] * b.0[i] - b.0[i]) / (a.0[i] + 0.5)) as f32;
+            assert_eq!(got.0[i].to_bits(), want.to_bits(), "lane {i}");
+        }
+        assert_eq!(
+            (a - a * F64x8::splat(2.0)).negative(),
+            M32s([u32::MAX, 0, u32::MAX, 0, 0, u32::MAX, u32::MAX, u32::MAX])
+        );
+        assert_eq!(b.non_zero().0.map(|m| m != 0), [true, true, true, true, false, false, true, true]);
+        assert_eq!(F64x8::splat(-2.0).abs(), F64x8::splat(2.0));
+    }
+}
