@@ -8,7 +8,7 @@ use crate::{Error, mesh, output};
 use clap::{Args, ValueEnum};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[derive(Debug, Args)]
 pub(super) struct RenderArgs {
@@ -141,7 +141,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     let framebuffer = frame.draw_with(args.rasterizer.into())?;
     clock.lap("draw");
     if args.timings && args.rasterizer == RasterizerArg::Tiled {
-        print_stages(&framebuffer);
+        print_stages(framebuffer.fast_path_stages());
     }
     let image = framebuffer.resolve(frame.image.samples, frame.image.gamma);
     clock.lap("resolve");
@@ -225,11 +225,10 @@ pub(super) fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>,
     Ok(meshes)
 }
 
-/// One warm-up frame, then `n` timed frames; prints the oracle's format.
-/// With `--timings`: the fast path's stages in the frame just drawn.
-fn print_stages(fb: &crate::framebuffer::Framebuffer) {
-    let s = fb.fast_path_stages();
-    let ms = |d: std::time::Duration| d.as_secs_f64() * 1000.0;
+/// The fast path's stages: of the frame just drawn, or with `--bench`, the
+/// median of each stage over the timed frames.
+fn print_stages(s: crate::raster::tiled::Stages) {
+    let ms = |d: Duration| d.as_secs_f64() * 1000.0;
     eprintln!(
         "lumina:   vertex stage {:.1} ms, setup and binning {:.1} ms; rasterization {:.1} ms and shading {:.1} ms of processor time over the workers",
         ms(s.vertex),
@@ -239,15 +238,37 @@ fn print_stages(fb: &crate::framebuffer::Framebuffer) {
     );
 }
 
+/// The median of each stage over `frames` (a single frame's noise, on a
+/// shared machine, is larger than most changes one wants to measure).
+fn median_stages(frames: &[crate::raster::tiled::Stages]) -> crate::raster::tiled::Stages {
+    use crate::raster::tiled::Stages;
+    let median = |stage: fn(&Stages) -> Duration| {
+        let mut v: Vec<Duration> = frames.iter().map(stage).collect();
+        v.sort();
+        let n = v.len();
+        if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2 }
+    };
+    Stages {
+        vertex: median(|s| s.vertex),
+        setup_and_binning: median(|s| s.setup_and_binning),
+        rasterization: median(|s| s.rasterization),
+        shading: median(|s| s.shading),
+    }
+}
+
+/// One warm-up frame, then `n` timed frames; prints the oracle's format.
+/// With `--timings`: the median of each of the fast path's stages.
 fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result<(), CliError> {
     // As a GL context keeps its framebuffer, frames after the first reuse it.
     let mut fb = frame.draw_with(rasterizer)?;
     let mut ms = Vec::with_capacity(n as usize);
+    let mut stages = Vec::with_capacity(n as usize);
     for _ in 0..n {
         let t0 = Instant::now();
         frame.draw_into(rasterizer, &mut fb);
         std::hint::black_box(&fb);
         ms.push(t0.elapsed().as_secs_f64() * 1000.0);
+        stages.push(fb.fast_path_stages());
     }
     ms.sort_by(f64::total_cmp);
     let median = if ms.len() % 2 == 1 { ms[ms.len() / 2] } else { (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0 };
@@ -261,7 +282,7 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result
         u64::from(w) * u64::from(h)
     );
     if timings && rasterizer == Rasterizer::Tiled {
-        print_stages(&fb);
+        print_stages(median_stages(&stages));
     }
     Ok(())
 }
