@@ -274,26 +274,38 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
     let local = &mut shade.color;
     local.resize(TILE * TILE, background);
     let samples = (t.x1 - t.x0) as usize;
+    // The background first, in one pass; then runs of eight samples that no
+    // triangle covers (most of a frame, around a model) are skipped whole.
+    // No closures here: they would not inherit the kernel's target features.
+    local.fill(background);
     for y in t.y0..t.y1 {
         let row = (y - t.y0) as usize * TILE;
-        for i in 0..samples {
-            let target = row + i;
-            let id = scratch.visible[target];
-            if id == NONE {
-                local[target] = background;
+        for run in (0..samples).step_by(LANES) {
+            let ids = &scratch.visible[row + run..row + (run + LANES).min(samples)];
+            let mut all = NONE;
+            for &id in ids {
+                all &= id;
+            }
+            if all == NONE {
                 continue;
             }
-            let r = &resolved[remap[id as usize] as usize];
-            let material = &objects[r.object as usize].geometry.materials[r.material as usize];
-            match r.shading {
-                Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, local),
-                Shading::Gouraud => {
-                    let c = blend(&r.a, r.weights(t.x0 + i as i32, y));
-                    local[target] = Color::new(c.x, c.y, c.z);
+            for (i, &id) in (run..).zip(ids) {
+                if id == NONE {
+                    continue;
                 }
-                Shading::Phong => {
-                    let w = r.weights(t.x0 + i as i32, y);
-                    batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, local);
+                let target = row + i;
+                let r = &resolved[remap[id as usize] as usize];
+                let material = &objects[r.object as usize].geometry.materials[r.material as usize];
+                match r.shading {
+                    Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, local),
+                    Shading::Gouraud => {
+                        let c = blend(&r.a, r.weights(t.x0 + i as i32, y));
+                        local[target] = Color::new(c.x, c.y, c.z);
+                    }
+                    Shading::Phong => {
+                        let w = r.weights(t.x0 + i as i32, y);
+                        batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, local);
+                    }
                 }
             }
         }
