@@ -4,19 +4,27 @@
 use crate::color::srgb_encode;
 use crate::lighting::Color;
 use crate::scene::Gamma;
+use aligned_vec::{AVec, ConstAlign};
 
 /// Bytes per sample: an f32 RGB color and an f32 depth.
 pub const BYTES_PER_SAMPLE: u64 = 16;
+
+/// A framebuffer plane: one value per sample, starting on a cache line, so
+/// that where the row length is a multiple of 16 samples every row starts
+/// on one too, and the fast path's tiles write whole lines with streaming
+/// stores (a partial line must be read first: on the 1080p dragon the
+/// partial lines at the tiles' ends cost ~1.5 ms a frame on two threads).
+pub type Samples<T> = AVec<T, ConstAlign<64>>;
 
 /// Color and depth per sample, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Framebuffer {
     pub width: u32,
     pub height: u32,
-    pub color: Vec<Color>,
+    pub color: Samples<Color>,
     /// Window depth, cleared to 1 (the far plane); a fragment is kept when
     /// its depth is less than what is stored.
-    pub depth: Vec<f32>,
+    pub depth: Samples<f32>,
     /// The fast rasterizer's bins, kept for the next frame drawn here.
     pub(crate) workspace: Workspace,
 }
@@ -57,8 +65,8 @@ impl Framebuffer {
     /// A cleared framebuffer, or an error if its memory cannot be had.
     pub fn new(width: u32, height: u32, background: Color) -> Result<Framebuffer, String> {
         let n = width as usize * height as usize;
-        let mut color = Vec::new();
-        let mut depth = Vec::new();
+        let mut color = Samples::new(64);
+        let mut depth = Samples::new(64);
         color
             .try_reserve_exact(n)
             .and_then(|_| depth.try_reserve_exact(n))
@@ -123,7 +131,8 @@ mod tests {
     #[test]
     fn resolve_averages_clamped_samples() {
         let mut fb = Framebuffer::new(2, 2, Color::BLACK).unwrap();
-        fb.color = vec![Color::splat(2.0), Color::splat(0.0), Color::splat(0.5), Color::splat(0.5)];
+        fb.color =
+            Samples::from_slice(64, &[Color::splat(2.0), Color::splat(0.0), Color::splat(0.5), Color::splat(0.5)]);
         let img = fb.resolve(2, Gamma::Linear);
         // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
         assert_eq!(img.rgb, vec![128, 128, 128]);

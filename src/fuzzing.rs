@@ -217,7 +217,7 @@ pub fn pipeline(data: &[u8]) {
     else {
         return;
     };
-    for (a, b) in reference.depth.iter().zip(&tiled.depth) {
+    for (a, b) in reference.depth.iter().zip(tiled.depth.iter()) {
         assert_eq!(a.to_bits(), b.to_bits(), "the rasterizers disagree on coverage or depth");
     }
     let _ = frame.render();

@@ -20,14 +20,14 @@ fn a_mesh_a_million_units_away_renders_as_at_the_origin() {
     let far = folder(&[("scene.toml", &scene([1e6, -2e6, 3e6])), ("s.obj", &sphere)]);
     let (a, b) = (draw(near.path()), draw(far.path()));
     let mut worst = 0.0f32;
-    for (p, q) in a.color.iter().zip(&b.color) {
+    for (p, q) in a.color.iter().zip(b.color.iter()) {
         for (x, y) in p.to_array().into_iter().zip(q.to_array()) {
             worst = worst.max((x - y).abs());
         }
     }
     // f64 placement keeps the sphere's shape and lighting: the images agree
     // to within a couple of 8-bit steps at the silhouette.
-    let differing = a.color.iter().zip(&b.color).filter(|(p, q)| p != q).count();
+    let differing = a.color.iter().zip(b.color.iter()).filter(|(p, q)| p != q).count();
     assert!(worst < 0.02 || differing < 40, "worst {worst}, {differing} samples differ");
 }
 
@@ -41,7 +41,7 @@ fn a_triangle_far_larger_than_the_screen_covers_it_exactly() {
                  [[object]]\nmesh = \"q.obj\"\n";
     let dir = folder(&[("scene.toml", scene), ("q.obj", &square_obj(1e9))]);
     let fb = draw(dir.path());
-    for c in &fb.color {
+    for c in fb.color.iter() {
         for v in c.to_array() {
             assert!((v - 0.84).abs() < 1e-5, "{c:?}");
         }
