@@ -15,7 +15,7 @@ use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
 use crate::wide::{LANES, Vec3s, kernel, prefetch, stream_copy, stream_fence};
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Everything shading a tile reads.
 pub(super) struct TileJob<'a> {
@@ -40,8 +40,11 @@ struct Resolved {
     /// Phong: positions and normals (facing the viewer as the two-sided
     /// rule says). Gouraud: the lit colors in `a`. Flat: the centroid in
     /// `a[0]` and the facet normal in `b[0]`.
-    a: [Vec3; 3],
-    b: [Vec3; 3],
+    /// (16-byte vectors: written and read whole, where 12-byte ones were
+    /// written in pieces and read back whole, which stalled on store
+    /// forwarding.)
+    a: [Vec3A; 3],
+    b: [Vec3A; 3],
     object: u32,
     material: u32,
     shading: Shading,
@@ -61,7 +64,7 @@ impl Resolved {
 }
 
 #[inline(always)]
-fn blend(v: &[Vec3; 3], w: [f32; 3]) -> Vec3 {
+fn blend(v: &[Vec3A; 3], w: [f32; 3]) -> Vec3A {
     v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
 }
 
@@ -136,28 +139,28 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
         let v = tri.vertices.map(|v| v as usize);
         // The rule for the back of a two-sided surface.
         let back = !tri.front() && env.model.two_sided;
-        let (mut a, mut b) = ([Vec3::ZERO; 3], [Vec3::ZERO; 3]);
+        let (mut a, mut b) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
         match g.shading {
             Shading::Flat => {
                 let [p, q, r] = v.map(|i| g.positions[i]);
                 let n = (q - p).cross(r - p).normalize_or_zero();
-                a[0] = (p + q + r) / 3.0;
-                b[0] = if back { -n } else { n };
+                a[0] = ((p + q + r) / 3.0).into();
+                b[0] = if back { -n } else { n }.into();
             }
             Shading::Gouraud => {
                 let side = usize::from(!tri.front());
-                a = v.map(|i| Vec3::from_array(obj.colors[i][side].to_array()));
+                a = v.map(|i| Vec3A::from_array(obj.colors[i][side].to_array()));
             }
             Shading::Phong => {
-                a = v.map(|i| g.positions[i]);
-                b = v.map(|i| if back { -g.normals[i] } else { g.normals[i] });
+                a = v.map(|i| g.positions[i].into());
+                b = v.map(|i| if back { -g.normals[i] } else { g.normals[i] }.into());
             }
         }
         if tri.piece != super::triangle::NO_INDEX && g.shading != Shading::Flat {
             // A clipped piece: its corners' attributes, interpolated in the
             // mesh triangle.
             let corners = &chunk.pieces[tri.piece as usize];
-            let at = |v: &[Vec3; 3], k: usize| blend(v, corners[k].to_array());
+            let at = |v: &[Vec3A; 3], k: usize| blend(v, corners[k].to_array());
             (a, b) = ([0, 1, 2].map(|k| at(&a, k)), [0, 1, 2].map(|k| at(&b, k)));
         }
         out.push(Resolved {
@@ -197,8 +200,8 @@ impl<'a> Batch<'a> {
     fn push(
         &mut self,
         target: usize,
-        p: Vec3,
-        n: Vec3,
+        p: Vec3A,
+        n: Vec3A,
         material: &'a Material,
         env: &Environment,
         color: &mut [Color],
