@@ -14,21 +14,22 @@ pub fn prefetch<T>(v: &T) {
     };
 }
 
-/// Writes `value`, one aligned 64-byte cache line, into `dst` with
-/// streaming stores: the line is not read first, and does not displace
-/// the cache (the fast path's bins are written once and read much later).
-/// Call [`stream_fence`] before other threads read what was written.
+/// Writes `value`, a record of whole aligned 16-byte blocks (a cache line
+/// or part of one), into `dst` with streaming stores: the line is not read
+/// first, and does not displace the cache (the fast path's bins are written
+/// once and read much later). Call [`stream_fence`] before other threads
+/// read what was written.
 #[inline(always)]
-pub fn stream_line<T: Copy>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
-    const { assert!(size_of::<T>() == 64 && align_of::<T>() == 64, "one aligned cache line") };
+pub fn stream_line<T: Plain>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
+    const { assert!(size_of::<T>() % 16 == 0 && align_of::<T>() >= 16, "whole aligned 16-byte blocks") };
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{__m128i, _mm_loadu_si128, _mm_stream_si128};
         let (from, to) = ((value as *const T).cast::<__m128i>(), dst.as_mut_ptr().cast::<__m128i>());
-        for k in 0..4 {
-            // SAFETY: SSE2 is part of x86-64's baseline; `to` is 64-byte
-            // aligned (T's alignment) and both are 64 bytes long, so the
-            // four 16-byte halves are in bounds and the stores aligned.
+        for k in 0..size_of::<T>() / 16 {
+            // SAFETY: SSE2 is part of x86-64's baseline; `to` is 16-byte
+            // aligned (T's alignment), both are whole 16-byte blocks long,
+            // and every byte of `value` is initialized (`T: Plain`).
             unsafe { _mm_stream_si128(to.add(k), _mm_loadu_si128(from.add(k))) };
         }
     }

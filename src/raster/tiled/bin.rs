@@ -1,7 +1,7 @@
 //! Setup and binning: which triangles each tile must rasterize.
 
 use super::setup8::{self, Outcome};
-use super::triangle::{BinnedTriangle, RasterTriangle, ShadingTriangle, records};
+use super::triangle::{RasterTriangle, ShadingKey, record};
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
@@ -78,8 +78,8 @@ pub(super) struct Chunk {
     /// the dragon: rasterization 1.9× faster, shading's gather of drawn
     /// triangles 2× faster).
     pub raster: Vec<RasterTriangle>,
-    /// The shading records, at the same positions as `raster`.
-    pub shading: Vec<ShadingTriangle>,
+    /// The shading keys, at the same positions as `raster`.
+    pub keys: Vec<ShadingKey>,
     offsets: Vec<u32>,
     /// Full setups of the triangles too large for i32 edge functions.
     pub big: Vec<SetupTriangle>,
@@ -89,35 +89,28 @@ pub(super) struct Chunk {
 }
 
 impl Chunk {
-    /// The range of `raster` (and `shading`) binned into tile `t`.
+    /// The range of `raster` (and `keys`) binned into tile `t`.
     #[inline(always)]
     pub fn bin(&self, t: usize) -> std::ops::Range<usize> {
         self.offsets[t] as usize..self.offsets[t + 1] as usize
     }
 
-    fn push(
-        &mut self,
-        unbinned: &mut Vec<BinnedTriangle>,
-        s: SetupTriangle,
-        inv_w: [f32; 3],
-        vertices: [u32; 3],
-        material: u32,
-    ) {
-        let t = records(&s, inv_w, vertices, material, self.big.len() as u32);
-        if t.raster.is_big() {
+    fn push(&mut self, unbinned: &mut Unbinned, s: SetupTriangle, key: ShadingKey) {
+        let r = record(&s, self.big.len() as u32);
+        if r.is_big() {
             self.big.push(s);
         }
-        unbinned.push(t);
+        unbinned.push(r, key);
     }
 
     /// Sorts the raster records into the tiles their bounds touch (a
     /// counting sort, keeping draw order within each tile).
-    fn bin_into_tiles(&mut self, unbinned: &[BinnedTriangle], grid: &Grid, stream: bool) {
+    fn bin_into_tiles(&mut self, unbinned: &Unbinned, grid: &Grid, stream: bool) {
         let offsets = &mut self.offsets;
         offsets.clear();
         offsets.resize(grid.tiles() + 1, 0);
-        for t in unbinned {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
+        for t in &unbinned.raster {
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
             for ty in ty0..=ty1 {
                 for c in &mut offsets[ty * grid.tiles_x + tx0 + 1..=ty * grid.tiles_x + tx1 + 1] {
                     *c += 1;
@@ -129,23 +122,23 @@ impl Chunk {
         }
         let mut next = offsets.clone();
         let total = offsets[grid.tiles()] as usize;
-        let (raster, shading) = (&mut self.raster, &mut self.shading);
+        let (raster, keys) = (&mut self.raster, &mut self.keys);
         raster.clear();
         raster.reserve(total);
-        shading.clear();
-        shading.reserve(total);
-        let (raster_spare, shading_spare) =
-            (&mut raster.spare_capacity_mut()[..total], &mut shading.spare_capacity_mut()[..total]);
-        for t in unbinned {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(&t.raster);
+        keys.clear();
+        keys.reserve(total);
+        let (raster_spare, keys_spare) =
+            (&mut raster.spare_capacity_mut()[..total], &mut keys.spare_capacity_mut()[..total]);
+        for (t, key) in unbinned.raster.iter().zip(&unbinned.keys) {
+            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
             for ty in ty0..=ty1 {
                 for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
                     if stream {
-                        stream_line(&mut raster_spare[*n as usize], &t.raster);
-                        stream_line(&mut shading_spare[*n as usize], &t.shading);
+                        stream_line(&mut raster_spare[*n as usize], t);
+                        stream_line(&mut keys_spare[*n as usize], key);
                     } else {
-                        raster_spare[*n as usize].write(t.raster);
-                        shading_spare[*n as usize].write(t.shading);
+                        raster_spare[*n as usize].write(*t);
+                        keys_spare[*n as usize].write(*key);
                     }
                     *n += 1;
                 }
@@ -156,7 +149,7 @@ impl Chunk {
         // over the loop, `next[k]` runs from offsets[k] to offsets[k + 1].
         unsafe {
             raster.set_len(total);
-            shading.set_len(total);
+            keys.set_len(total);
         }
     }
 }
@@ -176,18 +169,39 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
     // they are still in cache when the tiles read them (the bunny's frame
     // measured 10 % slower streamed).
     let triangles: usize = objects.iter().map(|o| o.geometry.triangles.len()).sum();
-    let stream = triangles * size_of::<BinnedTriangle>() > STREAM_ABOVE_BYTES;
+    let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
     chunks.resize_with(work.len(), Chunk::default);
     thread_local! {
         /// A worker's unbinned records, kept from chunk to chunk (and frame
         /// to frame), so that they stay in cache.
-        static UNBINNED: std::cell::RefCell<Vec<BinnedTriangle>> = const { std::cell::RefCell::new(Vec::new()) };
+        static UNBINNED: std::cell::RefCell<Unbinned> = const {
+            std::cell::RefCell::new(Unbinned { raster: Vec::new(), keys: Vec::new() })
+        };
     }
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };
         UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, &frame, o, range))
     });
+}
+
+/// A chunk's set-up triangles in draw order, before binning.
+pub(super) struct Unbinned {
+    raster: Vec<RasterTriangle>,
+    keys: Vec<ShadingKey>,
+}
+
+impl Unbinned {
+    #[inline(always)]
+    fn push(&mut self, raster: RasterTriangle, key: ShadingKey) {
+        self.raster.push(raster);
+        self.keys.push(key);
+    }
+
+    fn clear(&mut self) {
+        self.raster.clear();
+        self.keys.clear();
+    }
 }
 
 /// What setting up any chunk of the frame reads.
@@ -204,7 +218,7 @@ kernel! {
     /// Sets up and bins one chunk: the triangles `range` of object `o`.
     fn set_up_chunk(
         chunk: &mut Chunk,
-        unbinned: &mut Vec<BinnedTriangle>,
+        unbinned: &mut Unbinned,
         frame: &FrameBinning,
         o: usize,
         range: std::ops::Range<usize>,
@@ -214,9 +228,10 @@ kernel! {
 }
 
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn set_up_chunk_body(
     chunk: &mut Chunk,
-    unbinned: &mut Vec<BinnedTriangle>,
+    unbinned: &mut Unbinned,
     frame: &FrameBinning,
     o: usize,
     range: std::ops::Range<usize>,
@@ -230,6 +245,7 @@ fn set_up_chunk_body(
     chunk.pieces.clear();
     unbinned.clear();
     let mut corners = setup8::Corners::default();
+    let mut inv_w = [[1f32; 3]; LANES];
     let mut group = range.start;
     while group < range.end {
         let count = (range.end - group).min(LANES);
@@ -248,7 +264,7 @@ fn set_up_chunk_body(
                 corners.x[k][i] = v.win.x;
                 corners.y[k][i] = v.win.y;
                 corners.z[k][i] = v.win.z;
-                corners.inv_w[k][i] = if perspective { v.win.inv_w } else { 1.0 };
+                inv_w[i][k] = if perspective { v.win.inv_w } else { 1.0 };
             }
             corners.valid[i] = i < count && (v[0].outside | v[1].outside | v[2].outside) == 0;
         }
@@ -257,10 +273,10 @@ fn set_up_chunk_body(
             let t = group + i;
             match set.outcome(i) {
                 Outcome::Dropped => {}
-                Outcome::Kept => unbinned.push(BinnedTriangle {
-                    raster: set.raster(i),
-                    shading: setup8::shading(&set, i, g.triangles[t], g.triangle_materials[t]),
-                }),
+                Outcome::Kept => {
+                    let key = ShadingKey::new(g.triangles[t], g.triangle_materials[t], set.front(i), inv_w[i]);
+                    unbinned.push(set.raster(i), key);
+                }
                 Outcome::Scalar => set_up_one(chunk, unbinned, obj, t, grid, clip_from_world),
             }
         }
@@ -275,7 +291,7 @@ fn set_up_chunk_body(
 #[inline(never)]
 fn set_up_one(
     chunk: &mut Chunk,
-    unbinned: &mut Vec<BinnedTriangle>,
+    unbinned: &mut Unbinned,
     obj: &ObjectVertices,
     t: usize,
     grid: &Grid,
@@ -299,7 +315,8 @@ fn set_up_one(
         }
         let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
-        chunk.push(unbinned, s, inv_w, tri, material);
+        let front = s.front;
+        chunk.push(unbinned, s, ShadingKey::new(tri, material, front, inv_w));
         return;
     }
     let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
@@ -311,9 +328,9 @@ fn set_up_one(
             return;
         }
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
-        let index = chunk.pieces.len() as u32;
+        let mut key = ShadingKey::new(tri, material, s.front, inv_w);
+        key.piece = chunk.pieces.len() as u32;
         chunk.pieces.push(piece.map(|c| c.bary));
-        chunk.push(unbinned, s, inv_w, tri, material);
-        unbinned.last_mut().expect("just pushed").shading.piece = index;
+        chunk.push(unbinned, s, key);
     });
 }

@@ -13,7 +13,7 @@
 //! [`setup_footprint`]: crate::pipeline::setup::setup_footprint
 #![allow(clippy::needless_range_loop)]
 
-use super::triangle::{RasterTriangle, SMALL_EXTENT, ShadingTriangle};
+use super::triangle::{RasterTriangle, SMALL_EXTENT};
 use crate::pipeline::setup::{DepthPlane, ONE};
 use crate::scene::Cull;
 use crate::wide::{F32s, F32x8, F64x8, I32x8, LANES, M32x8};
@@ -26,8 +26,6 @@ pub(super) struct Corners {
     pub x: [[i32; LANES]; 3],
     pub y: [[i32; LANES]; 3],
     pub z: [[f32; LANES]; 3],
-    /// 1 for screen-linear interpolation.
-    pub inv_w: [[f32; LANES]; 3],
     /// Lanes that hold a triangle the fast setup may take.
     pub valid: [bool; LANES],
 }
@@ -42,9 +40,8 @@ pub(super) enum Outcome {
     Scalar,
 }
 
-/// The set-up lanes, lane by lane as computed; [`Setup::raster`] and
-/// [`Setup::lambda`] put together one lane's records, for the kept lanes
-/// only.
+/// The set-up lanes, lane by lane as computed; [`Setup::raster`] puts
+/// together one lane's record, for the kept lanes only.
 pub(super) struct Setup {
     kept: M32x8,
     /// Lanes for the scalar setup.
@@ -56,8 +53,6 @@ pub(super) struct Setup {
     step_y: [I32x8; 3],
     /// The depth plane: z, dz/dx, dz/dy.
     depth: [F32x8; 3],
-    /// Per vertex of the mesh triangle: at (x0, y0), per column, per row.
-    lambda: [[F32x8; 3]; 3],
 }
 
 impl Setup {
@@ -92,17 +87,6 @@ impl Setup {
             step_y: [sy[0].0[i], sy[1].0[i], sy[2].0[i]],
             depth: DepthPlane { z: self.depth[0].0[i], dzdx: self.depth[1].0[i], dzdy: self.depth[2].0[i] },
         }
-    }
-
-    /// Lane `i`'s interpolation weights (see [`ShadingTriangle::lambda`]).
-    #[inline(always)]
-    pub fn lambda(&self, i: usize) -> [[f32; 3]; 3] {
-        let l = &self.lambda;
-        [
-            [l[0][0].0[i], l[0][1].0[i], l[0][2].0[i]],
-            [l[1][0].0[i], l[1][1].0[i], l[1][2].0[i]],
-            [l[2][0].0[i], l[2][1].0[i], l[2][2].0[i]],
-        ]
     }
 }
 
@@ -175,17 +159,6 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         (F64x8::from_i32(step_x[1]) * dz[0] + F64x8::from_i32(step_x[2]) * dz[1]).to_f32(),
         (F64x8::from_i32(step_y[1]) * dz[0] + F64x8::from_i32(step_y[2]) * dz[1]).to_f32(),
     ];
-    // Interpolation weights per vertex in the mesh's order: vertex 1 is
-    // corner 2 of a front face, and vertex 2 corner 1.
-    let mut lambda = [[F32x8::ZERO; 3]; 3];
-    for j in 0..3 {
-        let w = F64x8::from_f32(F32s(c.inv_w[j])) * inv_area;
-        lambda[j] = [
-            (F64x8::from_i32(vertex_edge(j, front, &at)) * w).to_f32(),
-            (F64x8::from_i32(vertex_edge(j, front, &step_x)) * w).to_f32(),
-            (F64x8::from_i32(vertex_edge(j, front, &step_y)) * w).to_f32(),
-        ];
-    }
     Setup {
         kept: keep,
         scalar: !(M32x8::from_bools(c.valid) & small),
@@ -195,32 +168,14 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         step_x,
         step_y,
         depth,
-        lambda,
     }
-}
-
-/// Of per-edge lanes `v`, those of the edge opposite mesh vertex `j`.
-#[inline(always)]
-fn vertex_edge(j: usize, front: M32x8, v: &[I32x8; 3]) -> I32x8 {
-    match j {
-        0 => v[0],
-        1 => front.select_i32(v[2], v[1]),
-        _ => front.select_i32(v[1], v[2]),
-    }
-}
-
-/// The shading record of a kept lane.
-#[inline(always)]
-pub(super) fn shading(s: &Setup, i: usize, vertices: [u32; 3], material: u32) -> ShadingTriangle {
-    let r = s.raster(i);
-    ShadingTriangle::new(r.x0, r.y0, s.lambda(i), vertices, material, s.front(i))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
-    use crate::raster::tiled::triangle::records;
+    use crate::raster::tiled::triangle::record;
     use glam::Vec3;
 
     /// The eight-lane setup keeps exactly the triangles the scalar setup
@@ -249,8 +204,7 @@ mod tests {
                     v.x = cx + rnd(spread) - spread / 2;
                     v.y = cy + rnd(spread) - spread / 2;
                     v.z = rnd(1 << 20) as f32 / (1 << 20) as f32;
-                    v.inv_w = 0.5 + rnd(1000) as f32 / 1000.0;
-                    (c.x[k][i], c.y[k][i], c.z[k][i], c.inv_w[k][i]) = (v.x, v.y, v.z, v.inv_w);
+                    (c.x[k][i], c.y[k][i], c.z[k][i]) = (v.x, v.y, v.z);
                 }
                 c.valid[i] = true;
             }
@@ -267,8 +221,7 @@ mod tests {
                     continue;
                 };
                 let s = setup_footprint(&f, *w, [Vec3::X, Vec3::Y, Vec3::Z], true);
-                let t = records(&s, w.map(|v| v.inv_w), [0, 1, 2], 0, 0);
-                let (raster, shading) = (t.raster, t.shading);
+                let raster = record(&s, 0);
                 if raster.is_big() {
                     assert_eq!(outcome, Outcome::Scalar, "a large triangle goes to the scalar setup");
                     continue;
@@ -278,8 +231,7 @@ mod tests {
                 assert_eq!([r.x0, r.y0, r.x1, r.y1], [raster.x0, raster.y0, raster.x1, raster.y1]);
                 assert_eq!((r.e, r.step_x, r.step_y), (raster.e, raster.step_x, raster.step_y));
                 assert_eq!(r.depth, s.depth, "the depth plane the reference rasterizer uses");
-                assert_eq!(lanes.lambda(i), shading.lambda);
-                assert_eq!(lanes.front(i), shading.front());
+                assert_eq!(lanes.front(i), s.front);
                 kept += 1;
             }
         }

@@ -11,6 +11,7 @@
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
+use super::triangle::weights;
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
@@ -111,7 +112,7 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
     let order = &shade.order;
     let record = |i: usize| {
         let d = drawn[order[i] as usize];
-        &job.chunks[d.chunk as usize].shading[d.triangle as usize]
+        &job.chunks[d.chunk as usize].keys[d.triangle as usize]
     };
     for (i, &o) in order.iter().enumerate() {
         let d = &drawn[o as usize];
@@ -133,7 +134,7 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
             }
         }
         let chunk = &job.chunks[d.chunk as usize];
-        let tri = &chunk.shading[d.triangle as usize];
+        let (raster, tri) = (&chunk.raster[d.triangle as usize], &chunk.keys[d.triangle as usize]);
         let obj = &job.objects[chunk.object];
         let g = obj.geometry;
         let v = tri.vertices.map(|v| v as usize);
@@ -164,9 +165,9 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
             (a, b) = ([0, 1, 2].map(|k| at(&a, k)), [0, 1, 2].map(|k| at(&b, k)));
         }
         out.push(Resolved {
-            x0: tri.x0,
-            y0: tri.y0,
-            lambda: tri.lambda,
+            x0: raster.x0,
+            y0: raster.y0,
+            lambda: weights(raster, tri, &chunk.big),
             a,
             b,
             object: chunk.object as u32,

@@ -1,18 +1,21 @@
 //! The fast path's triangle records, written once at setup and copied into
 //! the bins of the tiles a triangle touches: what rasterization reads (one
-//! cache line), and what shading reads for the triangles that win a sample,
-//! in a parallel array. Binned, both passes read a tile's triangles in
-//! order, from memory laid out in that order; apart, rasterization streams
-//! only the half it needs.
+//! cache line), and, in a parallel array, the little more that shading
+//! needs for the triangles that win a sample (half a line): the
+//! interpolation weights are rebuilt from the raster record ([`weights`])
+//! for the visible triangles only, instead of being written for all of
+//! them. Binned, both passes read a tile's triangles in order, from memory
+//! laid out in that order.
 
 use crate::pipeline::setup::{DepthPlane, ONE, SetupTriangle};
+use crate::wide::Plain;
 
 /// Largest extent, in fixed-point units, of a triangle rasterized with i32
 /// edge functions: within such a triangle's bounds every edge function
 /// relative to the bounds' corner is below `2 · 2^14 · 2^14 = 2^29`.
 pub(super) const SMALL_EXTENT: i64 = 1 << 14;
 
-/// No index ([`ShadingTriangle::piece`]).
+/// No index ([`ShadingKey::piece`]).
 pub(super) const NO_INDEX: u32 = u32::MAX;
 
 /// What rasterizing a triangle reads: one cache line.
@@ -45,46 +48,40 @@ impl RasterTriangle {
     }
 }
 
-/// A set-up triangle, both records.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct BinnedTriangle {
-    pub raster: RasterTriangle,
-    pub shading: ShadingTriangle,
-}
-
-/// What shading a triangle's samples reads: one cache line.
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
-pub(super) struct ShadingTriangle {
-    /// The pixel the planes start from.
-    pub x0: i32,
-    pub y0: i32,
-    /// Per vertex of the mesh triangle (in its own order), the plane of its
-    /// unnormalized interpolation weight from (x0, y0): `[at (x0, y0), per
-    /// column, per row]`. Normalized by their sum they are the barycentric
-    /// coordinates (perspective-correct or screen-linear). For a clipped
-    /// piece, they weight the piece's corners instead.
-    pub lambda: [[f32; 3]; 3],
+/// What shading reads of a triangle beside its raster record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub(super) struct ShadingKey {
     /// The mesh triangle's vertices, in its own order.
     pub vertices: [u32; 3],
     /// The material's index, with [`FRONT`] set for a counter-clockwise
-    /// triangle (so that the record is one cache line).
+    /// triangle.
     material: u32,
+    /// 1/w at each corner given to setup (the vertices, or a clipped
+    /// piece's corners); 1 for screen-linear interpolation.
+    pub inv_w: [f32; 3],
     /// Index in the chunk's `pieces` list for a clipped piece, or
     /// [`NO_INDEX`].
     pub piece: u32,
 }
 
-/// [`ShadingTriangle`]'s bit for a front face.
+/// [`ShadingKey`]'s bit for a front face.
 const FRONT: u32 = 1 << 31;
 
-const _: () = assert!(size_of::<RasterTriangle>() == 64 && size_of::<ShadingTriangle>() == 64, "cache lines");
+const _: () = assert!(size_of::<RasterTriangle>() == 64 && size_of::<ShadingKey>() == 32, "whole lines");
 
-impl ShadingTriangle {
-    pub fn new(x0: i32, y0: i32, lambda: [[f32; 3]; 3], vertices: [u32; 3], material: u32, front: bool) -> Self {
+// SAFETY: both are `repr(C)` and their fields fill them: 16 + 12 + 12 + 12
+// + 12 = 64 bytes, and 12 + 4 + 12 + 4 = 32.
+unsafe impl Plain for RasterTriangle {}
+// SAFETY: as above.
+unsafe impl Plain for ShadingKey {}
+
+impl ShadingKey {
+    #[inline(always)]
+    pub fn new(vertices: [u32; 3], material: u32, front: bool, inv_w: [f32; 3]) -> Self {
         debug_assert!(material < FRONT, "material indices are below 2^31");
         let material = material | if front { FRONT } else { 0 };
-        ShadingTriangle { x0, y0, lambda, vertices, material, piece: NO_INDEX }
+        ShadingKey { vertices, material, inv_w, piece: NO_INDEX }
     }
 
     #[inline(always)]
@@ -98,17 +95,10 @@ impl ShadingTriangle {
     }
 }
 
-/// The record of a set-up triangle (or clipped piece), whose full setup, if
-/// it is big, will be at `big` in the chunk's list. `inv_w` is per corner in the order given to
-/// setup (1 for screen-linear interpolation).
+/// The raster record of a set-up triangle (or clipped piece), whose full
+/// setup, if it is big, will be at `big` in the chunk's list.
 #[inline(always)]
-pub(super) fn records(
-    s: &SetupTriangle,
-    inv_w: [f32; 3],
-    vertices: [u32; 3],
-    material: u32,
-    big: u32,
-) -> BinnedTriangle {
+pub(super) fn record(s: &SetupTriangle, big: u32) -> RasterTriangle {
     let (x0, y0) = (s.x0, s.y0);
     // The corners' extent: an edge's step_y is its dx times ONE, its
     // step_x its -dy times ONE.
@@ -116,7 +106,7 @@ pub(super) fn records(
     let small = extent(s.edges.map(|e| e.step_y)) <= SMALL_EXTENT * ONE
         && extent(s.edges.map(|e| e.step_x)) <= SMALL_EXTENT * ONE;
     let at = s.edges.map(|edge| edge.at(x0, y0));
-    let raster = RasterTriangle {
+    let r = RasterTriangle {
         x0: x0 as i32,
         y0: y0 as i32,
         x1: s.x1 as i32,
@@ -126,14 +116,89 @@ pub(super) fn records(
         step_y: if small { s.edges.map(|edge| edge.step_y as i32) } else { [0; 3] },
         depth: s.depth,
     };
+    debug_assert!(r.is_big() || small_edges(&r) == (at, s.area), "edges and area from the record");
+    r
+}
+
+/// A small triangle's edge functions at the centre of (x0, y0), and twice
+/// its area, from its raster record: the bias is the top-left rule's,
+/// recovered from the steps (an edge with `dy < 0`, or `dy = 0` and
+/// `dx > 0`, is a top or left edge and has bias 0; `step_x` is `-dy · ONE`
+/// and `step_y` is `dx · ONE`), and the three edge functions at any point
+/// sum to twice the area. All exact in i64.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
+    let mut at = [0i64; 3];
+    for k in 0..3 {
+        let top_left = r.step_x[k] > 0 || (r.step_x[k] == 0 && r.step_y[k] > 0);
+        at[k] = i64::from(r.e[k]) + i64::from(!top_left);
+    }
+    (at, at[0] + at[1] + at[2])
+}
+
+/// Per corner given to setup (the mesh triangle's vertices, or a clipped
+/// piece's corners), the plane of its unnormalized interpolation weight
+/// from the centre of (x0, y0): `[at (x0, y0), per column, per row]`.
+/// Normalized by their sum they are the barycentric coordinates
+/// (perspective-correct, or screen-linear with `inv_w` 1). Computed in f64
+/// from the exact edge functions, then rounded once.
+#[inline(always)]
+pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> [[f32; 3]; 3] {
+    let (at, step_x, step_y, area) = if r.is_big() {
+        let s = &big[r.e[0] as usize];
+        (s.edges.map(|e| e.at(s.x0, s.y0)), s.edges.map(|e| e.step_x), s.edges.map(|e| e.step_y), s.area)
+    } else {
+        let (at, area) = small_edges(r);
+        (at, r.step_x.map(i64::from), r.step_y.map(i64::from), area)
+    };
     // Setup ordered the corners counter-clockwise (swapping 1 and 2 of a
     // front face); the weights go back to the given order.
-    let order = if s.front { [0, 2, 1] } else { [0, 1, 2] };
-    let inv_area = 1.0 / s.area as f64;
-    let lambda = [0, 1, 2].map(|j| {
-        let (k, w) = (order[j], f64::from(inv_w[j]) * inv_area);
-        [(at[k] as f64 * w) as f32, (s.edges[k].step_x as f64 * w) as f32, (s.edges[k].step_y as f64 * w) as f32]
-    });
-    let shading = ShadingTriangle::new(x0 as i32, y0 as i32, lambda, vertices, material, s.front);
-    BinnedTriangle { raster, shading }
+    let order = if key.front() { [0, 2, 1] } else { [0, 1, 2] };
+    let inv_area = 1.0 / area as f64;
+    [0, 1, 2].map(|j| {
+        let (k, w) = (order[j], f64::from(key.inv_w[j]) * inv_area);
+        [(at[k] as f64 * w) as f32, (step_x[k] as f64 * w) as f32, (step_y[k] as f64 * w) as f32]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
+    use glam::Vec3;
+
+    /// The weights rebuilt from a small triangle's raster record are those
+    /// computed from its full setup, bit for bit.
+    #[test]
+    fn weights_from_the_record_equal_those_from_the_setup() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = |range: i32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % range as u64) as i32
+        };
+        let (mut checked, mut fronts) = (0, 0);
+        for _ in 0..20_000 {
+            let spread = [3 * 256, 40 * 256][rnd(2) as usize];
+            let (cx, cy) = (rnd(96 * 256), rnd(80 * 256));
+            let win: [WinVertex; 3] = std::array::from_fn(|_| WinVertex {
+                x: cx + rnd(spread) - spread / 2,
+                y: cy + rnd(spread) - spread / 2,
+                z: 0.5,
+                inv_w: 0.5 + rnd(1000) as f32 / 1000.0,
+            });
+            let Some(f) = Footprint::new(&win, 96, 80) else { continue };
+            let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], true);
+            let small = record(&s, 0);
+            assert!(!small.is_big());
+            let as_big = RasterTriangle { e: [0; 3], step_x: [0; 3], step_y: [0; 3], ..small };
+            let key = ShadingKey::new([0, 1, 2], 0, s.front, win.map(|v| v.inv_w));
+            assert_eq!(weights(&small, &key, &[]), weights(&as_big, &key, &[s]), "{win:?}");
+            checked += 1;
+            fronts += usize::from(s.front);
+        }
+        assert!(checked > 15_000 && fronts > 5_000 && checked - fronts > 5_000, "{checked} checked, {fronts} front");
+    }
 }
