@@ -5,6 +5,7 @@ use crate::color::srgb_encode;
 use crate::lighting::Color;
 use crate::scene::Gamma;
 use aligned_vec::{AVec, ConstAlign};
+use rayon::prelude::*;
 
 /// Bytes per sample: an f32 RGB color and an f32 depth.
 pub const BYTES_PER_SAMPLE: u64 = 16;
@@ -92,10 +93,11 @@ impl Framebuffer {
     /// linear samples, encoded and rounded to 8 bits (`floor(255 v + 0.5)`).
     pub fn resolve(&self, samples: u32, gamma: Gamma) -> Image {
         let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
-        let mut rgb = Vec::with_capacity(w as usize * h as usize * 3);
+        let mut rgb = vec![0u8; w as usize * h as usize * 3];
         let scale = 1.0 / (s * s) as f64;
-        for y in 0..h as usize {
-            for x in 0..w as usize {
+        // Rows in parallel: each pixel depends on its own samples only.
+        rgb.par_chunks_mut(w as usize * 3).enumerate().for_each(|(y, out)| {
+            for (x, pixel) in out.chunks_exact_mut(3).enumerate() {
                 let mut sum = [0.0f64; 3];
                 for sy in 0..s {
                     let row = (y * s + sy) * self.width as usize;
@@ -106,9 +108,11 @@ impl Framebuffer {
                         sum[2] += f64::from(c.b);
                     }
                 }
-                rgb.extend(sum.map(|v| quantize(v * scale, gamma)));
+                for (p, v) in pixel.iter_mut().zip(sum) {
+                    *p = quantize(v * scale, gamma);
+                }
             }
-        }
+        });
         Image { width: w, height: h, rgb }
     }
 }
