@@ -1,7 +1,7 @@
 //! The fast rasterizer: tiled, multithreaded, with deferred shading.
 //!
 //! 1. **Vertex stage**, once per vertex, in parallel: window coordinates
-//!    and clip outcodes; Gouraud colors on eight lanes.
+//!    and clip outcodes; Gouraud colors, thirty-two vertices at a time.
 //! 2. **Setup and binning** ([`bin`]), in parallel over fixed chunks of
 //!    triangles: cull, drop triangles that cover no pixel centre, clip the
 //!    few that need it, and append each survivor to the bins of the 64×64
@@ -14,7 +14,8 @@
 //!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
 //!    methods as the reference rasterizer, so the two agree exactly.
 //! 4. **Shading** ([`shade`]), per tile, once per visible sample, the
-//!    lighting equation on eight samples at a time.
+//!    lighting equation on thirty-two samples at a time, into a tile buffer
+//!    streamed out to the framebuffer.
 //!
 //! Why deferred: the workloads this is built for are setup-bound (a few
 //! fragments per triangle, the file's face order running back to front), so

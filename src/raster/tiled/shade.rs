@@ -1,13 +1,13 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
-//! equation on eight samples at a time; every other sample gets the
+//! equation on thirty-two samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
 //!
 //! It runs in two steps. First each triangle that some sample of the tile
-//! still shows is *resolved*: its shading record and its vertices'
-//! attributes are gathered into a tile-local list, in a loop of
-//! independent, prefetched loads (fetching them sample by sample instead
-//! stalled on each cache miss). Then each sample reads only its resolved
-//! triangle.
+//! still shows is *resolved*: its shading key and its vertices' attributes
+//! are gathered into a tile-local list, in a loop of independent,
+//! prefetched loads (fetching them sample by sample instead stalled on
+//! each cache miss), and its interpolation weights are rebuilt from its
+//! raster record. Then each sample reads only its resolved triangle.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
@@ -103,7 +103,8 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     }
 }
 
-/// Gathers what the visible drawn triangles need for shading.
+/// Gathers what the visible drawn triangles need for shading, and rebuilds
+/// their interpolation weights.
 fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
     let out = &mut shade.resolved;
     out.clear();
