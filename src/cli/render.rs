@@ -42,7 +42,8 @@ pub(super) struct RenderArgs {
     /// lighting equation there (printed to stdout).
     #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
     debug_pixel: Option<(u32, u32)>,
-    /// Print the time each stage took to stderr.
+    /// Print the time each stage took to stderr (with --bench, the fast
+    /// path's stages as medians over the timed frames).
     #[arg(long)]
     timings: bool,
     /// Worker threads (default: all cores).
