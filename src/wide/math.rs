@@ -28,7 +28,8 @@ fn log2<const N: usize>(x: F32s<N>) -> F32s<N> {
     F32s(k) + series * std::f32::consts::LOG2_E
 }
 
-/// 2^x for x in [−127, 127]: x = n + f with n = floor(x + ½) and f in
+/// 2^x for x in [−127, 127] (a precondition: pow0 clamps its argument):
+/// x = n + f with n = floor(x + ½) and f in
 /// [−½, ½], 2^f by the Cephes `exp2f` polynomial (relative error ~1e-7),
 /// 2^n by the exponent bits.
 #[inline(always)]
@@ -39,7 +40,11 @@ fn exp2<const N: usize>(x: F32s<N>) -> F32s<N> {
         // floor by truncation, corrected below zero (no libm call: x86-64's
         // baseline has no SIMD floor).
         let r = x.0[i] + 0.5;
-        let t = r as i32;
+        debug_assert!((-127.0..=127.0).contains(&x.0[i]), "exp2 of {}", x.0[i]);
+        // SAFETY: x is in [−127, 127] (pow0 clamps it; NaN never reaches
+        // here), so r is finite and within i32. (`as i32` gives the same
+        // value, but its saturation and NaN checks kept this loop scalar.)
+        let t: i32 = unsafe { r.to_int_unchecked() };
         let fl = if (t as f32) > r { t - 1 } else { t };
         n[i] = fl as f32;
         scale[i] = f32::from_bits(((fl + 127) as u32) << 23);
