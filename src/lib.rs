@@ -20,6 +20,9 @@ pub mod raster;
 pub mod scene;
 pub mod wide;
 
+#[cfg(test)]
+mod test_rng;
+
 /// Everything that can stop a render, with a message that says where and why.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

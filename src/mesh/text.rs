@@ -124,11 +124,9 @@ mod tests {
     /// The fast decimal path gives the bits `str::parse` gives.
     #[test]
     fn decimals_round_as_std_does() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rng = crate::test_rng::XorShift(0x2545_f491_4f6c_dd1d);
         for _ in 0..200_000 {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
+            let seed = rng.next_u64();
             let digits = (seed % 16) as usize + 1;
             let point = (seed >> 8) as usize % (digits + 1);
             let mut s = String::new();

@@ -338,13 +338,8 @@ mod tests {
 
     #[test]
     fn spans_equal_the_coverage_definition() {
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 10_000) as f32 / 10_000.0 * 20.0 - 2.0
-        };
+        let mut rng = crate::test_rng::XorShift(12345);
+        let mut rnd = || (rng.next_u64() % 10_000) as f32 / 10_000.0 * 20.0 - 2.0;
         for _ in 0..2000 {
             let Some(t) = setup([at(rnd(), rnd()), at(rnd(), rnd()), at(rnd(), rnd())], 16, 16, false) else {
                 continue;

@@ -182,13 +182,8 @@ mod tests {
     /// keeps, with the same records, bit for bit.
     #[test]
     fn lanes_equal_the_scalar_setup() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = |range: i32| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % range as u64) as i32
-        };
+        let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
+        let mut rnd = |range: i32| rng.below(range);
         let (width, height) = (96, 80);
         let (mut kept, mut dropped) = (0, 0);
         for round in 0..4000 {

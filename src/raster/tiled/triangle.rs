@@ -172,13 +172,8 @@ mod tests {
     /// computed from its full setup, bit for bit.
     #[test]
     fn weights_from_the_record_equal_those_from_the_setup() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = |range: i32| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % range as u64) as i32
-        };
+        let mut rng = crate::test_rng::XorShift(0x2545_f491_4f6c_dd1d);
+        let mut rnd = |range: i32| rng.below(range);
         let (mut checked, mut fronts) = (0, 0);
         for _ in 0..20_000 {
             let spread = [3 * 256, 40 * 256][rnd(2) as usize];
