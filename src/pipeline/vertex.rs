@@ -2,12 +2,14 @@
 //! parallel. Clip coordinates for everything, and for Gouraud shading the
 //! lit colors of both sides.
 
+use super::clip::Plane;
 use super::geometry::ObjectGeometry;
-use super::setup::WinVertex;
+use super::setup::{ONE, WinVertex};
 use crate::lighting::{Color, Environment, MaterialS, shade, shade_lanes};
-use crate::wide::{LANES, Vec3s, kernel};
-use glam::{Mat4, Vec4};
+use crate::wide::{F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel};
+use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// Each vertex's clip-space position.
 pub fn clip_positions(g: &ObjectGeometry, clip_from_world: Mat4) -> Vec<Vec4> {
@@ -43,9 +45,34 @@ pub struct WindowVertex {
     pub outside: u8,
 }
 
+/// A vertex's window position and outcode, from its clip-space position:
+/// the definition [`window_vertices`] computes eight at a time. `planes` are
+/// [`super::clip::planes`] for the viewport.
+pub fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> WindowVertex {
+    if !c.is_finite() {
+        return WindowVertex { win: HIDDEN, outside: OUTSIDE_NAN };
+    }
+    let mut outside = 0;
+    for (k, plane) in planes.iter().enumerate() {
+        if plane.eq.dot(c) < 0.0 {
+            outside |= 1 << k;
+        }
+    }
+    let win = if outside == 0 { WinVertex::new(c, width, height) } else { HIDDEN };
+    WindowVertex { win, outside }
+}
+
+/// The window position given to a vertex outside a clip plane: never used,
+/// since such a vertex's triangles go to clipping.
+const HIDDEN: WinVertex = WinVertex { x: 0, y: 0, z: 0.0, inv_w: 0.0 };
+
+/// Vertices per parallel task of [`window_vertices`].
+const WINDOW_TASK: usize = 4096;
+
 /// Each vertex's window position and outcode, from its world position:
-/// the vertex stage of the fast path, in one pass, into `out` (reusing its
-/// memory).
+/// the vertex stage of the fast path, in parallel, eight vertices at a
+/// time, into `out` (reusing its memory). Bit for bit [`window_vertex`] of
+/// `clip_from_world * p` (a test checks it).
 pub fn window_vertices(
     g: &ObjectGeometry,
     clip_from_world: Mat4,
@@ -53,25 +80,123 @@ pub fn window_vertices(
     height: u32,
     out: &mut Vec<WindowVertex>,
 ) {
-    let planes = super::clip::planes((width, height));
-    g.positions
-        .par_iter()
-        .map(|p| {
-            let c = clip_from_world * p.extend(1.0);
-            let hidden = WinVertex { x: 0, y: 0, z: 0.0, inv_w: 0.0 };
-            if !c.is_finite() {
-                return WindowVertex { win: hidden, outside: OUTSIDE_NAN };
+    let n = g.positions.len();
+    let view = Viewport::new(clip_from_world, width, height);
+    out.clear();
+    out.reserve(n);
+    out.spare_capacity_mut()[..n]
+        .par_chunks_mut(WINDOW_TASK)
+        .zip(g.positions.par_chunks(WINDOW_TASK))
+        .for_each(|(out, positions)| window_task(positions, &view, out));
+    // SAFETY: the tasks' chunks cover the first `n` slots, and
+    // `window_task` writes every slot of its chunk.
+    unsafe { out.set_len(n) };
+}
+
+/// What the vertex stage transforms with. (The matrix and the planes as
+/// plain numbers: kept as glam's 4-wide vectors, the compiler vectorized
+/// across their components instead of across the lanes.)
+struct Viewport {
+    /// Columns of `clip_from_world`.
+    columns: [[f32; 4]; 4],
+    planes: [[f32; 4]; 6],
+    width: u32,
+    height: u32,
+}
+
+impl Viewport {
+    fn new(clip_from_world: Mat4, width: u32, height: u32) -> Viewport {
+        let planes = super::clip::planes((width, height)).map(|p: Plane| p.eq.to_array());
+        Viewport { columns: clip_from_world.to_cols_array_2d(), planes, width, height }
+    }
+}
+
+kernel! {
+    /// Writes the window vertex of each of `positions` into `out` (as long).
+    fn window_task(positions: &[Vec3], view: &Viewport, out: &mut [MaybeUninit<WindowVertex>]) {
+        // The lanes go through memory on both sides (the positions in lane
+        // order, as the setup's corners do; the results behind `black_box`,
+        // a boundary the optimizer does not look across): otherwise the
+        // compiler vectorized each vertex's four coordinates, 4-wide, from
+        // the reads of the positions to the writes of the 16-byte window
+        // vertices, instead of eight vertices at once (vertex stage of the
+        // dragon, one thread: 5.0 ms against 3.1).
+        let mut lanes = Vec3x8::splat(Vec3::ZERO);
+        for (p, out) in positions.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            // Lanes past the end repeat the last vertex and are not written.
+            for i in 0..LANES {
+                let v = p[i.min(p.len() - 1)];
+                (lanes.x.0[i], lanes.y.0[i], lanes.z.0[i]) = (v.x, v.y, v.z);
             }
-            let mut outside = 0;
-            for (k, plane) in planes.iter().enumerate() {
-                if plane.eq.dot(c) < 0.0 {
-                    outside |= 1 << k;
-                }
+            let v = std::hint::black_box(window_lanes(&lanes, view));
+            for (i, out) in out.iter_mut().enumerate() {
+                let win = WinVertex { x: v.x.0[i], y: v.y.0[i], z: v.z.0[i], inv_w: v.inv_w.0[i] };
+                out.write(WindowVertex { win, outside: v.outside[i] as u8 });
             }
-            let win = if outside == 0 { WinVertex::new(c, width, height) } else { hidden };
-            WindowVertex { win, outside }
-        })
-        .collect_into_vec(out);
+        }
+    }
+}
+
+/// Eight window vertices, lane by lane.
+struct WindowLanes {
+    x: I32x8,
+    y: I32x8,
+    z: F32x8,
+    inv_w: F32x8,
+    outside: [u32; LANES],
+}
+
+/// [`window_vertex`] of `clip_from_world * p` on eight lanes: the same
+/// operations in the same order (glam's matrix product and dot product are
+/// spelled out as it computes them: no fused multiply-adds).
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn window_lanes(p: &Vec3x8, view: &Viewport) -> WindowLanes {
+    // No closures here: they would not inherit the kernel's target features.
+    let m = &view.columns;
+    let c = [clip_row(m, 0, p), clip_row(m, 1, p), clip_row(m, 2, p), clip_row(m, 3, p)];
+    let finite = c[0].finite() & c[1].finite() & c[2].finite() & c[3].finite();
+    let mut outside = [0u32; LANES];
+    for (k, e) in view.planes.iter().enumerate() {
+        // glam's Vec4::dot: (x·x' + z·z') + (y·y' + w·w').
+        let d = (c[0] * e[0] + c[2] * e[2]) + (c[1] * e[1] + c[3] * e[3]);
+        let behind = d.lt(F32x8::ZERO);
+        for i in 0..LANES {
+            outside[i] |= behind.0[i] & (1 << k);
+        }
+    }
+    let mut inside = [0u32; LANES];
+    for i in 0..LANES {
+        outside[i] = if finite.0[i] != 0 { outside[i] } else { u32::from(OUTSIDE_NAN) };
+        inside[i] = if outside[i] == 0 { u32::MAX } else { 0 };
+    }
+    let inside = M32s(inside);
+    // WinVertex::new, on the lanes inside every plane (the others are HIDDEN).
+    let (hw, hh) = (view.width as f32 * 0.5, view.height as f32 * 0.5);
+    let inv_w = F32x8::ONE / c[3];
+    let x = (c[0] * inv_w) * hw + F32x8::splat(hw);
+    let y = (-(c[1] * inv_w)) * hh + F32x8::splat(hh);
+    let z = (c[2] * inv_w) * 0.5 + F32x8::splat(0.5);
+    WindowLanes {
+        x: fixed(inside.select(x, F32x8::ZERO)),
+        y: fixed(inside.select(y, F32x8::ZERO)),
+        z: inside.select(z, F32x8::ZERO),
+        inv_w: inside.select(inv_w, F32x8::ZERO),
+        outside,
+    }
+}
+
+/// Row `k` of `m * p.extend(1)`, as glam's `Mat4 * Vec4` sums it.
+#[inline(always)]
+fn clip_row(m: &[[f32; 4]; 4], k: usize, p: &Vec3x8) -> F32x8 {
+    ((F32x8::splat(m[0][k]) * p.x + F32x8::splat(m[1][k]) * p.y) + F32x8::splat(m[2][k]) * p.z) + F32x8::splat(m[3][k])
+}
+
+/// [`WinVertex::new`]'s snap to fixed point: rounded half away from zero.
+#[inline(always)]
+fn fixed(v: F32x8) -> I32x8 {
+    let v = F64x8::from_f32(v * ONE as f32);
+    (v + F64x8::splat(0.5).copysign(v)).to_i32()
 }
 
 /// [`gouraud_colors`] with the lighting equation on many lanes, into `out`
@@ -114,5 +239,59 @@ kernel! {
         for (i, c) in colors.iter_mut().enumerate() {
             *c = [front.lane(i), back.lane(i)];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bits of a window vertex, so that NaNs compare too.
+    fn bits(v: &WindowVertex) -> [u32; 5] {
+        [v.win.x as u32, v.win.y as u32, v.win.z.to_bits(), v.win.inv_w.to_bits(), u32::from(v.outside)]
+    }
+
+    fn lanes_and_scalar(positions: &[Vec3], clip_from_world: Mat4, (width, height): (u32, u32)) {
+        let view = Viewport::new(clip_from_world, width, height);
+        let planes = super::super::clip::planes((width, height));
+        let mut out = vec![MaybeUninit::uninit(); positions.len()];
+        window_task(positions, &view, &mut out);
+        for (p, got) in positions.iter().zip(&out) {
+            // SAFETY: window_task writes every slot.
+            let got = unsafe { got.assume_init() };
+            let want = window_vertex(clip_from_world * p.extend(1.0), &planes, width, height);
+            assert_eq!(bits(&got), bits(&want), "{p}: {got:?} against {want:?}");
+        }
+    }
+
+    /// Eight at a time, the vertex stage gives the scalar definition's bits:
+    /// inside the view, beyond each clip plane and the guard band, at the
+    /// eye, and for non-finite positions.
+    #[test]
+    fn lanes_equal_the_scalar_vertex() {
+        let mut rng = crate::test_rng::XorShift(0x5851_f42d_4c95_7f2d);
+        let mut unit = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
+        let proj = Mat4::perspective_rh_gl(0.8, 1.5, 0.1, 20.0);
+        let view = Mat4::look_at_rh(Vec3::new(0.3, 0.4, 3.0), Vec3::ZERO, Vec3::Y);
+        let mut positions: Vec<Vec3> = (0..20_000).map(|_| Vec3::new(unit(), unit(), unit()) * 4.0).collect();
+        // Far outside the guard band, at the eye, and past the far plane.
+        positions.extend((0..2_000).map(|_| Vec3::new(unit() * 3e5, unit() * 3e5, unit())));
+        positions.extend([Vec3::new(0.3, 0.4, 3.0), Vec3::new(0.0, 0.0, -40.0), Vec3::new(0.3, 0.4, 2.95)]);
+        positions.extend([Vec3::NAN, Vec3::new(f32::INFINITY, 0.0, 0.0), Vec3::new(0.0, f32::NEG_INFINITY, 1.0)]);
+        positions.push(Vec3::splat(3e38));
+        for size in [(640, 480), (1920, 1080), (1, 1)] {
+            lanes_and_scalar(&positions, proj * view, size);
+            lanes_and_scalar(&positions, Mat4::orthographic_rh_gl(-2.0, 2.0, -2.0, 2.0, 0.0, 8.0) * view, size);
+        }
+        // Every clip coordinate zero: inside every plane, w = 0.
+        lanes_and_scalar(&positions[..9], Mat4::ZERO, (64, 64));
+        let kinds: std::collections::HashSet<u8> = positions
+            .iter()
+            .map(|p| {
+                let planes = super::super::clip::planes((640, 480));
+                window_vertex(proj * view * p.extend(1.0), &planes, 640, 480).outside
+            })
+            .collect();
+        assert!(kinds.len() > 8 && kinds.contains(&0) && kinds.contains(&OUTSIDE_NAN), "{kinds:?}");
     }
 }

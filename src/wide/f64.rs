@@ -55,6 +55,34 @@ impl F64x8 {
         F64x8(r)
     }
 
+    /// The magnitude of `self` with the sign of `sign`, as `f64::copysign`.
+    #[inline(always)]
+    pub fn copysign(self, sign: F64x8) -> Self {
+        let mut r = self.0;
+        for i in 0..LANES {
+            r[i] = r[i].copysign(sign.0[i]);
+        }
+        F64x8(r)
+    }
+
+    /// Truncated toward zero and saturated, as `as i32` converts (NaN
+    /// becomes 0). Clamped first, so that the conversion itself needs no
+    /// checks and stays one vector instruction.
+    #[inline(always)]
+    pub fn to_i32(self) -> I32x8 {
+        let mut r = [0i32; LANES];
+        for i in 0..LANES {
+            let v = self.0[i];
+            let clamped = if v >= -2_147_483_648.0 { v } else { -2_147_483_648.0 };
+            let clamped = if clamped <= 2_147_483_647.0 { clamped } else { 2_147_483_647.0 };
+            // NaN fails both comparisons above and is still NaN here.
+            let clamped = if v.is_nan() { 0.0 } else { clamped };
+            // SAFETY: `clamped` is finite and within i32's range.
+            r[i] = unsafe { clamped.to_int_unchecked::<i32>() };
+        }
+        I32x8(r)
+    }
+
     /// Set where the lane is `< 0`.
     #[inline(always)]
     pub fn negative(self) -> M32x8 {
@@ -115,5 +143,33 @@ mod tests {
         );
         assert_eq!(b.non_zero().0.map(|m| m != 0), [true, true, true, true, false, false, true, true]);
         assert_eq!(F64x8::splat(-2.0).abs(), F64x8::splat(2.0));
+        assert_eq!(
+            F64x8([0.5, 1.0, -3.0, -0.0, 0.0, 7.0, 8.0, 9.0]).copysign(b).0,
+            [0.5, 1.0, -3.0, 0.0, 0.0, -7.0, 8.0, 9.0]
+        );
+    }
+
+    #[test]
+    fn to_i32_converts_as_as_does() {
+        let edge = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            2_147_483_647.9,
+            2_147_483_648.0,
+            -2_147_483_648.9,
+            -2_147_483_649.0,
+            -0.0,
+            0.99,
+            -0.99,
+            -1.5,
+            1e300,
+        ];
+        for lanes in edge.chunks(LANES).map(|c| std::array::from_fn(|i| c.get(i).copied().unwrap_or(3.7))) {
+            let got = F64x8(lanes).to_i32();
+            for i in 0..LANES {
+                assert_eq!(got.0[i], lanes[i] as i32, "{}", lanes[i]);
+            }
+        }
     }
 }

@@ -115,6 +115,16 @@ impl<const N: usize> F32s<N> {
         M32s(m)
     }
 
+    /// Set where the lane is neither infinite nor NaN.
+    #[inline(always)]
+    pub fn finite(self) -> M32s<N> {
+        let mut m = [0u32; N];
+        for i in 0..N {
+            m[i] = if self.0[i].abs() < f32::INFINITY { u32::MAX } else { 0 };
+        }
+        M32s(m)
+    }
+
     /// Clamped to `[0, 1]`; NaN becomes 0.
     #[inline(always)]
     pub fn clamp01(self) -> Self {
