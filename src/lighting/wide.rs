@@ -118,12 +118,41 @@ pub fn shade_x8(p: Vec3s<LANES>, n: Vec3s<LANES>, m: &MaterialX8, env: &Environm
 /// [`shade_x8`] on `N` lanes.
 #[inline(always)]
 pub fn shade_lanes<const N: usize>(p: Vec3s<N>, n: Vec3s<N>, m: &MaterialS<N>, env: &Environment) -> ColorS<N> {
+    let [front, _] = shade_sides::<N, false>(p, n, m, env);
+    front
+}
+
+/// The two sides of a two-sided surface at once: [`shade_lanes`] with the
+/// normal `n` and with `-n`, bit for bit. They share all but the signs of
+/// `n·l` and `n·h` (negating a normal negates each dot product exactly, and
+/// Phong's reflected `r` is unchanged), and a lane faces at most one
+/// light's side, so each light's `pow` is computed once for both.
+#[inline(always)]
+pub fn shade_both_sides<const N: usize>(
+    p: Vec3s<N>,
+    n: Vec3s<N>,
+    m: &MaterialS<N>,
+    env: &Environment,
+) -> [ColorS<N>; 2] {
+    shade_sides::<N, true>(p, n, m, env)
+}
+
+/// The front (normal `n`) and, if `BACK`, the back (normal `-n`; else the
+/// front again) of the lighting equation.
+#[inline(always)]
+fn shade_sides<const N: usize, const BACK: bool>(
+    p: Vec3s<N>,
+    n: Vec3s<N>,
+    m: &MaterialS<N>,
+    env: &Environment,
+) -> [ColorS<N>; 2] {
     let zero = F32s::<N>::ZERO;
     let v = match env.viewer {
         Viewer::Local { eye } => (Vec3s::<N>::splat(eye) - p).normalize_or_zero(),
         Viewer::Infinite { toward_viewer } => Vec3s::<N>::splat(toward_viewer),
     };
     let mut color = m.emission.add(m.ambient.mul(ColorS::<N>::splat(env.model.global_ambient)));
+    let mut back = color;
     for light in &env.lights {
         let (l, reach) = match light.kind {
             LightKind::Directional { direction } => (Vec3s::<N>::splat(-direction), F32s::<N>::ONE),
@@ -148,23 +177,35 @@ pub fn shade_lanes<const N: usize>(p: Vec3s<N>, n: Vec3s<N>, m: &MaterialS<N>, e
         };
         let n_dot_l = n.dot(l);
         let facing = n_dot_l.gt(zero);
+        // The specular cosine of the side the light is on.
         let cosine = match env.model.specular {
             SpecularModel::Blinn => {
                 let h = l + v;
                 let len = h.length();
-                len.gt(zero).select(n.dot(h) / len, zero)
+                let cosine = len.gt(zero).select(n.dot(h) / len, zero);
+                if BACK { facing.select(cosine, -cosine) } else { cosine }
             }
             SpecularModel::Phong => (n * (n_dot_l * 2.0) - l).dot(v),
         };
-        let spec = facing.select(cosine.max(zero).pow0(m.shininess), zero);
-        let term = m
-            .ambient
-            .mul(ColorS::<N>::splat(light.ambient))
-            .add(m.diffuse.mul(ColorS::<N>::splat(light.diffuse)).scale(n_dot_l.max(zero)))
-            .add(m.specular.mul(ColorS::<N>::splat(light.specular)).scale(spec));
+        let spec = cosine.max(zero).pow0(m.shininess);
+        let ambient = m.ambient.mul(ColorS::<N>::splat(light.ambient));
+        let (diffuse, specular) =
+            (m.diffuse.mul(ColorS::<N>::splat(light.diffuse)), m.specular.mul(ColorS::<N>::splat(light.specular)));
+        let term = ambient.add(diffuse.scale(n_dot_l.max(zero))).add(specular.scale(facing.select(spec, zero)));
         color = color.add(term.scale(reach));
+        if BACK {
+            let n_dot_l = -n_dot_l;
+            let facing = n_dot_l.gt(zero);
+            let term = ambient.add(diffuse.scale(n_dot_l.max(zero))).add(specular.scale(facing.select(spec, zero)));
+            back = back.add(term.scale(reach));
+        }
     }
-    ColorS { r: color.r.clamp01(), g: color.g.clamp01(), b: color.b.clamp01() }
+    let front = ColorS { r: color.r.clamp01(), g: color.g.clamp01(), b: color.b.clamp01() };
+    if BACK {
+        [front, ColorS { r: back.r.clamp01(), g: back.g.clamp01(), b: back.b.clamp01() }]
+    } else {
+        [front, front]
+    }
 }
 
 #[cfg(test)]
@@ -187,6 +228,45 @@ mod tests {
             exponent: 10.0,
         };
         vec![Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()), point, spot]
+    }
+
+    /// Both sides at once are each side alone, bit for bit, for every
+    /// specular model and light kind, unit and zero normals.
+    #[test]
+    fn both_sides_are_each_side_alone() {
+        let mut rng = crate::test_rng::XorShift(0xd1b5_4a32_d192_ed03);
+        let mut rnd = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
+        for specular in [SpecularModel::Blinn, SpecularModel::Phong] {
+            for local_viewer in [false, true] {
+                let env = Environment {
+                    model: LightingModel { specular, local_viewer, two_sided: true, ..LightingModel::default() },
+                    lights: lights(),
+                    viewer: if local_viewer {
+                        Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) }
+                    } else {
+                        Viewer::Infinite { toward_viewer: Vec3::Z }
+                    },
+                };
+                for round in 0..500 {
+                    let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
+                    let ns: [Vec3; 8] = std::array::from_fn(|i| match (i + round) % 8 {
+                        0 => Vec3::ZERO,
+                        1 => Vec3::Z,
+                        _ => Vec3::new(rnd(), rnd(), rnd()).normalize(),
+                    });
+                    let mats: [Material; 8] = std::array::from_fn(|i| Material {
+                        shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
+                        ..Material::default()
+                    });
+                    let (p, n) = (Vec3x8::from_lanes(&ps), Vec3x8::from_lanes(&ns));
+                    let m = MaterialX8::from_lanes(&std::array::from_fn(|i| &mats[i]));
+                    let [front, back] = shade_both_sides(p, n, &m, &env);
+                    let bits = |c: ColorX8| [c.r.0, c.g.0, c.b.0].map(|v| v.map(f32::to_bits));
+                    assert_eq!(bits(front), bits(shade_lanes(p, n, &m, &env)));
+                    assert_eq!(bits(back), bits(shade_lanes(p, -n, &m, &env)));
+                }
+            }
+        }
     }
 
     #[test]

@@ -5,7 +5,7 @@
 use super::clip::Plane;
 use super::geometry::ObjectGeometry;
 use super::setup::{ONE, WinVertex};
-use crate::lighting::{Color, Environment, MaterialS, shade, shade_lanes};
+use crate::lighting::{Color, Environment, MaterialS, shade, shade_both_sides, shade_lanes};
 use crate::wide::{F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel};
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
@@ -204,10 +204,15 @@ fn fixed(v: F32x8) -> I32x8 {
 pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<[Color; 2]>) {
     let n = g.positions.len();
     out.clear();
-    out.resize(n, [Color::BLACK; 2]);
-    out.par_chunks_mut(VERTEX_BATCH).enumerate().with_min_len(256).for_each(|(chunk, colors)| {
-        light_vertices(g, env, chunk * VERTEX_BATCH, colors);
-    });
+    out.reserve(n);
+    out.spare_capacity_mut()[..n].par_chunks_mut(VERTEX_BATCH).enumerate().with_min_len(256).for_each(
+        |(chunk, colors)| {
+            light_vertices(g, env, chunk * VERTEX_BATCH, colors);
+        },
+    );
+    // SAFETY: the chunks cover the first `n` slots, and `light_vertices`
+    // writes every slot of its chunk.
+    unsafe { out.set_len(n) };
 }
 
 /// Vertices lit at once: four vectors of eight, whose chains of operations
@@ -216,7 +221,7 @@ const VERTEX_BATCH: usize = 4 * LANES;
 
 kernel! {
     /// Lights vertices `base..` into `colors` (at most [`VERTEX_BATCH`]).
-    fn light_vertices(g: &ObjectGeometry, env: &Environment, base: usize, colors: &mut [[Color; 2]]) {
+    fn light_vertices(g: &ObjectGeometry, env: &Environment, base: usize, colors: &mut [MaybeUninit<[Color; 2]>]) {
         // Lanes past the end repeat the last vertex. No closures here: they
         // would not inherit the kernel's target features.
         let last = g.positions.len() - 1;
@@ -234,10 +239,14 @@ kernel! {
             same &= std::ptr::eq(*m, material[0]);
         }
         let m = if same { MaterialS::splat(material[0]) } else { MaterialS::from_lanes(&material) };
-        let front = shade_lanes(p, normal, &m, env);
-        let back = if env.model.two_sided { shade_lanes(p, -normal, &m, env) } else { front };
+        let [front, back] = if env.model.two_sided {
+            shade_both_sides(p, normal, &m, env)
+        } else {
+            let front = shade_lanes(p, normal, &m, env);
+            [front, front]
+        };
         for (i, c) in colors.iter_mut().enumerate() {
-            *c = [front.lane(i), back.lane(i)];
+            c.write([front.lane(i), back.lane(i)]);
         }
     }
 }
