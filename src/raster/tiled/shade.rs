@@ -90,9 +90,20 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     let drawn = scratch.drawn.len();
     shade.remap.clear();
     shade.remap.resize(drawn + 1, NONE);
-    for &v in &scratch.visible[..TILE * TILE] {
-        // NONE lands in the spare last slot: no branch per sample.
-        shade.remap[(v as usize).min(drawn)] = 0;
+    for run in scratch.visible[..TILE * TILE].chunks_exact(LANES) {
+        // Runs that no triangle covers (most of a frame, around a model)
+        // are skipped whole; within a run, NONE lands in the spare last
+        // slot: no branch per sample.
+        let mut all = NONE;
+        for &v in run {
+            all &= v;
+        }
+        if all == NONE {
+            continue;
+        }
+        for &v in run {
+            shade.remap[(v as usize).min(drawn)] = 0;
+        }
     }
     shade.order.clear();
     for d in 0..drawn {
