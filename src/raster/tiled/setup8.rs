@@ -138,18 +138,25 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
     // j-th centre of a column, a 2×2 square or a row.
     let (w, h) = (x1 - x0 + I32x8::splat(1), y1 - y0 + I32x8::splat(1));
     let n = w * h;
+    // The centres' edge functions are stepped from the first one's, by
+    // additions: the offsets are 0 to 3 (24 vector multiplies fewer).
     let (one_column, two_columns) = (w.eq(I32x8::splat(1)), w.eq(I32x8::splat(2)));
-    let mut covers = I32x8::splat(4).lt(n);
-    for j in 0..4 {
-        let (j, square) = (I32x8::splat(j), (I32x8::splat(j & 1), I32x8::splat(j >> 1)));
-        let dx = one_column.select_i32(zero, two_columns.select_i32(square.0, j));
-        let dy = one_column.select_i32(j, two_columns.select_i32(square.1, zero));
-        let mut inside = j.lt(n);
-        for k in 0..3 {
-            inside = inside & !(at[k] + step_x[k] * dx + step_y[k] * dy).lt(bias[k]);
+    let mut inside = [I32x8::splat(0).lt(n), I32x8::splat(1).lt(n), I32x8::splat(2).lt(n), I32x8::splat(3).lt(n)];
+    for k in 0..3 {
+        let (sx, sy) = (step_x[k], step_y[k]);
+        // Centre j's offset times the steps: (0, j) in a column, (j & 1,
+        // j >> 1) in a square, (j, 0) in a row.
+        let offset = [
+            zero,
+            one_column.select_i32(sy, sx),
+            one_column.select_i32(sy + sy, two_columns.select_i32(sy, sx + sx)),
+            one_column.select_i32(sy + sy + sy, two_columns.select_i32(sx + sy, sx + sx + sx)),
+        ];
+        for j in 0..4 {
+            inside[j] = inside[j] & !(at[k] + offset[j]).lt(bias[k]);
         }
-        covers = covers | inside;
     }
+    let covers = I32x8::splat(4).lt(n) | inside[0] | inside[1] | inside[2] | inside[3];
     keep = keep & covers;
     // The depth plane, as setup_footprint computes it.
     let inv_area = F64x8::splat(1.0) / area.abs();
