@@ -2,12 +2,15 @@
 //! equation on thirty-two samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
 //!
-//! It runs in two steps. First each triangle that some sample of the tile
-//! still shows is *resolved*: its shading key and its vertices' attributes
-//! are gathered into a tile-local list, in a loop of independent,
-//! prefetched loads (fetching them sample by sample instead stalled on
-//! each cache miss), and its interpolation weights are rebuilt from its
-//! raster record. Then each sample reads only its resolved triangle.
+//! It runs in three steps. First each triangle that some sample of the
+//! tile still shows is *resolved*: its shading key and its vertices'
+//! attributes are gathered into a tile-local list, in a loop of
+//! independent, prefetched loads (fetching them sample by sample instead
+//! stalled on each cache miss), and its interpolation weights are rebuilt
+//! from its raster record. Then the covered samples are grouped by the
+//! triangle they show. Last, each triangle's samples are interpolated
+//! eight at a time from its own planes and corners (splatted, not
+//! gathered), and appended to the batch of samples lit together.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
@@ -15,8 +18,8 @@ use super::triangle::weights;
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
-use crate::wide::{LANES, Vec3s, kernel, prefetch, stream_copy, stream_fence};
-use glam::{Vec3, Vec3A};
+use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, stream_copy, stream_fence};
+use glam::Vec3A;
 
 /// Everything shading a tile reads.
 pub(super) struct TileJob<'a> {
@@ -52,15 +55,27 @@ struct Resolved {
 }
 
 impl Resolved {
-    /// The corners' barycentric weights at the centre of pixel (x, y).
+    /// The corners' barycentric weights at the centres of eight samples,
+    /// `(dx, dy)` from pixel (x0, y0).
     #[inline(always)]
-    fn weights(&self, x: i32, y: i32) -> [f32; 3] {
-        let (dx, dy) = ((x - self.x0) as f32, (y - self.y0) as f32);
-        let l0 = (self.lambda[0][0] + self.lambda[0][1] * dx) + self.lambda[0][2] * dy;
-        let l1 = (self.lambda[1][0] + self.lambda[1][1] * dx) + self.lambda[1][2] * dy;
-        let l2 = (self.lambda[2][0] + self.lambda[2][1] * dx) + self.lambda[2][2] * dy;
-        let inv = 1.0 / (l0 + l1 + l2);
+    fn weights(&self, dx: F32x8, dy: F32x8) -> [F32x8; 3] {
+        let [l0, l1, l2] = self.lambda;
+        let l0 = (F32x8::splat(l0[0]) + dx * l0[1]) + dy * l0[2];
+        let l1 = (F32x8::splat(l1[0]) + dx * l1[1]) + dy * l1[2];
+        let l2 = (F32x8::splat(l2[0]) + dx * l2[1]) + dy * l2[2];
+        let inv = F32x8::ONE / (l0 + l1 + l2);
         [l0 * inv, l1 * inv, l2 * inv]
+    }
+}
+
+/// The corners' values `v` blended with eight samples' weights `w`.
+#[inline(always)]
+fn blend_lanes(v: &[Vec3A; 3], w: [F32x8; 3]) -> Vec3x8 {
+    let [a, b, c] = [Vec3x8::splat(v[0].into()), Vec3x8::splat(v[1].into()), Vec3x8::splat(v[2].into())];
+    Vec3x8 {
+        x: (a.x * w[0] + b.x * w[1]) + c.x * w[2],
+        y: (a.y * w[0] + b.y * w[1]) + c.y * w[2],
+        z: (a.z * w[0] + b.z * w[1]) + c.z * w[2],
     }
 }
 
@@ -79,17 +94,26 @@ pub(super) struct ShadeScratch {
     remap: Vec<u32>,
     /// The drawn triangles to resolve, in draw order.
     order: Vec<u32>,
+    /// The tile's covered samples grouped by resolved triangle: triangle
+    /// `r`'s are `samples[first[r]..first[r + 1]]`, in scan order.
+    samples: Vec<u16>,
+    first: Vec<u32>,
     /// The tile's colors, rows `TILE` apart, written out once shaded.
     color: Vec<Color>,
 }
 
-/// Finds the drawn triangles that some sample still shows: on the dragon,
-/// only 39 % of those that ever won a sample (the file's faces run back to
-/// front), so resolving only those is most of the saving of deferring.
+/// Finds the drawn triangles that some sample still shows, and how many
+/// samples each shows (`first`: where each one's samples start). On the
+/// dragon only 39 % of those that ever won a sample still show one (the
+/// file's faces run back to front), so resolving only those is most of the
+/// saving of deferring.
 fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     let drawn = scratch.drawn.len();
-    shade.remap.clear();
-    shade.remap.resize(drawn + 1, NONE);
+    // First each drawn triangle's count of samples, then its index in
+    // `order` (only read for the visible ones).
+    let remap = &mut shade.remap;
+    remap.clear();
+    remap.resize(drawn + 1, 0);
     for run in scratch.visible[..TILE * TILE].chunks_exact(LANES) {
         // Runs that no triangle covers (most of a frame, around a model)
         // are skipped whole; within a run, NONE lands in the spare last
@@ -102,14 +126,19 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
             continue;
         }
         for &v in run {
-            shade.remap[(v as usize).min(drawn)] = 0;
+            remap[(v as usize).min(drawn)] += 1;
         }
     }
     shade.order.clear();
-    for d in 0..drawn {
-        if shade.remap[d] != NONE {
-            shade.remap[d] = shade.order.len() as u32;
+    shade.first.clear();
+    shade.first.push(0);
+    let mut end = 0;
+    for (d, slot) in remap[..drawn].iter_mut().enumerate() {
+        if *slot != 0 {
+            end += *slot;
+            *slot = shade.order.len() as u32;
             shade.order.push(d as u32);
+            shade.first.push(end);
         }
     }
 }
@@ -190,8 +219,8 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
 }
 
 /// Samples waiting to be lit together, with normals not yet normalized,
-/// kept lane by lane in the layout the lighting reads (copying whole
-/// vectors in at flush time stalled on store forwarding). Thirty-two at a
+/// kept lane by lane in the layout the lighting reads, appended eight
+/// lanes at a time (one triangle's samples). Thirty-two are lit at a
 /// time: each operation of the lighting equation then covers four vectors
 /// of eight, independent of each other, which the processor overlaps
 /// (measured on the dragon's shading, one thread: 8 lanes 48.4 ms, 16
@@ -199,66 +228,131 @@ fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
 /// more part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
 struct Batch<'a> {
     count: usize,
-    target: [usize; BATCH],
-    p: Vec3s<BATCH>,
-    n: Vec3s<BATCH>,
-    material: [&'a Material; BATCH],
+    /// Eight lanes more than a batch: a triangle's samples are appended
+    /// eight lanes at a time, and the lanes past a full batch carried over.
+    target: [u16; BATCH + LANES],
+    p: [[f32; BATCH + LANES]; 3],
+    n: [[f32; BATCH + LANES]; 3],
+    material: [&'a Material; BATCH + LANES],
 }
 
 /// Samples lit at once.
 const BATCH: usize = 4 * LANES;
 
 impl<'a> Batch<'a> {
+    /// Appends the first `count` of eight samples of one material.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
-        target: usize,
-        p: Vec3A,
-        n: Vec3A,
+        count: usize,
+        target: &[u16; LANES],
+        p: Vec3x8,
+        n: Vec3x8,
         material: &'a Material,
         env: &Environment,
         color: &mut [Color],
     ) {
         let k = self.count;
-        self.target[k] = target;
-        (self.p.x.0[k], self.p.y.0[k], self.p.z.0[k]) = (p.x, p.y, p.z);
-        (self.n.x.0[k], self.n.y.0[k], self.n.z.0[k]) = (n.x, n.y, n.z);
-        self.material[k] = material;
-        self.count += 1;
-        if self.count == BATCH {
-            self.flush(env, color);
+        self.target[k..k + LANES].copy_from_slice(target);
+        for (c, (p, n)) in [(p.x, n.x), (p.y, n.y), (p.z, n.z)].iter().enumerate() {
+            self.p[c][k..k + LANES].copy_from_slice(&p.0);
+            self.n[c][k..k + LANES].copy_from_slice(&n.0);
+        }
+        self.material[k..k + LANES].fill(material);
+        self.count += count;
+        if self.count >= BATCH {
+            self.light(BATCH, env, color);
+            // The lanes past the batch start the next one (all eight are
+            // moved: a copy of fixed length is a few moves, not a call).
+            self.target.copy_within(BATCH..BATCH + LANES, 0);
+            for c in 0..3 {
+                self.p[c].copy_within(BATCH..BATCH + LANES, 0);
+                self.n[c].copy_within(BATCH..BATCH + LANES, 0);
+            }
+            self.material.copy_within(BATCH..BATCH + LANES, 0);
+            self.count -= BATCH;
         }
     }
 
+    /// Lights what is left.
     #[inline(always)]
     fn flush(&mut self, env: &Environment, color: &mut [Color]) {
         if self.count == 0 {
             return;
         }
-        // Unused lanes repeat the first sample and are not written. No
-        // closures here: they would not inherit the kernel's target features.
-        let mut same = true;
+        // Unused lanes repeat the first sample and are not written.
         for i in self.count..BATCH {
-            (self.p.x.0[i], self.p.y.0[i], self.p.z.0[i]) = (self.p.x.0[0], self.p.y.0[0], self.p.z.0[0]);
-            (self.n.x.0[i], self.n.y.0[i], self.n.z.0[i]) = (self.n.x.0[0], self.n.y.0[0], self.n.z.0[0]);
+            for c in 0..3 {
+                (self.p[c][i], self.n[c][i]) = (self.p[c][0], self.n[c][0]);
+            }
             self.material[i] = self.material[0];
         }
+        self.light(self.count, env, color);
+        self.count = 0;
+    }
+
+    /// Lights the batch's lanes and writes the first `count`.
+    #[inline(always)]
+    fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
+        // No closures here: they would not inherit the kernel's target features.
+        let mut same = true;
         for i in 1..BATCH {
             same &= std::ptr::eq(self.material[i], self.material[0]);
         }
+        let p = Vec3s { x: batch_lanes(&self.p[0]), y: batch_lanes(&self.p[1]), z: batch_lanes(&self.p[2]) };
+        let n = Vec3s { x: batch_lanes(&self.n[0]), y: batch_lanes(&self.n[1]), z: batch_lanes(&self.n[2]) };
         // Phong's interpolated normals are renormalized here, eight at once.
-        let n = self.n.normalize_or_zero();
-        let m = if same {
-            MaterialS::<BATCH>::splat(self.material[0])
-        } else {
-            MaterialS::<BATCH>::from_lanes(&self.material)
-        };
-        let lit = shade_lanes(self.p, n, &m, env);
-        for i in 0..self.count {
-            color[self.target[i]] = lit.lane(i);
+        let n = n.normalize_or_zero();
+        let material: &[&Material; BATCH] = self.material[..BATCH].try_into().expect("a batch");
+        let m =
+            if same { MaterialS::<BATCH>::splat(self.material[0]) } else { MaterialS::<BATCH>::from_lanes(material) };
+        let lit = shade_lanes(p, n, &m, env);
+        for i in 0..count {
+            color[self.target[i] as usize] = lit.lane(i);
         }
-        self.count = 0;
     }
+}
+
+/// A batch's first lanes of one coordinate.
+#[inline(always)]
+fn batch_lanes(v: &[f32; BATCH + LANES]) -> F32s<BATCH> {
+    F32s(v[..BATCH].try_into().expect("a batch"))
+}
+
+/// A sample's index in its tile, as the batches keep it.
+const _: () = assert!(TILE * TILE <= 1 << 16, "tile samples fit in u16");
+
+/// Groups the tile's covered samples by the resolved triangle they show (a
+/// counting sort, counted by [`find_visible`]), so that each triangle's
+/// samples are interpolated eight at a time from its own planes, without
+/// gathering (the bunny's frame: −9 to −13 %; the dragon's shading, whose
+/// triangles show three samples each, −1.5 to −2 ms on one thread).
+fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
+    let (first, samples, remap) = (&mut shade.first, &mut shade.samples, &shade.remap);
+    samples.clear();
+    // Eight more, so that eight lanes can be read from any triangle's start.
+    samples.resize(first[first.len() - 1] as usize + LANES, 0);
+    // `first[r]` runs to the end of triangle r's samples as they are placed;
+    // afterwards the ends move up a slot, and become the next one's starts.
+    for (run_start, run) in (0..).step_by(LANES).zip(scratch.visible[..TILE * TILE].chunks_exact(LANES)) {
+        let mut all = NONE;
+        for &v in run {
+            all &= v;
+        }
+        if all == NONE {
+            continue;
+        }
+        for (i, &v) in run.iter().enumerate() {
+            if v != NONE {
+                let slot = &mut first[remap[v as usize] as usize];
+                samples[*slot as usize] = (run_start + i) as u16;
+                *slot += 1;
+            }
+        }
+    }
+    first.rotate_right(1);
+    first[0] = 0;
 }
 
 kernel! {
@@ -273,16 +367,17 @@ kernel! {
 fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
     find_visible(job.scratch, shade);
     resolve(job, shade);
-    let (resolved, remap) = (&shade.resolved, &shade.remap);
+    group_samples(job.scratch, shade);
+    let (resolved, first, grouped) = (&shade.resolved, &shade.first, &shade.samples);
     let TileJob { scratch, objects, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
     let mut batch = Batch {
         count: 0,
-        target: [0; BATCH],
-        p: Vec3s::splat(Vec3::ZERO),
-        n: Vec3s::splat(Vec3::ZERO),
-        material: [&placeholder; BATCH],
+        target: [0; BATCH + LANES],
+        p: [[0.0; BATCH + LANES]; 3],
+        n: [[0.0; BATCH + LANES]; 3],
+        material: [&placeholder; BATCH + LANES],
     };
     // Shaded into the tile-local buffer, then streamed out (see
     // `stream_copy`): on the dragon at 1080p, normal stores into the
@@ -290,38 +385,47 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
     let local = &mut shade.color;
     local.resize(TILE * TILE, background);
     let samples = (t.x1 - t.x0) as usize;
-    // The background first, in one pass; then runs of eight samples that no
-    // triangle covers (most of a frame, around a model) are skipped whole.
-    // No closures here: they would not inherit the kernel's target features.
+    // The background first, in one pass; then each resolved triangle's
+    // samples, eight at a time. No closures here: they would not inherit
+    // the kernel's target features.
     local.fill(background);
-    for y in t.y0..t.y1 {
-        let row = (y - t.y0) as usize * TILE;
-        for run in (0..samples).step_by(LANES) {
-            let ids = &scratch.visible[row + run..row + (run + LANES).min(samples)];
-            let mut all = NONE;
-            for &id in ids {
-                all &= id;
+    for (r, resolved) in resolved.iter().enumerate() {
+        let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
+        let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
+        for start in (first[r] as usize..end).step_by(LANES) {
+            // Eight samples' positions; lanes past the triangle's samples
+            // take the next ones' (`grouped` has eight more) and are not
+            // written.
+            let count = (end - start).min(LANES);
+            let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
+            let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
+            for i in 0..LANES {
+                (dx[i], dy[i]) =
+                    ((target[i] as usize % TILE) as i32 + column, (target[i] as usize / TILE) as i32 + row);
             }
-            if all == NONE {
-                continue;
-            }
-            for (i, &id) in (run..).zip(ids) {
-                if id == NONE {
-                    continue;
+            let (dx, dy) = (I32x8(dx).to_f32(), I32x8(dy).to_f32());
+            match resolved.shading {
+                Shading::Flat => {
+                    let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
+                    batch.push(count, target, p, n, material, env, local);
                 }
-                let target = row + i;
-                let r = &resolved[remap[id as usize] as usize];
-                let material = &objects[r.object as usize].geometry.materials[r.material as usize];
-                match r.shading {
-                    Shading::Flat => batch.push(target, r.a[0], r.b[0], material, env, local),
-                    Shading::Gouraud => {
-                        let c = blend(&r.a, r.weights(t.x0 + i as i32, y));
-                        local[target] = Color::new(c.x, c.y, c.z);
+                Shading::Gouraud => {
+                    let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
+                    for i in 0..count {
+                        local[target[i] as usize] = Color::new(c.x.0[i], c.y.0[i], c.z.0[i]);
                     }
-                    Shading::Phong => {
-                        let w = r.weights(t.x0 + i as i32, y);
-                        batch.push(target, blend(&r.a, w), blend(&r.b, w), material, env, local);
-                    }
+                }
+                Shading::Phong => {
+                    let w = resolved.weights(dx, dy);
+                    batch.push(
+                        count,
+                        target,
+                        blend_lanes(&resolved.a, w),
+                        blend_lanes(&resolved.b, w),
+                        material,
+                        env,
+                        local,
+                    );
                 }
             }
         }
@@ -333,4 +437,43 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
         stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
     }
     stream_fence();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::tiled::tile::Drawn;
+
+    /// The grouped samples are the covered ones, each once, by visible
+    /// triangle in draw order and in scan order within a triangle.
+    #[test]
+    fn samples_are_grouped_by_triangle_in_scan_order() {
+        let mut rng = crate::test_rng::XorShift(0x1234_5678_9abc_def1);
+        // 40 drawn triangles, of which some show no sample; runs of NONE.
+        let mut scratch =
+            Scratch { drawn: (0..40).map(|i| Drawn { chunk: 0, triangle: i }).collect(), ..Default::default() };
+        for (s, v) in scratch.visible[..TILE * TILE].iter_mut().enumerate() {
+            *v = if (s / 8) % 3 == 0 { NONE } else { rng.below(60) as u32 };
+            if *v >= 40 || *v % 7 == 3 {
+                *v = NONE;
+            }
+        }
+        let mut shade = ShadeScratch::default();
+        find_visible(&scratch, &mut shade);
+        group_samples(&scratch, &mut shade);
+        let mut want: Vec<Vec<u16>> = vec![Vec::new(); 40];
+        for (s, &v) in scratch.visible[..TILE * TILE].iter().enumerate() {
+            if v != NONE {
+                want[v as usize].push(s as u16);
+            }
+        }
+        let want: Vec<(u32, Vec<u16>)> =
+            want.into_iter().enumerate().filter(|(_, s)| !s.is_empty()).map(|(d, s)| (d as u32, s)).collect();
+        assert_eq!(shade.order, want.iter().map(|(d, _)| *d).collect::<Vec<_>>(), "visible triangles in draw order");
+        for (r, (_, samples)) in want.iter().enumerate() {
+            let (a, b) = (shade.first[r] as usize, shade.first[r + 1] as usize);
+            assert_eq!(&shade.samples[a..b], &samples[..], "triangle {r}'s samples");
+        }
+        assert_eq!(shade.first.len(), want.len() + 1);
+    }
 }
