@@ -2,19 +2,19 @@
 //! equation on thirty-two samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
 //!
-//! It runs in three steps. First each triangle that some sample of the
-//! tile still shows is *resolved*: its shading key and its vertices'
-//! attributes are gathered into a tile-local list, in a loop of
-//! independent, prefetched loads (fetching them sample by sample instead
+//! First the drawn triangles that some sample of the tile still shows are
+//! found, and the covered samples grouped by the triangle they show. Then
+//! each such triangle in turn is *resolved*: its shading key and its
+//! vertices' attributes are gathered, with the loads of the triangles a
+//! few ahead already asked for (fetching them sample by sample instead
 //! stalled on each cache miss), and its interpolation weights are rebuilt
-//! from its raster record. Then the covered samples are grouped by the
-//! triangle they show. Last, each triangle's samples are interpolated
-//! eight at a time from its own planes and corners (splatted, not
-//! gathered), and appended to the batch of samples lit together.
+//! from its raster record; its samples are interpolated eight at a time
+//! from its own planes and corners (splatted, not gathered), and appended
+//! to the batch of samples lit together.
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
-use super::triangle::weights;
+use super::triangle::{ShadingKey, weights};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
@@ -87,8 +87,6 @@ fn blend(v: &[Vec3A; 3], w: [f32; 3]) -> Vec3A {
 /// A worker's shading scratch space, reused from tile to tile.
 #[derive(Default)]
 pub(super) struct ShadeScratch {
-    /// The drawn triangles still visible somewhere in the tile, resolved.
-    resolved: Vec<Resolved>,
     /// Per drawn triangle, its index in `resolved` (NONE if it lost every
     /// sample it won), and one more slot that NONE samples map to.
     remap: Vec<u32>,
@@ -143,78 +141,87 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     }
 }
 
-/// Gathers what the visible drawn triangles need for shading, and rebuilds
-/// their interpolation weights.
-fn resolve(job: &TileJob, shade: &mut ShadeScratch) {
-    let out = &mut shade.resolved;
-    out.clear();
-    let env = job.env;
-    let drawn = &job.scratch.drawn;
-    let order = &shade.order;
-    let record = |i: usize| {
-        let d = drawn[order[i] as usize];
-        &job.chunks[d.chunk as usize].keys[d.triangle as usize]
-    };
-    for (i, &o) in order.iter().enumerate() {
-        let d = &drawn[o as usize];
-        // Two stages ahead: the record, then (once it has arrived) its
-        // vertices' attributes.
-        if i + 16 < order.len() {
-            prefetch(record(i + 16));
-        }
-        if i + 8 < order.len() {
-            let ahead = record(i + 8);
-            let obj = &job.objects[job.chunks[drawn[order[i + 8] as usize].chunk as usize].object];
-            for v in ahead.vertices {
-                if obj.geometry.shading == Shading::Gouraud {
-                    prefetch(&obj.colors[v as usize]);
-                } else {
-                    prefetch(&obj.geometry.positions[v as usize]);
-                    prefetch(&obj.geometry.normals[v as usize]);
-                }
+/// The shading key of the `i`-th visible drawn triangle.
+#[inline(always)]
+fn key_of<'a>(job: &TileJob<'a>, order: &[u32], i: usize) -> (&'a ShadingKey, &'a ObjectVertices<'a>) {
+    let d = job.scratch.drawn[order[i] as usize];
+    let chunk = &job.chunks[d.chunk as usize];
+    (&chunk.keys[d.triangle as usize], &job.objects[chunk.object])
+}
+
+/// Asks for what resolving the visible drawn triangles a few ahead of `i`
+/// reads, in two stages: the key, then (once it has arrived) its vertices'
+/// attributes.
+#[inline(always)]
+fn prefetch_ahead(job: &TileJob, order: &[u32], i: usize) {
+    if i + 16 < order.len() {
+        prefetch(key_of(job, order, i + 16).0);
+    }
+    if i + 8 < order.len() {
+        let (key, obj) = key_of(job, order, i + 8);
+        for v in key.vertices {
+            if obj.geometry.shading == Shading::Gouraud {
+                prefetch(&obj.colors[v as usize]);
+            } else {
+                prefetch(&obj.geometry.positions[v as usize]);
+                prefetch(&obj.geometry.normals[v as usize]);
             }
         }
-        let chunk = &job.chunks[d.chunk as usize];
-        let (raster, tri) = (&chunk.raster[d.triangle as usize], &chunk.keys[d.triangle as usize]);
-        let obj = &job.objects[chunk.object];
-        let g = obj.geometry;
-        let v = tri.vertices.map(|v| v as usize);
-        // The rule for the back of a two-sided surface.
-        let back = !tri.front() && env.model.two_sided;
-        let (mut a, mut b) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
-        match g.shading {
-            Shading::Flat => {
-                let [p, q, r] = v.map(|i| g.positions[i]);
-                let n = (q - p).cross(r - p).normalize_or_zero();
-                a[0] = ((p + q + r) / 3.0).into();
-                b[0] = if back { -n } else { n }.into();
-            }
-            Shading::Gouraud => {
-                let side = usize::from(!tri.front());
-                a = v.map(|i| Vec3A::from_array(obj.colors[i][side].to_array()));
-            }
-            Shading::Phong => {
-                a = v.map(|i| g.positions[i].into());
-                b = v.map(|i| if back { -g.normals[i] } else { g.normals[i] }.into());
+    }
+}
+
+/// Gathers what the `i`-th visible drawn triangle needs for shading, and
+/// rebuilds its interpolation weights. No closures here: they would not
+/// inherit the kernel's target features.
+#[inline(always)]
+fn resolve(job: &TileJob, order: &[u32], i: usize) -> Resolved {
+    let d = job.scratch.drawn[order[i] as usize];
+    let chunk = &job.chunks[d.chunk as usize];
+    let (raster, tri) = (&chunk.raster[d.triangle as usize], &chunk.keys[d.triangle as usize]);
+    let obj = &job.objects[chunk.object];
+    let g = obj.geometry;
+    let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];
+    // The rule for the back of a two-sided surface.
+    let back = !tri.front() && job.env.model.two_sided;
+    let (mut a, mut b) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
+    match g.shading {
+        Shading::Flat => {
+            let [p, q, r] = [g.positions[v[0]], g.positions[v[1]], g.positions[v[2]]];
+            let n = (q - p).cross(r - p).normalize_or_zero();
+            a[0] = ((p + q + r) / 3.0).into();
+            b[0] = if back { -n } else { n }.into();
+        }
+        Shading::Gouraud => {
+            let side = usize::from(!tri.front());
+            for k in 0..3 {
+                a[k] = Vec3A::from_array(obj.colors[v[k]][side].to_array());
             }
         }
-        if tri.piece != super::triangle::NO_INDEX && g.shading != Shading::Flat {
-            // A clipped piece: its corners' attributes, interpolated in the
-            // mesh triangle.
-            let corners = &chunk.pieces[tri.piece as usize];
-            let at = |v: &[Vec3A; 3], k: usize| blend(v, corners[k].to_array());
-            (a, b) = ([0, 1, 2].map(|k| at(&a, k)), [0, 1, 2].map(|k| at(&b, k)));
+        Shading::Phong => {
+            for k in 0..3 {
+                a[k] = g.positions[v[k]].into();
+                b[k] = if back { -g.normals[v[k]] } else { g.normals[v[k]] }.into();
+            }
         }
-        out.push(Resolved {
-            x0: raster.x0,
-            y0: raster.y0,
-            lambda: weights(raster, tri, &chunk.big),
-            a,
-            b,
-            object: chunk.object as u32,
-            material: tri.material(),
-            shading: g.shading,
-        });
+    }
+    if tri.piece != super::triangle::NO_INDEX && g.shading != Shading::Flat {
+        // A clipped piece: its corners' attributes, interpolated in the
+        // mesh triangle.
+        let corners = &chunk.pieces[tri.piece as usize];
+        let (mesh_a, mesh_b) = (a, b);
+        for k in 0..3 {
+            (a[k], b[k]) = (blend(&mesh_a, corners[k].to_array()), blend(&mesh_b, corners[k].to_array()));
+        }
+    }
+    Resolved {
+        x0: raster.x0,
+        y0: raster.y0,
+        lambda: weights(raster, tri, &chunk.big),
+        a,
+        b,
+        object: chunk.object as u32,
+        material: tri.material(),
+        shading: g.shading,
     }
 }
 
@@ -366,9 +373,8 @@ kernel! {
 #[inline(always)]
 fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
     find_visible(job.scratch, shade);
-    resolve(job, shade);
     group_samples(job.scratch, shade);
-    let (resolved, first, grouped) = (&shade.resolved, &shade.first, &shade.samples);
+    let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
     let TileJob { scratch, objects, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
@@ -389,7 +395,9 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
     // samples, eight at a time. No closures here: they would not inherit
     // the kernel's target features.
     local.fill(background);
-    for (r, resolved) in resolved.iter().enumerate() {
+    for r in 0..order.len() {
+        prefetch_ahead(job, order, r);
+        let resolved = &resolve(job, order, r);
         let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         for start in (first[r] as usize..end).step_by(LANES) {
