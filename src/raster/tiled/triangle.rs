@@ -145,21 +145,33 @@ fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
 /// from the exact edge functions, then rounded once.
 #[inline(always)]
 pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> [[f32; 3]; 3] {
-    let (at, step_x, step_y, area) = if r.is_big() {
+    // No closures here (nor `map` with one): shading calls this inside a
+    // kernel, and a closure would not inherit its target features (an
+    // array `map` here stayed an out-of-line call, ~1.5 % of a dragon frame).
+    let (mut at, mut step_x, mut step_y, area);
+    if r.is_big() {
         let s = &big[r.e[0] as usize];
-        (s.edges.map(|e| e.at(s.x0, s.y0)), s.edges.map(|e| e.step_x), s.edges.map(|e| e.step_y), s.area)
+        (at, step_x, step_y, area) = ([0i64; 3], [0i64; 3], [0i64; 3], s.area);
+        for k in 0..3 {
+            (at[k], step_x[k], step_y[k]) = (s.edges[k].at(s.x0, s.y0), s.edges[k].step_x, s.edges[k].step_y);
+        }
     } else {
-        let (at, area) = small_edges(r);
-        (at, r.step_x.map(i64::from), r.step_y.map(i64::from), area)
-    };
+        (at, area) = small_edges(r);
+        (step_x, step_y) = ([0i64; 3], [0i64; 3]);
+        for k in 0..3 {
+            (step_x[k], step_y[k]) = (i64::from(r.step_x[k]), i64::from(r.step_y[k]));
+        }
+    }
     // Setup ordered the corners counter-clockwise (swapping 1 and 2 of a
     // front face); the weights go back to the given order.
     let order = if key.front() { [0, 2, 1] } else { [0, 1, 2] };
     let inv_area = 1.0 / area as f64;
-    [0, 1, 2].map(|j| {
+    let mut planes = [[0f32; 3]; 3];
+    for j in 0..3 {
         let (k, w) = (order[j], f64::from(key.inv_w[j]) * inv_area);
-        [(at[k] as f64 * w) as f32, (step_x[k] as f64 * w) as f32, (step_y[k] as f64 * w) as f32]
-    })
+        planes[j] = [(at[k] as f64 * w) as f32, (step_x[k] as f64 * w) as f32, (step_y[k] as f64 * w) as f32];
+    }
+    planes
 }
 
 #[cfg(test)]
