@@ -87,13 +87,14 @@ fn blend(v: &[Vec3A; 3], w: [f32; 3]) -> Vec3A {
 /// A worker's shading scratch space, reused from tile to tile.
 #[derive(Default)]
 pub(super) struct ShadeScratch {
-    /// Per drawn triangle, its index in `resolved` (NONE if it lost every
-    /// sample it won), and one more slot that NONE samples map to.
+    /// Per drawn triangle, how many samples it shows, then (for those that
+    /// show any) its index in `order`; and one more slot that NONE samples
+    /// map to.
     remap: Vec<u32>,
-    /// The drawn triangles to resolve, in draw order.
+    /// The drawn triangles still visible, in draw order: the ones resolved.
     order: Vec<u32>,
-    /// The tile's covered samples grouped by resolved triangle: triangle
-    /// `r`'s are `samples[first[r]..first[r + 1]]`, in scan order.
+    /// The tile's covered samples grouped by visible triangle: `order[r]`'s
+    /// are `samples[first[r]..first[r + 1]]`, in scan order.
     samples: Vec<u16>,
     first: Vec<u32>,
     /// The tile's colors, rows `TILE` apart, written out once shaded.
