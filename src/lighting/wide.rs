@@ -230,6 +230,17 @@ mod tests {
         vec![Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()), point, spot]
     }
 
+    /// The test lights, seen from (0, 0, 3) or from infinitely far along +z
+    /// as `model` says.
+    fn test_env(model: LightingModel) -> Environment {
+        let viewer = if model.local_viewer {
+            Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) }
+        } else {
+            Viewer::Infinite { toward_viewer: Vec3::Z }
+        };
+        Environment { model, lights: lights(), viewer }
+    }
+
     /// Both sides at once are each side alone, bit for bit, for every
     /// specular model and light kind, unit and zero normals.
     #[test]
@@ -238,15 +249,8 @@ mod tests {
         let mut rnd = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
         for specular in [SpecularModel::Blinn, SpecularModel::Phong] {
             for local_viewer in [false, true] {
-                let env = Environment {
-                    model: LightingModel { specular, local_viewer, two_sided: true, ..LightingModel::default() },
-                    lights: lights(),
-                    viewer: if local_viewer {
-                        Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) }
-                    } else {
-                        Viewer::Infinite { toward_viewer: Vec3::Z }
-                    },
-                };
+                let env =
+                    test_env(LightingModel { specular, local_viewer, two_sided: true, ..LightingModel::default() });
                 for round in 0..500 {
                     let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
                     let ns: [Vec3; 8] = std::array::from_fn(|i| match (i + round) % 8 {
@@ -279,15 +283,12 @@ mod tests {
         for specular in [SpecularModel::Blinn, SpecularModel::Phong] {
             for local_viewer in [false, true] {
                 for clamp_attenuation in [false, true] {
-                    let env = Environment {
-                        model: LightingModel { specular, local_viewer, clamp_attenuation, ..LightingModel::default() },
-                        lights: lights(),
-                        viewer: if local_viewer {
-                            Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) }
-                        } else {
-                            Viewer::Infinite { toward_viewer: Vec3::Z }
-                        },
-                    };
+                    let env = test_env(LightingModel {
+                        specular,
+                        local_viewer,
+                        clamp_attenuation,
+                        ..LightingModel::default()
+                    });
                     for _ in 0..200 {
                         let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
                         let ns: [Vec3; 8] = std::array::from_fn(|i| {
