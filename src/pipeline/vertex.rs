@@ -45,10 +45,11 @@ pub struct WindowVertex {
     pub outside: u8,
 }
 
-/// A vertex's window position and outcode, from its clip-space position:
-/// the definition [`window_vertices`] computes eight at a time. `planes` are
-/// [`super::clip::planes`] for the viewport.
-pub fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> WindowVertex {
+/// A vertex's window position and outcode, from its clip-space position,
+/// one at a time: the definition the test holds [`window_vertices`] to.
+/// `planes` are [`super::clip::planes`] for the viewport.
+#[cfg(test)]
+fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> WindowVertex {
     if !c.is_finite() {
         return WindowVertex { win: HIDDEN, outside: OUTSIDE_NAN };
     }
@@ -71,7 +72,7 @@ const WINDOW_TASK: usize = 4096;
 
 /// Each vertex's window position and outcode, from its world position:
 /// the vertex stage of the fast path, in parallel, eight vertices at a
-/// time, into `out` (reusing its memory). Bit for bit [`window_vertex`] of
+/// time, into `out` (reusing its memory). Bit for bit `window_vertex` of
 /// `clip_from_world * p` (a test checks it).
 pub fn window_vertices(
     g: &ObjectGeometry,
@@ -146,7 +147,7 @@ struct WindowLanes {
     outside: [u32; LANES],
 }
 
-/// [`window_vertex`] of `clip_from_world * p` on eight lanes: the same
+/// `window_vertex` of `clip_from_world * p` on eight lanes: the same
 /// operations in the same order (glam's matrix product and dot product are
 /// spelled out as it computes them: no fused multiply-adds).
 #[inline(always)]
@@ -178,10 +179,10 @@ fn window_lanes(p: &Vec3x8, view: &Viewport) -> WindowLanes {
     let y = (-(c[1] * inv_w)) * hh + F32x8::splat(hh);
     let z = (c[2] * inv_w) * 0.5 + F32x8::splat(0.5);
     WindowLanes {
-        x: fixed(inside.select(x, F32x8::ZERO)),
-        y: fixed(inside.select(y, F32x8::ZERO)),
-        z: inside.select(z, F32x8::ZERO),
-        inv_w: inside.select(inv_w, F32x8::ZERO),
+        x: inside.select_i32(fixed(x), I32x8::splat(HIDDEN.x)),
+        y: inside.select_i32(fixed(y), I32x8::splat(HIDDEN.y)),
+        z: inside.select(z, F32x8::splat(HIDDEN.z)),
+        inv_w: inside.select(inv_w, F32x8::splat(HIDDEN.inv_w)),
         outside,
     }
 }
@@ -192,7 +193,8 @@ fn clip_row(m: &[[f32; 4]; 4], k: usize, p: &Vec3x8) -> F32x8 {
     ((F32x8::splat(m[0][k]) * p.x + F32x8::splat(m[1][k]) * p.y) + F32x8::splat(m[2][k]) * p.z) + F32x8::splat(m[3][k])
 }
 
-/// [`WinVertex::new`]'s snap to fixed point: rounded half away from zero.
+/// [`WinVertex::new`]'s snap to fixed point: rounded half away from zero
+/// (any input: `to_i32` saturates, and takes NaN to 0).
 #[inline(always)]
 fn fixed(v: F32x8) -> I32x8 {
     let v = F64x8::from_f32(v * ONE as f32);

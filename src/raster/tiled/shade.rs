@@ -113,17 +113,9 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     let remap = &mut shade.remap;
     remap.clear();
     remap.resize(drawn + 1, 0);
-    for run in scratch.visible[..TILE * TILE].chunks_exact(LANES) {
-        // Runs that no triangle covers (most of a frame, around a model)
-        // are skipped whole; within a run, NONE lands in the spare last
-        // slot: no branch per sample.
-        let mut all = NONE;
-        for &v in run {
-            all &= v;
-        }
-        if all == NONE {
-            continue;
-        }
+    for run in scratch.visible[..TILE * TILE].chunks_exact(LANES).filter(|run| covered(run)) {
+        // Within a run, NONE lands in the spare last slot: no branch per
+        // sample.
         for &v in run {
             remap[(v as usize).min(drawn)] += 1;
         }
@@ -140,6 +132,17 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
             shade.first.push(end);
         }
     }
+}
+
+/// Whether some triangle covers a sample of the run: the runs that none
+/// covers (most of a frame, around a model) are skipped whole.
+#[inline(always)]
+fn covered(run: &[u32]) -> bool {
+    let mut all = NONE;
+    for &v in run {
+        all &= v;
+    }
+    all != NONE
 }
 
 /// The shading key of the `i`-th visible drawn triangle.
@@ -343,14 +346,8 @@ fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
     samples.resize(first[first.len() - 1] as usize + LANES, 0);
     // `first[r]` runs to the end of triangle r's samples as they are placed;
     // afterwards the ends move up a slot, and become the next one's starts.
-    for (run_start, run) in (0..).step_by(LANES).zip(scratch.visible[..TILE * TILE].chunks_exact(LANES)) {
-        let mut all = NONE;
-        for &v in run {
-            all &= v;
-        }
-        if all == NONE {
-            continue;
-        }
+    let runs = (0..).step_by(LANES).zip(scratch.visible[..TILE * TILE].chunks_exact(LANES));
+    for (run_start, run) in runs.filter(|(_, run)| covered(run)) {
         for (i, &v) in run.iter().enumerate() {
             if v != NONE {
                 let slot = &mut first[remap[v as usize] as usize];
