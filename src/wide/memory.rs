@@ -20,12 +20,12 @@ pub fn prefetch<T>(v: &T) {
 /// once and read much later). Call [`stream_fence`] before other threads
 /// read what was written.
 #[inline(always)]
-pub fn stream_line<T: Plain>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
+pub fn stream_line<T: Plain>(dst: &mut T, value: &T) {
     const { assert!(size_of::<T>() % 16 == 0 && align_of::<T>() >= 16, "whole aligned 16-byte blocks") };
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{__m128i, _mm_loadu_si128, _mm_stream_si128};
-        let (from, to) = ((value as *const T).cast::<__m128i>(), dst.as_mut_ptr().cast::<__m128i>());
+        let (from, to) = ((value as *const T).cast::<__m128i>(), (dst as *mut T).cast::<__m128i>());
         for k in 0..size_of::<T>() / 16 {
             // SAFETY: SSE2 is part of x86-64's baseline; `to` is 16-byte
             // aligned (T's alignment), both are whole 16-byte blocks long,
@@ -34,7 +34,9 @@ pub fn stream_line<T: Plain>(dst: &mut std::mem::MaybeUninit<T>, value: &T) {
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
-    dst.write(*value);
+    {
+        *dst = *value;
+    }
 }
 
 /// Orders earlier [`stream_line`] stores before later stores.

@@ -66,21 +66,37 @@ impl Grid {
     }
 }
 
+/// Records per bin block.
+const BLOCK: usize = 64;
+
+/// No block ([`Chunk`]'s chains).
+const NO_BLOCK: u32 = u32::MAX;
+
 /// The set-up and binned triangles of one contiguous run of one object's
 /// triangles.
+///
+/// Each record is written once, straight into the bins of the tiles its
+/// bounds touch: a tile's bin is a chain of blocks of [`BLOCK`] records in
+/// the chunk's arena, in draw order. A triangle whose bounds touch several
+/// tiles is copied into each: rasterizing and shading a tile then stream
+/// through memory instead of gathering records from all over the chunk
+/// (measured on the dragon: rasterization 1.9× faster, shading's gather of
+/// drawn triangles 2× faster).
 #[derive(Default)]
 pub(super) struct Chunk {
     pub object: usize,
-    /// The bins: tile `t`'s triangles are `raster[offsets[t]..offsets[t + 1]]`,
-    /// in draw order. A triangle whose bounds touch several tiles is copied
-    /// into each: rasterizing and shading a tile then stream through memory
-    /// instead of gathering records from all over the chunk (measured on
-    /// the dragon: rasterization 1.9× faster, shading's gather of drawn
-    /// triangles 2× faster).
-    pub raster: Vec<RasterTriangle>,
-    /// The shading keys, at the same positions as `raster`.
-    pub keys: Vec<ShadingKey>,
-    offsets: Vec<u32>,
+    /// The blocks, [`SLAB_BLOCKS`] to a slab: slot `i` is record `i % SLAB`
+    /// of slab `i / SLAB`, and block `b` holds the [`BLOCK`] slots from
+    /// `b * BLOCK`. Kept from frame to frame, so that their pages are not
+    /// touched fresh; only the slots the chains name hold this frame's
+    /// records.
+    slabs: Vec<Slab>,
+    /// Blocks in use this frame.
+    blocks: usize,
+    /// Per tile, its bin's ends, side by side (read together).
+    bins: Vec<Bin>,
+    /// Per block, the next block of the same tile, or [`NO_BLOCK`].
+    next: Vec<u32>,
     /// Full setups of the triangles too large for i32 edge functions.
     pub big: Vec<SetupTriangle>,
     /// Clipped pieces: each corner's barycentric coordinates in its mesh
@@ -88,68 +104,175 @@ pub(super) struct Chunk {
     pub pieces: Vec<[Vec3; 3]>,
 }
 
-impl Chunk {
-    /// The range of `raster` (and `keys`) binned into tile `t`.
+/// The ends of a tile's chain of blocks.
+#[derive(Clone, Copy)]
+struct Bin {
+    /// The first block, or [`NO_BLOCK`].
+    head: u32,
+    /// The slot after the last record (0: none yet).
+    end: u32,
+}
+
+/// Blocks per slab.
+const SLAB_BLOCKS: usize = 64;
+
+/// Slots per slab.
+const SLAB: usize = SLAB_BLOCKS * BLOCK;
+
+/// A slab of blocks: where a growing `Vec` would copy what it holds and
+/// initialize what it adds (the first frame of the dragon measured 20–25
+/// ms slower so), a slab is allocated zeroed and never moves.
+struct Slab {
+    raster: Box<[RasterTriangle; SLAB]>,
+    keys: Box<[ShadingKey; SLAB]>,
+}
+
+impl Slab {
+    fn new() -> Slab {
+        // SAFETY: both records hold only integers and floats, for which
+        // all-zero bytes are valid values.
+        unsafe { Slab { raster: zeroed_box(), keys: zeroed_box() } }
+    }
+}
+
+/// A `T` of zero bytes on the heap, allocated zeroed (`Box::new_zeroed`
+/// is newer than this crate's oldest supported Rust).
+///
+/// # Safety
+/// All-zero bytes must be a valid `T`, and `T` not zero-sized.
+unsafe fn zeroed_box<T>() -> Box<T> {
+    let layout = std::alloc::Layout::new::<T>();
+    // SAFETY: the layout is not zero-sized (the caller's promise).
+    let p = unsafe { std::alloc::alloc_zeroed(layout) }.cast::<T>();
+    if p.is_null() {
+        std::alloc::handle_alloc_error(layout);
+    }
+    // SAFETY: `p` was allocated by the global allocator with `T`'s layout,
+    // and holds a valid `T` (zero bytes, the caller's promise).
+    unsafe { Box::from_raw(p) }
+}
+
+/// The runs of one tile's bin in a chunk, in draw order: per block, its
+/// first slot and its records.
+pub(super) struct Runs<'a> {
+    chunk: &'a Chunk,
+    block: u32,
+    end: usize,
+}
+
+impl<'a> Runs<'a> {
+    /// Block `b`'s first slot and its records: all of them but in the
+    /// tile's last block.
     #[inline(always)]
-    pub fn bin(&self, t: usize) -> std::ops::Range<usize> {
-        self.offsets[t] as usize..self.offsets[t + 1] as usize
+    fn run(&self, b: usize) -> (usize, &'a [RasterTriangle]) {
+        let start = b * BLOCK;
+        let end = if self.chunk.next[b] == NO_BLOCK { self.end } else { start + BLOCK };
+        (start, self.chunk.records(start, end - start))
+    }
+}
+
+impl<'a> Iterator for Runs<'a> {
+    type Item = (usize, &'a [RasterTriangle]);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.block == NO_BLOCK {
+            return None;
+        }
+        let b = self.block as usize;
+        self.block = self.chunk.next[b];
+        Some(self.run(b))
+    }
+}
+
+impl Chunk {
+    /// The raster record in slot `i`.
+    #[inline(always)]
+    pub fn raster(&self, i: usize) -> &RasterTriangle {
+        &self.slabs[i / SLAB].raster[i % SLAB]
     }
 
-    fn push(&mut self, unbinned: &mut Unbinned, s: SetupTriangle, key: ShadingKey) {
+    /// The shading key in slot `i`.
+    #[inline(always)]
+    pub fn key(&self, i: usize) -> &ShadingKey {
+        &self.slabs[i / SLAB].keys[i % SLAB]
+    }
+
+    /// The `len` records from slot `start`, of one block.
+    #[inline(always)]
+    pub fn records(&self, start: usize, len: usize) -> &[RasterTriangle] {
+        let at = start % SLAB;
+        &self.slabs[start / SLAB].raster[at..at + len]
+    }
+
+    /// The runs binned into tile `t`.
+    #[inline(always)]
+    pub fn bin(&self, t: usize) -> Runs<'_> {
+        let Bin { head, end } = self.bins[t];
+        Runs { chunk: self, block: head, end: end as usize }
+    }
+
+    /// Empties the bins for a frame of `tiles` tiles.
+    fn clear(&mut self, tiles: usize) {
+        self.blocks = 0;
+        self.bins.clear();
+        self.bins.resize(tiles, Bin { head: NO_BLOCK, end: 0 });
+        self.big.clear();
+        self.pieces.clear();
+    }
+
+    /// A fresh block for tile `t`, chained after its last one.
+    #[cold]
+    #[inline(never)]
+    fn new_block(&mut self, t: usize) -> usize {
+        let b = self.blocks;
+        self.blocks += 1;
+        if self.slabs.len() * SLAB_BLOCKS < self.blocks {
+            self.slabs.push(Slab::new());
+        }
+        if self.next.len() < self.blocks {
+            self.next.resize(self.blocks, NO_BLOCK);
+        }
+        self.next[b] = NO_BLOCK;
+        match self.bins[t].end as usize {
+            0 => self.bins[t].head = b as u32,
+            end => self.next[end / BLOCK - 1] = b as u32,
+        }
+        b * BLOCK
+    }
+
+    /// Appends a set-up triangle (or clipped piece), whose full setup is
+    /// kept if it is big, to the bins of the tiles its bounds touch.
+    fn push(&mut self, grid: &Grid, stream: bool, s: SetupTriangle, key: ShadingKey) {
         let r = record(&s, self.big.len() as u32);
         if r.is_big() {
             self.big.push(s);
         }
-        unbinned.push(r, key);
+        self.append(grid, stream, &r, &key);
     }
 
-    /// Sorts the raster records into the tiles their bounds touch (a
-    /// counting sort, keeping draw order within each tile).
-    fn bin_into_tiles(&mut self, unbinned: &Unbinned, grid: &Grid, stream: bool) {
-        let offsets = &mut self.offsets;
-        offsets.clear();
-        offsets.resize(grid.tiles() + 1, 0);
-        for t in &unbinned.raster {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
-            for ty in ty0..=ty1 {
-                for c in &mut offsets[ty * grid.tiles_x + tx0 + 1..=ty * grid.tiles_x + tx1 + 1] {
-                    *c += 1;
+    /// Appends a record to the bins of the tiles its bounds touch, in
+    /// draw order.
+    #[inline(always)]
+    fn append(&mut self, grid: &Grid, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
+        let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(r);
+        for ty in ty0..=ty1 {
+            for t in ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1 {
+                let mut slot = self.bins[t].end as usize;
+                if slot % BLOCK == 0 {
+                    slot = self.new_block(t);
+                }
+                self.bins[t].end = slot as u32 + 1;
+                let slab = &mut self.slabs[slot / SLAB];
+                let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
+                if stream {
+                    stream_line(raster, r);
+                    stream_line(keys, key);
+                } else {
+                    *raster = *r;
+                    *keys = *key;
                 }
             }
-        }
-        for i in 1..offsets.len() {
-            offsets[i] += offsets[i - 1];
-        }
-        let mut next = offsets.clone();
-        let total = offsets[grid.tiles()] as usize;
-        let (raster, keys) = (&mut self.raster, &mut self.keys);
-        raster.clear();
-        raster.reserve(total);
-        keys.clear();
-        keys.reserve(total);
-        let (raster_spare, keys_spare) =
-            (&mut raster.spare_capacity_mut()[..total], &mut keys.spare_capacity_mut()[..total]);
-        for (t, key) in unbinned.raster.iter().zip(&unbinned.keys) {
-            let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(t);
-            for ty in ty0..=ty1 {
-                for n in &mut next[ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1] {
-                    if stream {
-                        stream_line(&mut raster_spare[*n as usize], t);
-                        stream_line(&mut keys_spare[*n as usize], key);
-                    } else {
-                        raster_spare[*n as usize].write(*t);
-                        keys_spare[*n as usize].write(*key);
-                    }
-                    *n += 1;
-                }
-            }
-        }
-        stream_fence();
-        // SAFETY: each of the first `total` slots was written exactly once:
-        // over the loop, `next[k]` runs from offsets[k] to offsets[k + 1].
-        unsafe {
-            raster.set_len(total);
-            keys.set_len(total);
         }
     }
 }
@@ -172,36 +295,10 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
     let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
     chunks.resize_with(work.len(), Chunk::default);
-    thread_local! {
-        /// A worker's unbinned records, kept from chunk to chunk (and frame
-        /// to frame), so that they stay in cache.
-        static UNBINNED: std::cell::RefCell<Unbinned> = const {
-            std::cell::RefCell::new(Unbinned { raster: Vec::new(), keys: Vec::new() })
-        };
-    }
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };
-        UNBINNED.with_borrow_mut(|unbinned| set_up_chunk(chunk, unbinned, &frame, o, range))
+        set_up_chunk(chunk, &frame, o, range)
     });
-}
-
-/// A chunk's set-up triangles in draw order, before binning.
-pub(super) struct Unbinned {
-    raster: Vec<RasterTriangle>,
-    keys: Vec<ShadingKey>,
-}
-
-impl Unbinned {
-    #[inline(always)]
-    fn push(&mut self, raster: RasterTriangle, key: ShadingKey) {
-        self.raster.push(raster);
-        self.keys.push(key);
-    }
-
-    fn clear(&mut self) {
-        self.raster.clear();
-        self.keys.clear();
-    }
 }
 
 /// What setting up any chunk of the frame reads.
@@ -218,32 +315,23 @@ kernel! {
     /// Sets up and bins one chunk: the triangles `range` of object `o`.
     fn set_up_chunk(
         chunk: &mut Chunk,
-        unbinned: &mut Unbinned,
         frame: &FrameBinning,
         o: usize,
         range: std::ops::Range<usize>,
     ) {
-        set_up_chunk_body(chunk, unbinned, frame, o, range)
+        set_up_chunk_body(chunk, frame, o, range)
     }
 }
 
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn set_up_chunk_body(
-    chunk: &mut Chunk,
-    unbinned: &mut Unbinned,
-    frame: &FrameBinning,
-    o: usize,
-    range: std::ops::Range<usize>,
-) {
+fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: std::ops::Range<usize>) {
     let FrameBinning { objects, grid, clip_from_world, stream } = *frame;
     let obj = &objects[o];
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
     chunk.object = o;
-    chunk.big.clear();
-    chunk.pieces.clear();
-    unbinned.clear();
+    chunk.clear(grid.tiles());
     let mut corners = setup8::Corners::default();
     let mut inv_w = [[1f32; 3]; LANES];
     let mut group = range.start;
@@ -275,28 +363,21 @@ fn set_up_chunk_body(
                 Outcome::Dropped => {}
                 Outcome::Kept => {
                     let key = ShadingKey::new(g.triangles[t], g.triangle_materials[t], set.front(i), inv_w[i]);
-                    unbinned.push(set.raster(i), key);
+                    chunk.append(grid, stream, &set.raster(i), &key);
                 }
-                Outcome::Scalar => set_up_one(chunk, unbinned, obj, t, grid, clip_from_world),
+                Outcome::Scalar => set_up_one(chunk, obj, t, grid, clip_from_world, stream),
             }
         }
         group += count;
     }
-    chunk.bin_into_tiles(unbinned, grid, stream);
+    stream_fence();
 }
 
 /// The scalar setup of triangle `t`: a large one, or one that needs
 /// clipping (crossing the near or far plane or the guard band), clipped
 /// exactly as the reference path clips it.
 #[inline(never)]
-fn set_up_one(
-    chunk: &mut Chunk,
-    unbinned: &mut Unbinned,
-    obj: &ObjectVertices,
-    t: usize,
-    grid: &Grid,
-    clip_from_world: Mat4,
-) {
+fn set_up_one(chunk: &mut Chunk, obj: &ObjectVertices, t: usize, grid: &Grid, clip_from_world: Mat4, stream: bool) {
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
     let (w, h) = (grid.width, grid.height);
@@ -316,7 +397,7 @@ fn set_up_one(
         let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
         let front = s.front;
-        chunk.push(unbinned, s, ShadingKey::new(tri, material, front, inv_w));
+        chunk.push(grid, stream, s, ShadingKey::new(tri, material, front, inv_w));
         return;
     }
     let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
@@ -331,6 +412,76 @@ fn set_up_one(
         let mut key = ShadingKey::new(tri, material, s.front, inv_w);
         key.piece = chunk.pieces.len() as u32;
         chunk.pieces.push(piece.map(|c| c.bary));
-        chunk.push(unbinned, s, key);
+        chunk.push(grid, stream, s, key);
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::setup::DepthPlane;
+
+    /// A record with the given inclusive pixel bounds.
+    fn bounds(x0: i32, y0: i32, x1: i32, y1: i32) -> RasterTriangle {
+        RasterTriangle {
+            x0,
+            y0,
+            x1,
+            y1,
+            e: [0; 3],
+            step_x: [1; 3],
+            step_y: [1; 3],
+            depth: DepthPlane { z: 0.5, dzdx: 0.0, dzdy: 0.0 },
+        }
+    }
+
+    /// Each tile's bin holds, in draw order, the records whose bounds touch
+    /// it: across blocks and slabs, with either kind of store, and again
+    /// after the chunk is reused for another frame.
+    #[test]
+    fn bins_keep_draw_order_across_blocks_and_slabs() {
+        let grid = Grid::new(3 * TILE as u32 - 5, 2 * TILE as u32);
+        let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
+        let mut chunk = Chunk::default();
+        for (frame, stream) in [(0, false), (1, true), (2, false)] {
+            chunk.clear(grid.tiles());
+            let mut expected = vec![Vec::new(); grid.tiles()];
+            let records = 2 * SLAB + frame * 100;
+            let mut corner = Vec::new();
+            for n in 0..records as u32 {
+                // Two in three in tile 0, so that its bin spans slabs; some
+                // across two or more tiles.
+                let (x0, y0) = if rng.below(3) < 2 {
+                    (rng.below(60), rng.below(60))
+                } else {
+                    (rng.below(grid.width as i32), rng.below(grid.height as i32))
+                };
+                let (x1, y1) = (
+                    (x0 + rng.below(3) * rng.below(40)).min(grid.width as i32 - 1),
+                    (y0 + rng.below(2) * rng.below(80)).min(grid.height as i32 - 1),
+                );
+                chunk.append(&grid, stream, &bounds(x0, y0, x1, y1), &ShadingKey::new([n, 0, 0], 0, false, [1.0; 3]));
+                corner.push((x0, y0));
+                for ty in y0 as usize / TILE..=y1 as usize / TILE {
+                    for tx in x0 as usize / TILE..=x1 as usize / TILE {
+                        expected[ty * grid.tiles_x + tx].push(n);
+                    }
+                }
+            }
+            stream_fence();
+            assert!(expected[0].len() > SLAB, "tile 0's bin spans slabs");
+            assert!(expected.iter().all(|bin| !bin.is_empty()), "every tile has records");
+            for (t, want) in expected.iter().enumerate() {
+                let slots: Vec<usize> = chunk.bin(t).flat_map(|(start, run)| start..start + run.len()).collect();
+                let got: Vec<u32> = slots.iter().map(|&i| chunk.key(i).vertices[0]).collect();
+                assert_eq!(&got, want, "frame {frame}, tile {t}");
+                let records = chunk.bin(t).flat_map(|(_, run)| run.iter());
+                for (r, &i) in records.zip(&slots) {
+                    assert!(std::ptr::eq(r, chunk.raster(i)), "frame {frame}, tile {t}: slot {i}");
+                    let n = chunk.key(i).vertices[0] as usize;
+                    assert_eq!((r.x0, r.y0), corner[n], "frame {frame}, tile {t}: the key's own record");
+                }
+            }
+        }
+    }
 }

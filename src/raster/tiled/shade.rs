@@ -150,7 +150,7 @@ fn covered(run: &[u32]) -> bool {
 fn key_of<'a>(job: &TileJob<'a>, order: &[u32], i: usize) -> (&'a ShadingKey, &'a ObjectVertices<'a>) {
     let d = job.scratch.drawn[order[i] as usize];
     let chunk = &job.chunks[d.chunk as usize];
-    (&chunk.keys[d.triangle as usize], &job.objects[chunk.object])
+    (chunk.key(d.triangle as usize), &job.objects[chunk.object])
 }
 
 /// Asks for what resolving the visible drawn triangles a few ahead of `i`
@@ -181,7 +181,7 @@ fn prefetch_ahead(job: &TileJob, order: &[u32], i: usize) {
 fn resolve(job: &TileJob, order: &[u32], i: usize) -> Resolved {
     let d = job.scratch.drawn[order[i] as usize];
     let chunk = &job.chunks[d.chunk as usize];
-    let (raster, tri) = (&chunk.raster[d.triangle as usize], &chunk.keys[d.triangle as usize]);
+    let (raster, tri) = (chunk.raster(d.triangle as usize), chunk.key(d.triangle as usize));
     let obj = &job.objects[chunk.object];
     let g = obj.geometry;
     let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];

@@ -7,7 +7,7 @@ use crate::pipeline::setup::SetupTriangle;
 use crate::wide::{F32s, F32x8, I32x8, LANES, kernel, prefetch};
 
 /// How many records ahead rasterization prefetches.
-const AHEAD: usize = 4;
+const AHEAD: usize = 8;
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
@@ -20,10 +20,27 @@ pub(super) struct Drawn {
     pub triangle: u32,
 }
 
+/// A run of records in a chunk's bins: `len` from slot `start`.
+#[derive(Clone, Copy)]
+pub(super) struct Run {
+    chunk: u32,
+    start: u32,
+    len: u32,
+}
+
+impl Run {
+    #[inline(always)]
+    fn records(self, chunks: &[Chunk]) -> &[RasterTriangle] {
+        chunks[self.chunk as usize].records(self.start as usize, self.len as usize)
+    }
+}
+
 /// A worker's tile-local buffers, reused from tile to tile. Rows are
 /// `TILE` samples apart; a run of eight lanes, or two runs of four on
 /// neighbouring rows, may reach past the last sample, hence the padding.
 pub(super) struct Scratch {
+    /// The tile's runs of records, in draw order.
+    pub(super) runs: Vec<Run>,
     pub depth: Vec<f32>,
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
     pub visible: Vec<u32>,
@@ -33,7 +50,7 @@ pub(super) struct Scratch {
 impl Default for Scratch {
     fn default() -> Self {
         let n = TILE * TILE + TILE + LANES;
-        Scratch { depth: vec![1.0; n], visible: vec![NONE; n], drawn: Vec::new() }
+        Scratch { runs: Vec::new(), depth: vec![1.0; n], visible: vec![NONE; n], drawn: Vec::new() }
     }
 }
 
@@ -52,21 +69,28 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     scratch.depth.fill(1.0);
     scratch.visible.fill(NONE);
     scratch.drawn.clear();
+    let mut runs = std::mem::take(&mut scratch.runs);
+    runs.clear();
     for (c, chunk) in chunks.iter().enumerate() {
-        // Each chunk's bin is a short run: ask for the next run's head now,
-        // and for records a few ahead within this one.
-        if let Some(next) = chunks.get(c + 1) {
-            let run = next.bin(t.index);
-            for i in run.start..run.end.min(run.start + AHEAD) {
-                prefetch(&next.raster[i]);
+        runs.extend(chunk.bin(t.index).map(|(start, run)| Run {
+            chunk: c as u32,
+            start: start as u32,
+            len: run.len() as u32,
+        }));
+    }
+    // The records are read as one stream across the runs, each step asking
+    // for the record AHEAD places on: the runs are short and scattered, and
+    // the hardware's own prefetcher does not foresee them.
+    if let Some(first) = runs.first() {
+        first.records(chunks).iter().take(AHEAD).for_each(prefetch);
+    }
+    for (r, run) in runs.iter().enumerate() {
+        let (chunk, start) = (&chunks[run.chunk as usize], run.start as usize);
+        let (this, following) = (run.records(chunks), runs.get(r + 1).map_or(&[][..], |next| next.records(chunks)));
+        for (k, tri) in this.iter().enumerate() {
+            if let Some(ahead) = this.get(k + AHEAD).or_else(|| following.get(k + AHEAD - this.len())) {
+                prefetch(ahead);
             }
-        }
-        let run = chunk.bin(t.index);
-        for i in run.clone() {
-            if i + AHEAD < run.end {
-                prefetch(&chunk.raster[i + AHEAD]);
-            }
-            let tri = &chunk.raster[i];
             let id = scratch.drawn.len() as u32;
             let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
@@ -76,10 +100,11 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
                 rasterize_small(scratch, tri, t, id)
             };
             if won {
-                scratch.drawn.push(Drawn { chunk: c as u32, triangle: i as u32 });
+                scratch.drawn.push(Drawn { chunk: run.chunk, triangle: (start + k) as u32 });
             }
         }
     }
+    scratch.runs = runs;
 }
 
 /// The depth test of eight neighbouring samples starting at `local` in the
