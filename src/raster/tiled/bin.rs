@@ -66,7 +66,8 @@ impl Grid {
     }
 }
 
-/// Records per bin block.
+/// Records per bin block. (32 measured ~1 ms slower on the dragon, 128
+/// and 512 no faster.)
 const BLOCK: usize = 64;
 
 /// No block ([`Chunk`]'s chains).
@@ -113,8 +114,10 @@ struct Bin {
     end: u32,
 }
 
-/// Blocks per slab.
-const SLAB_BLOCKS: usize = 64;
+/// Blocks per slab: 64 KiB of raster records and 32 KiB of keys. (A
+/// chunk's last slab is mostly unused but allocated whole; 64 blocks to a
+/// slab measured the same speed and 4 MB more peak memory on the dragon.)
+const SLAB_BLOCKS: usize = 16;
 
 /// Slots per slab.
 const SLAB: usize = SLAB_BLOCKS * BLOCK;
