@@ -77,8 +77,8 @@ const NO_BLOCK: u32 = u32::MAX;
 /// triangles.
 ///
 /// Each record is written once, straight into the bins of the tiles its
-/// bounds touch: a tile's bin is a chain of blocks of [`BLOCK`] records in
-/// the chunk's arena, in draw order. A triangle whose bounds touch several
+/// bounds touch: a tile's bin is a chain of blocks of [`BLOCK`] records
+/// from the chunk's slabs, in draw order. A triangle whose bounds touch several
 /// tiles is copied into each: rasterizing and shading a tile then stream
 /// through memory instead of gathering records from all over the chunk
 /// (measured on the dragon: rasterization 1.9× faster, shading's gather of
