@@ -114,6 +114,17 @@ fn feature_scenes() {
 }
 
 #[test]
+fn a_mesh_of_several_chunks() {
+    // 23,760 triangles: two setup chunks (of 16k), and each tile's bin a
+    // chain of many blocks, across several slabs.
+    let text = "[image]\nwidth = 160\nheight = 120\n[camera]\nposition = [0.4, 0.3, 3]\ntarget = [0, 0, 0]\n\
+                [[light]]\ntype = \"directional\"\ndirection = [-0.3, -0.5, -1]\n\
+                [[object]]\nmesh = \"s.obj\"\n";
+    let dir = folder(&[("scene.toml", text), ("s.obj", &sphere_obj(100, 120))]);
+    check("a sphere of two chunks", &frame(&dir.path().join("scene.toml")));
+}
+
+#[test]
 fn a_floor_through_the_eye_plane() {
     let text = "[image]\nwidth = 120\nheight = 90\n[camera]\nposition = [0, 1, 0]\ntarget = [0, 0.8, -10]\nnear = 0.1\nfar = 500\n\
                 [render]\ninterpolation = \"screen\"\n\
