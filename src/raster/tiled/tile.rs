@@ -81,12 +81,11 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     // The records are read as one stream across the runs, each step asking
     // for the record AHEAD places on: the runs are short and scattered, and
     // the hardware's own prefetcher does not foresee them.
-    if let Some(first) = runs.first() {
-        first.records(chunks).iter().take(AHEAD).for_each(prefetch);
-    }
+    let mut this = runs.first().map_or(&[][..], |first| first.records(chunks));
+    this.iter().take(AHEAD).for_each(prefetch);
     for (r, run) in runs.iter().enumerate() {
         let (chunk, start) = (&chunks[run.chunk as usize], run.start as usize);
-        let (this, following) = (run.records(chunks), runs.get(r + 1).map_or(&[][..], |next| next.records(chunks)));
+        let following = runs.get(r + 1).map_or(&[][..], |next| next.records(chunks));
         for (k, tri) in this.iter().enumerate() {
             if let Some(ahead) = this.get(k + AHEAD).or_else(|| following.get(k + AHEAD - this.len())) {
                 prefetch(ahead);
@@ -103,6 +102,7 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
                 scratch.drawn.push(Drawn { chunk: run.chunk, triangle: (start + k) as u32 });
             }
         }
+        this = following;
     }
     scratch.runs = runs;
 }
