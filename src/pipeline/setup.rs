@@ -119,12 +119,17 @@ impl Weights {
 /// A vertex in window coordinates: position snapped to fixed point (image
 /// coordinates, y down), depth in 0..1, and 1/w.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct WinVertex {
     pub x: i32,
     pub y: i32,
     pub z: f32,
     pub inv_w: f32,
 }
+
+// SAFETY: `repr(C)`, four 4-byte fields: 16 bytes without padding (the
+// fast setup loads eight of them into lanes at once).
+unsafe impl crate::wide::Plain for WinVertex {}
 
 impl WinVertex {
     /// The GL viewport transform of a clip-space vertex (y flipped so row 0

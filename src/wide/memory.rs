@@ -60,6 +60,73 @@ unsafe impl Plain for f32 {}
 // SAFETY: `Color` is `repr(C)`: three f32 without padding.
 unsafe impl Plain for crate::lighting::Color {}
 
+/// Eight 16-byte values as four columns of eight 32-bit words: word `j` of
+/// value `i` is lane `i` of column `j`. Eight loads and two 4×4 transposes
+/// in registers (sixteen shuffles), where moving each word into its lane
+/// through memory is 32 scalar stores, read back as vectors.
+#[inline(always)]
+pub fn transpose_4x8<T: Plain>(rows: [&T; 8]) -> [[u32; 8]; 4] {
+    const { assert!(size_of::<T>() == 16, "16-byte values") };
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::__m128i;
+        let low = transpose_4x4([load(rows[0]), load(rows[1]), load(rows[2]), load(rows[3])]);
+        let high = transpose_4x4([load(rows[4]), load(rows[5]), load(rows[6]), load(rows[7])]);
+        // SAFETY: two 16-byte vectors are the eight words of a column, in
+        // lane order; any bits are a valid u32.
+        unsafe {
+            [
+                std::mem::transmute::<[__m128i; 2], [u32; 8]>([low[0], high[0]]),
+                std::mem::transmute::<[__m128i; 2], [u32; 8]>([low[1], high[1]]),
+                std::mem::transmute::<[__m128i; 2], [u32; 8]>([low[2], high[2]]),
+                std::mem::transmute::<[__m128i; 2], [u32; 8]>([low[3], high[3]]),
+            ]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut columns = [[0u32; 8]; 4];
+        for (i, row) in rows.into_iter().enumerate() {
+            // SAFETY: a 16-byte `T: Plain` is 16 initialized bytes, read
+            // unaligned as four words.
+            let words = unsafe { (row as *const T).cast::<[u32; 4]>().read_unaligned() };
+            for j in 0..4 {
+                columns[j][i] = words[j];
+            }
+        }
+        columns
+    }
+}
+
+/// A 16-byte value's words in a register.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn load<T: Plain>(r: &T) -> std::arch::x86_64::__m128i {
+    const { assert!(size_of::<T>() == 16, "16-byte values") };
+    // SAFETY: SSE2 is part of x86-64's baseline; `r` is 16 initialized
+    // bytes (`T: Plain` of size 16), loaded unaligned.
+    unsafe { std::arch::x86_64::_mm_loadu_si128((r as *const T).cast()) }
+}
+
+/// Four rows of four words as four columns.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn transpose_4x4(r: [std::arch::x86_64::__m128i; 4]) -> [std::arch::x86_64::__m128i; 4] {
+    use std::arch::x86_64::{_mm_unpackhi_epi32, _mm_unpackhi_epi64, _mm_unpacklo_epi32, _mm_unpacklo_epi64};
+    // SAFETY: SSE2 is part of x86-64's baseline; shuffles of registers.
+    unsafe {
+        // (a0 b0 a1 b1), (c0 d0 c1 d1), (a2 b2 a3 b3), (c2 d2 c3 d3).
+        let (ab01, cd01) = (_mm_unpacklo_epi32(r[0], r[1]), _mm_unpacklo_epi32(r[2], r[3]));
+        let (ab23, cd23) = (_mm_unpackhi_epi32(r[0], r[1]), _mm_unpackhi_epi32(r[2], r[3]));
+        [
+            _mm_unpacklo_epi64(ab01, cd01),
+            _mm_unpackhi_epi64(ab01, cd01),
+            _mm_unpacklo_epi64(ab23, cd23),
+            _mm_unpackhi_epi64(ab23, cd23),
+        ]
+    }
+}
+
 /// Copies `src` into `dst` (of the same length), the whole cache lines
 /// with streaming stores: for output written once per frame and not read
 /// again within it (a tile's colors and depths), which normal stores would
@@ -114,6 +181,22 @@ unsafe fn copy_bytes(from: *const u8, to: *mut u8, n: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(Clone, Copy)]
+    #[repr(C)]
+    struct Four([u32; 4]);
+    // SAFETY: four words, no padding.
+    unsafe impl Plain for Four {}
+
+    #[test]
+    fn transpose_puts_word_j_of_row_i_in_lane_i_of_column_j() {
+        let rows: Vec<Four> = (0..8).map(|i| Four([i, 100 + i, 200 + i, 300 + i])).collect();
+        let refs = [&rows[0], &rows[1], &rows[2], &rows[3], &rows[4], &rows[5], &rows[6], &rows[7]];
+        let columns = transpose_4x8(refs);
+        for (j, column) in columns.iter().enumerate() {
+            assert_eq!(*column, std::array::from_fn::<u32, 8, _>(|i| 100 * j as u32 + i as u32), "column {j}");
+        }
+    }
 
     #[test]
     fn stream_copy_copies_every_length_and_offset() {

@@ -6,7 +6,7 @@ use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::Interpolation;
-use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line};
+use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line, transpose_4x8};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 
@@ -336,7 +336,6 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
     chunk.object = o;
     chunk.clear(grid.tiles());
     let mut corners = setup8::Corners::default();
-    let mut inv_w = [[1f32; 3]; LANES];
     let mut group = range.start;
     while group < range.end {
         let count = (range.end - group).min(LANES);
@@ -347,17 +346,43 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
                 prefetch(&obj.window[v as usize]);
             }
         }
-        for i in 0..LANES {
-            let t = group + i.min(count - 1);
-            let tri = g.triangles[t];
-            let v = [obj.window[tri[0] as usize], obj.window[tri[1] as usize], obj.window[tri[2] as usize]];
-            for (k, v) in v.iter().enumerate() {
-                corners.x[k][i] = v.win.x;
-                corners.y[k][i] = v.win.y;
-                corners.z[k][i] = v.win.z;
-                inv_w[i][k] = if perspective { v.win.inv_w } else { 1.0 };
+        // The group's corners into lanes (the last triangle repeated past
+        // the chunk's end), each corner's eight vertices transposed in
+        // registers.
+        let mut tris = [[0u32; 3]; LANES];
+        for (i, tri) in tris.iter_mut().enumerate() {
+            *tri = g.triangles[group + i.min(count - 1)];
+        }
+        let mut outside = [0u8; LANES];
+        let mut inv_w = [[1f32; LANES]; 3];
+        for k in 0..3 {
+            let mut rows = [&obj.window[tris[0][k] as usize]; LANES];
+            for i in 1..LANES {
+                rows[i] = &obj.window[tris[i][k] as usize];
             }
-            corners.valid[i] = i < count && (v[0].outside | v[1].outside | v[2].outside) == 0;
+            let wins = [
+                &rows[0].win,
+                &rows[1].win,
+                &rows[2].win,
+                &rows[3].win,
+                &rows[4].win,
+                &rows[5].win,
+                &rows[6].win,
+                &rows[7].win,
+            ];
+            let [x, y, z, w] = transpose_4x8(wins);
+            for i in 0..LANES {
+                corners.x[k][i] = x[i] as i32;
+                corners.y[k][i] = y[i] as i32;
+                corners.z[k][i] = f32::from_bits(z[i]);
+                if perspective {
+                    inv_w[k][i] = f32::from_bits(w[i]);
+                }
+                outside[i] |= rows[i].outside;
+            }
+        }
+        for i in 0..LANES {
+            corners.valid[i] = i < count && outside[i] == 0;
         }
         let set = setup8::set_up(&corners, grid.width, grid.height, g.cull);
         for i in 0..count {
@@ -365,7 +390,8 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
             match set.outcome(i) {
                 Outcome::Dropped => {}
                 Outcome::Kept => {
-                    let key = ShadingKey::new(g.triangles[t], g.triangle_materials[t], set.front(i), inv_w[i]);
+                    let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
+                    let key = ShadingKey::new(g.triangles[t], g.triangle_materials[t], set.front(i), inv_w);
                     chunk.append(grid, stream, &set.raster(i), &key);
                 }
                 Outcome::Scalar => set_up_one(chunk, obj, t, grid, clip_from_world, stream),
