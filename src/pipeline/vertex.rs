@@ -6,7 +6,7 @@ use super::clip::Plane;
 use super::geometry::ObjectGeometry;
 use super::setup::{ONE, WinVertex};
 use crate::lighting::{Color, Environment, MaterialS, shade, shade_both_sides, shade_lanes};
-use crate::wide::{F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel};
+use crate::wide::{F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel, transpose_8x4};
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
@@ -130,8 +130,19 @@ kernel! {
                 (lanes.x.0[i], lanes.y.0[i], lanes.z.0[i]) = (v.x, v.y, v.z);
             }
             let v = std::hint::black_box(window_lanes(&lanes, view));
+            // Into 16-byte rows in registers (no closures nor array `map`:
+            // they would not inherit the kernel's target features).
+            let mut words = [[0u32; LANES]; 4];
+            for i in 0..LANES {
+                words[0][i] = v.x.0[i] as u32;
+                words[1][i] = v.y.0[i] as u32;
+                words[2][i] = v.z.0[i].to_bits();
+                words[3][i] = v.inv_w.0[i].to_bits();
+            }
+            let rows = transpose_8x4(words);
             for (i, out) in out.iter_mut().enumerate() {
-                let win = WinVertex { x: v.x.0[i], y: v.y.0[i], z: v.z.0[i], inv_w: v.inv_w.0[i] };
+                let [x, y, z, inv_w] = rows[i];
+                let win = WinVertex { x: x as i32, y: y as i32, z: f32::from_bits(z), inv_w: f32::from_bits(inv_w) };
                 out.write(WindowVertex { win, outside: v.outside[i] as u8 });
             }
         }

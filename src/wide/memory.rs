@@ -98,6 +98,34 @@ pub fn transpose_4x8<T: Plain>(rows: [&T; 8]) -> [[u32; 8]; 4] {
     }
 }
 
+/// Four columns of eight 32-bit words as eight 16-byte rows: lane `i` of
+/// column `j` is word `j` of row `i` (the inverse of [`transpose_4x8`]).
+#[inline(always)]
+pub fn transpose_8x4(columns: [[u32; 8]; 4]) -> [[u32; 4]; 8] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::__m128i;
+        // SAFETY: eight words are two 16-byte vectors, in lane order, and
+        // back; any bits are valid for both.
+        let halves = |c: [u32; 8]| unsafe { std::mem::transmute::<[u32; 8], [__m128i; 2]>(c) };
+        let [a, b, c, d] = [halves(columns[0]), halves(columns[1]), halves(columns[2]), halves(columns[3])];
+        let low = transpose_4x4([a[0], b[0], c[0], d[0]]);
+        let high = transpose_4x4([a[1], b[1], c[1], d[1]]);
+        // SAFETY: as above.
+        unsafe { std::mem::transmute::<[[__m128i; 4]; 2], [[u32; 4]; 8]>([low, high]) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut rows = [[0u32; 4]; 8];
+        for (i, row) in rows.iter_mut().enumerate() {
+            for j in 0..4 {
+                row[j] = columns[j][i];
+            }
+        }
+        rows
+    }
+}
+
 /// A 16-byte value's words in a register.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
@@ -195,6 +223,10 @@ mod tests {
         let columns = transpose_4x8(refs);
         for (j, column) in columns.iter().enumerate() {
             assert_eq!(*column, std::array::from_fn::<u32, 8, _>(|i| 100 * j as u32 + i as u32), "column {j}");
+        }
+        let back = transpose_8x4(columns);
+        for (i, row) in back.iter().enumerate() {
+            assert_eq!(*row, rows[i].0, "row {i}");
         }
     }
 
