@@ -114,6 +114,7 @@ impl Viewport {
 
 kernel! {
     /// Writes the window vertex of each of `positions` into `out` (as long).
+    #[allow(clippy::needless_range_loop)]
     fn window_task(positions: &[Vec3], view: &Viewport, out: &mut [MaybeUninit<WindowVertex>]) {
         // The lanes go through memory on both sides (the positions in lane
         // order, as the setup's corners do; the results behind `black_box`,
