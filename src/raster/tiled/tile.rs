@@ -81,6 +81,7 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     // The records are read as one stream across the runs, each step asking
     // for the record AHEAD places on: the runs are short and scattered, and
     // the hardware's own prefetcher does not foresee them.
+    let lanes = Lanes::new();
     let mut this = runs.first().map_or(&[][..], |first| first.records(chunks));
     this.iter().take(AHEAD).for_each(prefetch);
     for (r, run) in runs.iter().enumerate() {
@@ -94,9 +95,9 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
             let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
-                rasterize_narrow(scratch, tri, t, id)
+                rasterize_narrow(scratch, tri, t, id, &lanes)
             } else {
-                rasterize_small(scratch, tri, t, id)
+                rasterize_small(scratch, tri, t, id, &lanes)
             };
             if won {
                 scratch.drawn.push(Drawn { chunk: run.chunk, triangle: (start + k) as u32 });
@@ -141,19 +142,40 @@ fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32
     pass.any()
 }
 
-/// Lanes of a block of four columns by two rows.
-const COLUMN: I32x8 = I32x8([0, 1, 2, 3, 0, 1, 2, 3]);
-const ROW: I32x8 = I32x8([0, 0, 0, 0, 1, 1, 1, 1]);
+/// Each lane's column and row in a block of four columns by two rows, and
+/// in a run of eight.
+struct Lanes {
+    column: I32x8,
+    row: I32x8,
+    iota: I32x8,
+}
+
+impl Lanes {
+    /// Opaque to the optimizer: seeing the constant patterns, it computed
+    /// the edge functions and depths of a block in 4-wide halves, with
+    /// scalar multiplies and dozens of shuffles to put them together
+    /// (rasterization of the dragon, one thread: 22.3 ms against 19.8 ms
+    /// as plain vectors).
+    #[inline(always)]
+    fn new() -> Lanes {
+        std::hint::black_box(Lanes {
+            column: I32x8([0, 1, 2, 3, 0, 1, 2, 3]),
+            row: I32x8([0, 0, 0, 0, 1, 1, 1, 1]),
+            iota: I32x8::IOTA,
+        })
+    }
+}
 
 /// A small triangle at most four samples wide in the tile (most of them,
 /// on a dense mesh): two rows at a time, so that a triangle of three rows
 /// takes two steps, not three.
 #[inline(always)]
-fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32) -> bool {
+fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
-    let column = COLUMN + I32x8::splat(x0 - s.x0);
-    let mut row = ROW + I32x8::splat(y0 - s.y0);
+    let (block_column, block_row) = (lanes.column, lanes.row);
+    let column = block_column + I32x8::splat(x0 - s.x0);
+    let mut row = block_row + I32x8::splat(y0 - s.y0);
     // No closures here: they would not inherit the kernel's target features.
     let (mut e0, mut e1, mut e2) = (
         column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
@@ -161,12 +183,12 @@ fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: 
         column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
     );
     let (d0, d1, d2) = (I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2]));
-    let in_columns = COLUMN.le(x1 - x0);
+    let in_columns = block_column.le(x1 - x0);
     let z_row = F32x8::splat(s.depth.z) + column.to_f32() * s.depth.dzdx;
     let mut won = false;
     let mut y = y0;
     while y <= y1 {
-        let inside = (e0 | e1 | e2).non_negative() & in_columns & (ROW + I32x8::splat(y)).le(y1);
+        let inside = (e0 | e1 | e2).non_negative() & in_columns & (block_row + I32x8::splat(y)).le(y1);
         let z = z_row + row.to_f32() * s.depth.dzdy;
         let local = (y - t.y0) as usize * TILE + (x0 - t.x0) as usize;
         won |= depth_test_2x4(scratch, local, inside, z, id);
@@ -182,11 +204,11 @@ fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: 
 /// A triangle whose edge functions fit in i32: eight centres of a row at a
 /// time, coverage from the edge functions stepped exactly.
 #[inline(always)]
-fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32) -> bool {
+fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let mut won = false;
-    let columns = I32x8::IOTA + I32x8::splat(x0 - s.x0);
+    let columns = lanes.iota + I32x8::splat(x0 - s.x0);
     // No closures here: they would not inherit the kernel's target features.
     let [sx0, sx1, sx2] = s.step_x;
     let (mut e0, mut e1, mut e2) = (
@@ -202,7 +224,7 @@ fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u
         let mut x = x0;
         while x <= x1 {
             let step = x - x0;
-            let inside = (r0 | r1 | r2).non_negative() & (I32x8::IOTA + I32x8::splat(step)).le(x1 - x0);
+            let inside = (r0 | r1 | r2).non_negative() & (lanes.iota + I32x8::splat(step)).le(x1 - x0);
             let dx = (columns + I32x8::splat(step)).to_f32();
             let z = (F32x8::splat(s.depth.z) + dx * s.depth.dzdx) + F32x8::splat(s.depth.dzdy * dyf);
             let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
