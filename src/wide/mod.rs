@@ -10,9 +10,12 @@
 //! run lane by lane give the same bits: there is no approximate reciprocal
 //! and no fused multiply-add in only some backends. `pow` is the one
 //! transcendental: a polynomial `exp2(e · log2(x))` built from those same
-//! operations, so it too is identical at every width. Intrinsics never
-//! appear (index loops are what the auto-vectorizer handles best, hence the
-//! `needless_range_loop` allowance).
+//! operations, so it too is identical at every width. The lane types use
+//! no intrinsics (index loops are what the auto-vectorizer handles best,
+//! hence the `needless_range_loop` allowance); only `memory` does, for
+//! moving data: prefetches, streaming stores, transposes into and out of
+//! lanes, and the two-row blocks of the rasterizer, where what the
+//! vectorizer made of plain copies measured slower.
 #![allow(clippy::needless_range_loop)]
 
 mod f64;
@@ -24,7 +27,9 @@ mod vec3;
 pub use f64::F64x8;
 pub use int::I32x8;
 pub use math::pow0_scalar;
-pub use memory::{Plain, prefetch, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4};
+pub use memory::{
+    Plain, load_2x4, prefetch, store_2x4, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4,
+};
 pub use vec3::{Vec3s, Vec3x8};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -274,6 +279,10 @@ pub fn has_avx2() -> bool {
 /// that they are compiled into each version. Both versions run the same IEEE
 /// operations in the same order (no fused multiply-add is formed without
 /// fast-math), so they produce the same bits; only the width differs.
+///
+/// The body sees `const AVX2: bool`, true in the AVX2 version only: it
+/// lets a body pass [`load_2x4`] and [`store_2x4`] the promise that they
+/// may use AVX instructions.
 macro_rules! kernel {
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
         $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
@@ -284,12 +293,18 @@ macro_rules! kernel {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx2")]
-                unsafe fn avx2($($arg: $ty),*) -> $ret $body
+                unsafe fn avx2($($arg: $ty),*) -> $ret {
+                    #[allow(dead_code)]
+                    const AVX2: bool = true;
+                    $body
+                }
                 if $crate::wide::has_avx2() {
                     // SAFETY: the CPU has AVX2, checked just above.
                     return unsafe { avx2($($arg),*) };
                 }
             }
+            #[allow(dead_code)]
+            const AVX2: bool = false;
             $body
         }
     };

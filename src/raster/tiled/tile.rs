@@ -4,7 +4,7 @@ use super::TILE;
 use super::bin::{Chunk, TileRect};
 use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
-use crate::wide::{F32s, F32x8, I32x8, LANES, kernel, prefetch};
+use crate::wide::{F32s, F32x8, I32x8, LANES, kernel, load_2x4, prefetch, store_2x4};
 
 /// How many records ahead rasterization prefetches.
 const AHEAD: usize = 8;
@@ -60,12 +60,13 @@ kernel! {
     /// triangle (the first drawn, on a tie), exactly as drawing them in
     /// order would leave it.
     pub(super) fn rasterize(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
-        rasterize_body(scratch, chunks, t)
+        rasterize_body::<AVX2>(scratch, chunks, t)
     }
 }
 
+/// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
-fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
+fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
     scratch.depth.fill(1.0);
     scratch.visible.fill(NONE);
     scratch.drawn.clear();
@@ -95,7 +96,7 @@ fn rasterize_body(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
             let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
-                rasterize_narrow(scratch, tri, t, id, &lanes)
+                rasterize_narrow::<AVX2>(scratch, tri, t, id, &lanes)
             } else {
                 rasterize_small(scratch, tri, t, id, &lanes)
             };
@@ -123,22 +124,22 @@ fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, 
 
 /// The depth test of four samples at `local` and the four below them.
 #[inline(always)]
-fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
-    let below = local + TILE;
-    let mut old = [0f32; LANES];
-    let mut visible = [0u32; LANES];
-    old[..4].copy_from_slice(&scratch.depth[local..local + 4]);
-    old[4..].copy_from_slice(&scratch.depth[below..below + 4]);
-    visible[..4].copy_from_slice(&scratch.visible[local..local + 4]);
-    visible[4..].copy_from_slice(&scratch.visible[below..below + 4]);
-    let old = F32s(old);
+fn depth_test_2x4<const AVX2: bool>(
+    scratch: &mut Scratch,
+    local: usize,
+    covered: crate::wide::M32x8,
+    z: F32x8,
+    id: u32,
+) -> bool {
+    // SAFETY (of each call): `AVX2` is the kernel's, true only in its
+    // AVX2 version.
+    let old = F32s(unsafe { load_2x4::<AVX2, _>(&scratch.depth, local, TILE) });
+    let visible = unsafe { load_2x4::<AVX2, _>(&scratch.visible, local, TILE) };
     let pass = covered & z.lt(old);
-    let depth = pass.select(z, old).0;
-    let visible = pass.select_u32([id; LANES], visible);
-    scratch.depth[local..local + 4].copy_from_slice(&depth[..4]);
-    scratch.depth[below..below + 4].copy_from_slice(&depth[4..]);
-    scratch.visible[local..local + 4].copy_from_slice(&visible[..4]);
-    scratch.visible[below..below + 4].copy_from_slice(&visible[4..]);
+    unsafe {
+        store_2x4::<AVX2, _>(&mut scratch.depth, local, TILE, pass.select(z, old).0);
+        store_2x4::<AVX2, _>(&mut scratch.visible, local, TILE, pass.select_u32([id; LANES], visible));
+    }
     pass.any()
 }
 
@@ -170,7 +171,13 @@ impl Lanes {
 /// on a dense mesh): two rows at a time, so that a triangle of three rows
 /// takes two steps, not three.
 #[inline(always)]
-fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
+fn rasterize_narrow<const AVX2: bool>(
+    scratch: &mut Scratch,
+    s: &RasterTriangle,
+    t: TileRect,
+    id: u32,
+    lanes: &Lanes,
+) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let (block_column, block_row) = (lanes.column, lanes.row);
@@ -191,7 +198,7 @@ fn rasterize_narrow(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: 
         let inside = (e0 | e1 | e2).non_negative() & in_columns & (block_row + I32x8::splat(y)).le(y1);
         let z = z_row + row.to_f32() * s.depth.dzdy;
         let local = (y - t.y0) as usize * TILE + (x0 - t.x0) as usize;
-        won |= depth_test_2x4(scratch, local, inside, z, id);
+        won |= depth_test_2x4::<AVX2>(scratch, local, inside, z, id);
         e0 = e0 + d0;
         e1 = e1 + d1;
         e2 = e2 + d2;
