@@ -75,8 +75,10 @@ impl Setup {
     /// Lane `i`'s raster record.
     #[inline(always)]
     pub fn raster(&self, i: usize) -> RasterTriangle {
-        let [x0, y0, x1, y1] = self.bounds;
-        let [e, sx, sy] = [self.e, self.step_x, self.step_y];
+        // By reference: destructured by value, the lanes were copied whole
+        // (640 bytes through the stack) for each kept lane.
+        let [x0, y0, x1, y1] = &self.bounds;
+        let [e, sx, sy] = [&self.e, &self.step_x, &self.step_y];
         RasterTriangle {
             x0: x0.0[i],
             y0: y0.0[i],
