@@ -200,7 +200,7 @@ impl M32x8 {
 
     /// Whether lane `i` is set.
     #[inline(always)]
-    pub fn lane(self, i: usize) -> bool {
+    pub fn lane(&self, i: usize) -> bool {
         self.0[i] != 0
     }
 
