@@ -57,8 +57,6 @@ pub unsafe trait Plain: Copy {}
 
 // SAFETY: a float has no padding.
 unsafe impl Plain for f32 {}
-// SAFETY: nor has an integer.
-unsafe impl Plain for u32 {}
 // SAFETY: `Color` is `repr(C)`: three f32 without padding.
 unsafe impl Plain for crate::lighting::Color {}
 
@@ -125,76 +123,6 @@ pub fn transpose_8x4(columns: [[u32; 8]; 4]) -> [[u32; 4]; 8] {
             }
         }
         rows
-    }
-}
-
-/// Four values at `at` in `buf` and the four `row` places on, as lanes 0–3
-/// and 4–7: a block of four columns by two rows of a buffer whose rows are
-/// `row` apart. With `AVX2`, one 8-wide register from two 16-byte loads;
-/// built in memory instead, the block's arithmetic was compiled as two
-/// 4-wide halves (with shuffles and scalar multiplies to feed them).
-///
-/// # Safety
-/// `AVX2` may be true only where the CPU has AVX2 (in the AVX2 version of
-/// a [`kernel`](super::kernel), whose `AVX2` constant says so).
-#[inline(always)]
-pub unsafe fn load_2x4<const AVX2: bool, T: Plain>(buf: &[T], at: usize, row: usize) -> [T; 8] {
-    const { assert!(size_of::<T>() == 4, "32-bit lanes") };
-    let (top, bottom) = (&buf[at..at + 4], &buf[at + row..at + row + 4]);
-    #[cfg(target_arch = "x86_64")]
-    if AVX2 {
-        // SAFETY: the CPU has AVX (the caller's promise); each row is 16
-        // initialized bytes (`T: Plain`), and any 32 bytes of 32-bit lanes
-        // are eight valid `T` (the same type, read back).
-        return unsafe { std::mem::transmute_copy(&load_rows_avx(top.as_ptr().cast(), bottom.as_ptr().cast())) };
-    }
-    let mut v = [top[0]; 8];
-    v[..4].copy_from_slice(top);
-    v[4..].copy_from_slice(bottom);
-    v
-}
-
-/// Stores lanes 0–3 of `v` at `at` in `buf` and lanes 4–7 `row` places on
-/// (the inverse of [`load_2x4`]).
-///
-/// # Safety
-/// As for [`load_2x4`].
-#[inline(always)]
-pub unsafe fn store_2x4<const AVX2: bool, T: Plain>(buf: &mut [T], at: usize, row: usize, v: [T; 8]) {
-    const { assert!(size_of::<T>() == 4, "32-bit lanes") };
-    #[cfg(target_arch = "x86_64")]
-    if AVX2 {
-        let top = buf[at..at + 4].as_mut_ptr().cast();
-        let bottom = buf[at + row..at + row + 4].as_mut_ptr().cast();
-        // SAFETY: the CPU has AVX (the caller's promise); both rows are 16
-        // writable bytes of the same slice, and `v` 32 initialized ones.
-        unsafe { store_rows_avx(top, bottom, std::mem::transmute_copy(&v)) };
-        return;
-    }
-    buf[at..at + 4].copy_from_slice(&v[..4]);
-    buf[at + row..at + row + 4].copy_from_slice(&v[4..]);
-}
-
-/// Two 16-byte rows as one register.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-#[inline]
-unsafe fn load_rows_avx(top: *const f32, bottom: *const f32) -> std::arch::x86_64::__m256 {
-    use std::arch::x86_64::{_mm_loadu_ps, _mm256_castps128_ps256, _mm256_insertf128_ps};
-    // SAFETY: both are 16 readable bytes (the caller's promise).
-    unsafe { _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom)) }
-}
-
-/// A register as two 16-byte rows.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-#[inline]
-unsafe fn store_rows_avx(top: *mut f32, bottom: *mut f32, v: std::arch::x86_64::__m256) {
-    use std::arch::x86_64::{_mm_storeu_ps, _mm256_castps256_ps128, _mm256_extractf128_ps};
-    // SAFETY: both are 16 writable bytes (the caller's promise).
-    unsafe {
-        _mm_storeu_ps(top, _mm256_castps256_ps128(v));
-        _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(v));
     }
 }
 
@@ -287,40 +215,6 @@ mod tests {
     struct Four([u32; 4]);
     // SAFETY: four words, no padding.
     unsafe impl Plain for Four {}
-
-    /// Both builds of the 2×4 block's load and store read and write the
-    /// same samples.
-    #[test]
-    fn blocks_of_two_rows_load_and_store_the_same_samples() {
-        let check = |avx2: bool| {
-            let buf: Vec<u32> = (0..64).collect();
-            for at in [0, 1, 5, 13, 22] {
-                // SAFETY: AVX2 only where the CPU has it.
-                let v = unsafe {
-                    if avx2 { load_2x4::<true, u32>(&buf, at, 10) } else { load_2x4::<false, u32>(&buf, at, 10) }
-                };
-                let want: Vec<u32> = (at..at + 4).chain(at + 10..at + 14).map(|i| i as u32).collect();
-                assert_eq!(v.to_vec(), want, "load at {at}, AVX2 {avx2}");
-                let mut out = vec![0u32; 64];
-                // SAFETY: as above.
-                unsafe {
-                    if avx2 {
-                        store_2x4::<true, u32>(&mut out, at, 10, v)
-                    } else {
-                        store_2x4::<false, u32>(&mut out, at, 10, v)
-                    }
-                }
-                for (i, &o) in out.iter().enumerate() {
-                    let inside = (at..at + 4).contains(&i) || (at + 10..at + 14).contains(&i);
-                    assert_eq!(o, if inside { i as u32 } else { 0 }, "store at {at}, AVX2 {avx2}: sample {i}");
-                }
-            }
-        };
-        check(false);
-        if crate::wide::has_avx2() {
-            check(true);
-        }
-    }
 
     #[test]
     fn transpose_puts_word_j_of_row_i_in_lane_i_of_column_j() {

@@ -13,9 +13,10 @@
 //! operations, so it too is identical at every width. The lane types use
 //! no intrinsics (index loops are what the auto-vectorizer handles best,
 //! hence the `needless_range_loop` allowance); only `memory` does, for
-//! moving data: prefetches, streaming stores, transposes into and out of
-//! lanes, and the two-row blocks of the rasterizer, where what the
-//! vectorizer made of plain copies measured slower.
+//! moving data: prefetches, streaming stores, and transposes into and out
+//! of lanes, where what the vectorizer made of plain copies measured
+//! slower. (One loop outside, the rasterizer's narrow triangles, has an
+//! AVX2 twin for the same reason.)
 #![allow(clippy::needless_range_loop)]
 
 mod f64;
@@ -27,9 +28,7 @@ mod vec3;
 pub use f64::F64x8;
 pub use int::I32x8;
 pub use math::pow0_scalar;
-pub use memory::{
-    Plain, load_2x4, prefetch, store_2x4, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4,
-};
+pub use memory::{Plain, prefetch, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4};
 pub use vec3::{Vec3s, Vec3x8};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -280,9 +279,10 @@ pub fn has_avx2() -> bool {
 /// operations in the same order (no fused multiply-add is formed without
 /// fast-math), so they produce the same bits; only the width differs.
 ///
-/// The body sees `const AVX2: bool`, true in the AVX2 version only: it
-/// lets a body pass [`load_2x4`] and [`store_2x4`] the promise that they
-/// may use AVX instructions.
+/// The body sees `const AVX2: bool`, true in the AVX2 version only, for
+/// the rare loop written out in AVX2 intrinsics beside its portable form
+/// (the rasterizer's narrow triangles): it may call the intrinsic one
+/// where `AVX2` holds.
 macro_rules! kernel {
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
         $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }

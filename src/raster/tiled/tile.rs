@@ -4,7 +4,7 @@ use super::TILE;
 use super::bin::{Chunk, TileRect};
 use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
-use crate::wide::{F32s, F32x8, I32x8, LANES, kernel, load_2x4, prefetch, store_2x4};
+use crate::wide::{F32s, F32x8, I32x8, LANES, M32x8, kernel, prefetch};
 
 /// How many records ahead rasterization prefetches.
 const AHEAD: usize = 8;
@@ -124,22 +124,22 @@ fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, 
 
 /// The depth test of four samples at `local` and the four below them.
 #[inline(always)]
-fn depth_test_2x4<const AVX2: bool>(
-    scratch: &mut Scratch,
-    local: usize,
-    covered: crate::wide::M32x8,
-    z: F32x8,
-    id: u32,
-) -> bool {
-    // SAFETY (of each call): `AVX2` is the kernel's, true only in its
-    // AVX2 version.
-    let old = F32s(unsafe { load_2x4::<AVX2, _>(&scratch.depth, local, TILE) });
-    let visible = unsafe { load_2x4::<AVX2, _>(&scratch.visible, local, TILE) };
+fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
+    let below = local + TILE;
+    let mut old = [0f32; LANES];
+    let mut visible = [0u32; LANES];
+    old[..4].copy_from_slice(&scratch.depth[local..local + 4]);
+    old[4..].copy_from_slice(&scratch.depth[below..below + 4]);
+    visible[..4].copy_from_slice(&scratch.visible[local..local + 4]);
+    visible[4..].copy_from_slice(&scratch.visible[below..below + 4]);
+    let old = F32s(old);
     let pass = covered & z.lt(old);
-    unsafe {
-        store_2x4::<AVX2, _>(&mut scratch.depth, local, TILE, pass.select(z, old).0);
-        store_2x4::<AVX2, _>(&mut scratch.visible, local, TILE, pass.select_u32([id; LANES], visible));
-    }
+    let depth = pass.select(z, old).0;
+    let visible = pass.select_u32([id; LANES], visible);
+    scratch.depth[local..local + 4].copy_from_slice(&depth[..4]);
+    scratch.depth[below..below + 4].copy_from_slice(&depth[4..]);
+    scratch.visible[local..local + 4].copy_from_slice(&visible[..4]);
+    scratch.visible[below..below + 4].copy_from_slice(&visible[4..]);
     pass.any()
 }
 
@@ -182,9 +182,9 @@ fn rasterize_narrow<const AVX2: bool>(
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let (block_column, block_row) = (lanes.column, lanes.row);
     let column = block_column + I32x8::splat(x0 - s.x0);
-    let mut row = block_row + I32x8::splat(y0 - s.y0);
+    let row = block_row + I32x8::splat(y0 - s.y0);
     // No closures here: they would not inherit the kernel's target features.
-    let (mut e0, mut e1, mut e2) = (
+    let (e0, e1, e2) = (
         column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
         column * s.step_x[1] + row * s.step_y[1] + I32x8::splat(s.e[1]),
         column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
@@ -192,20 +192,123 @@ fn rasterize_narrow<const AVX2: bool>(
     let (d0, d1, d2) = (I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2]));
     let in_columns = block_column.le(x1 - x0);
     let z_row = F32x8::splat(s.depth.z) + column.to_f32() * s.depth.dzdx;
-    let mut won = false;
-    let mut y = y0;
-    while y <= y1 {
-        let inside = (e0 | e1 | e2).non_negative() & in_columns & (block_row + I32x8::splat(y)).le(y1);
-        let z = z_row + row.to_f32() * s.depth.dzdy;
-        let local = (y - t.y0) as usize * TILE + (x0 - t.x0) as usize;
-        won |= depth_test_2x4::<AVX2>(scratch, local, inside, z, id);
+    let rows = NarrowRows {
+        e: [e0, e1, e2],
+        step: [d0, d1, d2],
+        in_columns,
+        block_row,
+        row,
+        z_row,
+        dzdy: s.depth.dzdy,
+        rows: [y0, y1],
+        first: (y0 - t.y0) as usize * TILE + (x0 - t.x0) as usize,
+        id,
+    };
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        return unsafe { narrow_rows_avx2(scratch, &rows) };
+    }
+    narrow_rows(scratch, &rows)
+}
+
+/// A narrow triangle set up for its rows, two at a time from `rows[0]` to
+/// `rows[1]` (tile-local sample `first` is the first one's first column).
+struct NarrowRows {
+    /// The edge functions at the block's samples, and their steps per two
+    /// rows.
+    e: [I32x8; 3],
+    step: [I32x8; 3],
+    /// Lanes within the triangle's columns.
+    in_columns: M32x8,
+    /// Each lane's row in the block, and in the triangle's bounds.
+    block_row: I32x8,
+    row: I32x8,
+    /// Depth at each lane's column in the bounds' first row.
+    z_row: F32x8,
+    dzdy: f32,
+    rows: [i32; 2],
+    first: usize,
+    id: u32,
+}
+
+/// Depth-tests a narrow triangle's blocks of two rows by four columns.
+#[inline(always)]
+fn narrow_rows(scratch: &mut Scratch, r: &NarrowRows) -> bool {
+    let ([mut e0, mut e1, mut e2], [d0, d1, d2]) = (r.e, r.step);
+    let (mut row, mut won, mut y, mut local) = (r.row, false, r.rows[0], r.first);
+    while y <= r.rows[1] {
+        let inside = (e0 | e1 | e2).non_negative() & r.in_columns & (r.block_row + I32x8::splat(y)).le(r.rows[1]);
+        let z = r.z_row + row.to_f32() * r.dzdy;
+        won |= depth_test_2x4(scratch, local, inside, z, r.id);
         e0 = e0 + d0;
         e1 = e1 + d1;
         e2 = e2 + d2;
         row = row + I32x8::splat(2);
         y += 2;
+        local += 2 * TILE;
     }
     won
+}
+
+/// [`narrow_rows`] in AVX2, operation for operation (so with the same
+/// bits): left to the vectorizer, the blocks of two 4-sample rows made it
+/// compute every lane of the loop as two 4-wide halves (rasterization of
+/// the dragon, one thread: ~2 ms, a tenth, slower).
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
+    use std::arch::x86_64::*;
+    use std::mem::transmute;
+    let blocks = (r.rows[1] - r.rows[0]) as usize / 2 + 1;
+    let end = r.first + (2 * blocks - 1) * TILE + 4;
+    assert!(end <= scratch.depth.len() && end <= scratch.visible.len(), "blocks within the tile buffers");
+    let (depth, visible) = (scratch.depth.as_mut_ptr(), scratch.visible.as_mut_ptr().cast::<f32>());
+    // SAFETY: the CPU has AVX2 (the caller's promise); the lane types are
+    // 32 bytes of eight 32-bit lanes, as the registers are; every block's
+    // two rows of four lie below `end`, within both buffers (checked
+    // above).
+    unsafe {
+        let mut e = transmute::<[I32x8; 3], [__m256i; 3]>(r.e);
+        let step = transmute::<[I32x8; 3], [__m256i; 3]>(r.step);
+        let in_columns = transmute::<M32x8, __m256i>(r.in_columns);
+        let block_row = transmute::<I32x8, __m256i>(r.block_row);
+        let z_row = transmute::<F32x8, __m256>(r.z_row);
+        let mut row = transmute::<I32x8, __m256i>(r.row);
+        let dzdy = _mm256_set1_ps(r.dzdy);
+        let (last, id) = (_mm256_set1_epi32(r.rows[1]), _mm256_castsi256_ps(_mm256_set1_epi32(r.id as i32)));
+        let (mut won, mut y, mut local) = (0, r.rows[0], r.first);
+        while y <= r.rows[1] {
+            let all = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]);
+            let below = _mm256_cmpgt_epi32(_mm256_add_epi32(block_row, _mm256_set1_epi32(y)), last);
+            let covered = _mm256_and_si256(_mm256_cmpgt_epi32(all, _mm256_set1_epi32(-1)), in_columns);
+            let inside = _mm256_castsi256_ps(_mm256_andnot_si256(below, covered));
+            let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
+            let (top, bottom) = (depth.add(local), depth.add(local + TILE));
+            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+            let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+            let new = _mm256_blendv_ps(old, z, pass);
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            let (top, bottom) = (visible.add(local), visible.add(local + TILE));
+            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+            let new = _mm256_blendv_ps(old, id, pass);
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            won |= _mm256_movemask_ps(pass);
+            for k in 0..3 {
+                e[k] = _mm256_add_epi32(e[k], step[k]);
+            }
+            row = _mm256_add_epi32(row, _mm256_set1_epi32(2));
+            y += 2;
+            local += 2 * TILE;
+        }
+        won != 0
+    }
 }
 
 /// A triangle whose edge functions fit in i32: eight centres of a row at a
@@ -269,4 +372,59 @@ fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangl
         }
     }
     won
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 twin of the narrow rows' loop leaves the same depths and
+    /// winners, and reports the same win, as the portable loop.
+    #[test]
+    fn narrow_rows_have_the_same_bits_in_avx2() {
+        #[cfg(target_arch = "x86_64")]
+        if crate::wide::has_avx2() {
+            let mut rng = crate::test_rng::XorShift(0x0bad_5eed_1234_5678);
+            let lanes = Lanes::new();
+            let (mut wins, mut losses) = (0, 0);
+            for round in 0..3000 {
+                let mut scratch = Scratch::default();
+                // Earlier triangles' depths and winners in the tile.
+                for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
+                    (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
+                }
+                let mut lane = || I32x8(std::array::from_fn(|_| rng.below(4000) - 2000));
+                let (e, step) = ([lane(), lane(), lane()], [lane(), lane(), lane()]);
+                let mut rng = crate::test_rng::XorShift(round as u64 * 7919 + 1);
+                let (x, y0) = (rng.below(TILE as i32 - 3), rng.below(TILE as i32 - 8));
+                let y1 = y0 + rng.below(7);
+                let width = rng.below(4);
+                let rows = NarrowRows {
+                    e,
+                    step,
+                    in_columns: lanes.column.le(width),
+                    block_row: lanes.row,
+                    row: lanes.row + I32x8::splat(rng.below(3)),
+                    z_row: F32x8::splat(rng.below(1000) as f32 / 1000.0) + lanes.column.to_f32() * 0.001,
+                    dzdy: (rng.below(200) - 100) as f32 / 10_000.0,
+                    rows: [y0, y1],
+                    first: y0 as usize * TILE + x as usize,
+                    id: 99,
+                };
+                let mut twin =
+                    Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
+                let won = narrow_rows(&mut scratch, &rows);
+                // SAFETY: the CPU has AVX2 (checked above).
+                let twin_won = unsafe { narrow_rows_avx2(&mut twin, &rows) };
+                assert_eq!(won, twin_won, "round {round}");
+                assert!(
+                    scratch.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "round {round}"
+                );
+                assert_eq!(scratch.visible, twin.visible, "round {round}");
+                if won { wins += 1 } else { losses += 1 }
+            }
+            assert!(wins > 500 && losses > 200, "{wins} wins, {losses} losses");
+        }
+    }
 }
