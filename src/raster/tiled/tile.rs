@@ -264,6 +264,9 @@ fn narrow_rows(scratch: &mut Scratch, r: &NarrowRows) -> bool {
 unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
     use std::arch::x86_64::*;
     use std::mem::transmute;
+    if r.rows[1] < r.rows[0] {
+        return false;
+    }
     let blocks = (r.rows[1] - r.rows[0]) as usize / 2 + 1;
     let end = r.first + (2 * blocks - 1) * TILE + 4;
     assert!(end <= scratch.depth.len() && end <= scratch.visible.len(), "blocks within the tile buffers");
