@@ -12,6 +12,8 @@ pub fn prefetch<T>(v: &T) {
     unsafe {
         std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((v as *const T).cast())
     };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 /// Writes `value`, a record of whole aligned 16-byte blocks (a cache line
