@@ -12,7 +12,7 @@ fn main() -> ExitCode {
 /// buffers faulted in pages zeroed by the kernel beside freed memory that
 /// could have held them. Serving blocks up to 32 MiB (glibc's most) from
 /// the heap, where freed blocks are reused: the dragon's 62k page faults
-/// become 50k and its first frame is drawn ~8 ms sooner, for the same peak
+/// become 44–50k and its first frame is drawn ~8 ms sooner, for the same peak
 /// memory. (Also keeping the heap's freed top, `M_TRIM_THRESHOLD`: 41k,
 /// but 188 MB at the peak against 158; see docs/PERFORMANCE.md.)
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
