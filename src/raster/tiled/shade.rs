@@ -14,7 +14,7 @@
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
-use super::triangle::{ShadingKey, weights};
+use super::triangle::{Planes, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
@@ -39,8 +39,8 @@ pub(super) struct TileJob<'a> {
 struct Resolved {
     x0: i32,
     y0: i32,
-    /// Per corner, the plane of its unnormalized interpolation weight.
-    lambda: [[f32; 3]; 3],
+    /// The planes of the corners' unnormalized interpolation weights.
+    lambda: Planes,
     /// Phong: positions and normals (facing the viewer as the two-sided
     /// rule says). Gouraud: the lit colors in `a`. Flat: the centroid in
     /// `a[0]` and the facet normal in `b[0]`.
@@ -59,10 +59,10 @@ impl Resolved {
     /// `(dx, dy)` from pixel (x0, y0).
     #[inline(always)]
     fn weights(&self, dx: F32x8, dy: F32x8) -> [F32x8; 3] {
-        let [l0, l1, l2] = self.lambda;
-        let l0 = (F32x8::splat(l0[0]) + dx * l0[1]) + dy * l0[2];
-        let l1 = (F32x8::splat(l1[0]) + dx * l1[1]) + dy * l1[2];
-        let l2 = (F32x8::splat(l2[0]) + dx * l2[1]) + dy * l2[2];
+        let Planes { at, step_x, step_y } = self.lambda;
+        let l0 = (F32x8::splat(at[0]) + dx * step_x[0]) + dy * step_y[0];
+        let l1 = (F32x8::splat(at[1]) + dx * step_x[1]) + dy * step_y[1];
+        let l2 = (F32x8::splat(at[2]) + dx * step_x[2]) + dy * step_y[2];
         let inv = F32x8::ONE / (l0 + l1 + l2);
         [l0 * inv, l1 * inv, l2 * inv]
     }

@@ -131,7 +131,10 @@ pub(super) fn record(s: &SetupTriangle, big: u32) -> RasterTriangle {
 fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
     let mut at = [0i64; 3];
     for k in 0..3 {
-        let top_left = r.step_x[k] > 0 || (r.step_x[k] == 0 && r.step_y[k] > 0);
+        // `&` and `|`, not `&&` and `||`: an edge's direction is as good
+        // as random from one triangle to the next, and branching on it
+        // cost the dragon's shading 1 ms of 25 on one thread.
+        let top_left = (r.step_x[k] > 0) | ((r.step_x[k] == 0) & (r.step_y[k] > 0));
         at[k] = i64::from(r.e[k]) + i64::from(!top_left);
     }
     (at, at[0] + at[1] + at[2])
@@ -139,39 +142,69 @@ fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
 
 /// Per corner given to setup (the mesh triangle's vertices, or a clipped
 /// piece's corners), the plane of its unnormalized interpolation weight
-/// from the centre of (x0, y0): `[at (x0, y0), per column, per row]`.
-/// Normalized by their sum they are the barycentric coordinates
-/// (perspective-correct, or screen-linear with `inv_w` 1). Computed in f64
-/// from the exact edge functions, then rounded once.
+/// from the centre of (x0, y0): its value there, per column and per row
+/// ([`Planes`]). Normalized by their sum they are the barycentric
+/// coordinates (perspective-correct, or screen-linear with `inv_w` 1).
+/// Computed in f64 from the exact edge functions, then rounded once.
 #[inline(always)]
-pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> [[f32; 3]; 3] {
+pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> Planes {
     // No closures here (nor `map` with one): shading calls this inside a
     // kernel, and a closure would not inherit its target features (an
     // array `map` here stayed an out-of-line call, ~1.5 % of a dragon frame).
-    let (mut at, mut step_x, mut step_y, area);
+    let inv_w = [f64::from(key.inv_w[0]), f64::from(key.inv_w[1]), f64::from(key.inv_w[2])];
     if r.is_big() {
         let s = &big[r.e[0] as usize];
-        (at, step_x, step_y, area) = ([0i64; 3], [0i64; 3], [0i64; 3], s.area);
-        for k in 0..3 {
-            (at[k], step_x[k], step_y[k]) = (s.edges[k].at(s.x0, s.y0), s.edges[k].step_x, s.edges[k].step_y);
+        let (mut at, mut step_x, mut step_y) = ([0f64; 3], [0f64; 3], [0f64; 3]);
+        for j in 0..3 {
+            let e = &s.edges[corner_edge(key.front(), j)];
+            (at[j], step_x[j], step_y[j]) = (e.at(s.x0, s.y0) as f64, e.step_x as f64, e.step_y as f64);
         }
-    } else {
-        (at, area) = small_edges(r);
-        (step_x, step_y) = ([0i64; 3], [0i64; 3]);
-        for k in 0..3 {
-            (step_x[k], step_y[k]) = (i64::from(r.step_x[k]), i64::from(r.step_y[k]));
-        }
+        return Planes::new([at, step_x, step_y], inv_w, s.area as f64);
     }
-    // Setup ordered the corners counter-clockwise (swapping 1 and 2 of a
-    // front face); the weights go back to the given order.
-    let order = if key.front() { [0, 2, 1] } else { [0, 1, 2] };
-    let inv_area = 1.0 / area as f64;
-    let mut planes = [[0f32; 3]; 3];
+    let (at, area) = small_edges(r);
+    let (mut ordered, mut step_x, mut step_y) = ([0f64; 3], [0f64; 3], [0f64; 3]);
     for j in 0..3 {
-        let (k, w) = (order[j], f64::from(key.inv_w[j]) * inv_area);
-        planes[j] = [(at[k] as f64 * w) as f32, (step_x[k] as f64 * w) as f32, (step_y[k] as f64 * w) as f32];
+        let k = corner_edge(key.front(), j);
+        (ordered[j], step_x[j], step_y[j]) = (at[k] as f64, f64::from(r.step_x[k]), f64::from(r.step_y[k]));
     }
-    planes
+    Planes::new([ordered, step_x, step_y], inv_w, area as f64)
+}
+
+/// Which edge's function weighs corner `j` of the given order: setup
+/// ordered the corners counter-clockwise, swapping 1 and 2 of a front
+/// face.
+#[inline(always)]
+fn corner_edge(front: bool, j: usize) -> usize {
+    if front && j != 0 { 3 - j } else { j }
+}
+
+/// The planes of the three corners' unnormalized weights: at the centre of
+/// the bounds' first pixel, and their steps per column and per row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Planes {
+    pub at: [f32; 3],
+    pub step_x: [f32; 3],
+    pub step_y: [f32; 3],
+}
+
+impl Planes {
+    /// The exact edge values `e` (value, column step, row step), each
+    /// corner's scaled by its `inv_w` over twice the area, rounded once.
+    #[inline(always)]
+    fn new(e: [[f64; 3]; 3], inv_w: [f64; 3], area: f64) -> Planes {
+        let inv_area = 1.0 / area;
+        let mut w = [0f64; 3];
+        for j in 0..3 {
+            w[j] = inv_w[j] * inv_area;
+        }
+        let mut p = [[0f32; 3]; 3];
+        for (plane, e) in p.iter_mut().zip(&e) {
+            for j in 0..3 {
+                plane[j] = (e[j] * w[j]) as f32;
+            }
+        }
+        Planes { at: p[0], step_x: p[1], step_y: p[2] }
+    }
 }
 
 #[cfg(test)]
