@@ -6,7 +6,9 @@ use super::clip::Plane;
 use super::geometry::ObjectGeometry;
 use super::setup::{ONE, WinVertex};
 use crate::lighting::{Color, Environment, MaterialS, shade, shade_both_sides, shade_lanes};
-use crate::wide::{F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel, transpose_8x4};
+use crate::wide::{
+    F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel, transpose_8x4, vec3_columns, write_color_pairs,
+};
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
@@ -239,15 +241,27 @@ kernel! {
         // Lanes past the end repeat the last vertex. No closures here: they
         // would not inherit the kernel's target features.
         let last = g.positions.len() - 1;
-        let (mut p, mut normal) = ([glam::Vec3::ZERO; VERTEX_BATCH], [glam::Vec3::ZERO; VERTEX_BATCH]);
+        let (p, normal) = if base + VERTEX_BATCH <= last {
+            // A whole batch, and one vertex more: its lanes transposed in
+            // registers, eight at a time.
+            let (mut p, mut normal) = (Vec3s::<VERTEX_BATCH>::splat(Vec3::ZERO), Vec3s::splat(Vec3::ZERO));
+            for q in (0..VERTEX_BATCH).step_by(LANES) {
+                put_lanes(&mut p, q, vec3_columns(&g.positions[base + q..]));
+                put_lanes(&mut normal, q, vec3_columns(&g.normals[base + q..]));
+            }
+            (p, normal)
+        } else {
+            let (mut p, mut normal) = ([Vec3::ZERO; VERTEX_BATCH], [Vec3::ZERO; VERTEX_BATCH]);
+            for i in 0..VERTEX_BATCH {
+                let v = (base + i).min(last);
+                (p[i], normal[i]) = (g.positions[v], g.normals[v]);
+            }
+            (Vec3s::from_lanes(&p), Vec3s::from_lanes(&normal))
+        };
         let mut material = [&g.materials[0]; VERTEX_BATCH];
-        for i in 0..VERTEX_BATCH {
-            let v = (base + i).min(last);
-            p[i] = g.positions[v];
-            normal[i] = g.normals[v];
-            material[i] = &g.materials[g.vertex_materials[v] as usize];
+        for (i, m) in material.iter_mut().enumerate() {
+            *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
         }
-        let (p, normal) = (Vec3s::from_lanes(&p), Vec3s::from_lanes(&normal));
         let mut same = true;
         for m in &material {
             same &= std::ptr::eq(*m, material[0]);
@@ -259,10 +273,30 @@ kernel! {
             let front = shade_lanes(p, normal, &m, env);
             [front, front]
         };
-        for (i, c) in colors.iter_mut().enumerate() {
+        // Written as rows, eight vertices at a time (lanes past the end of
+        // the last batch one at a time).
+        let sides = [&front.r, &front.g, &front.b, &back.r, &back.g, &back.b];
+        let (mut q, n) = (0, colors.len());
+        while q + LANES <= n {
+            let mut columns = [[0f32; LANES]; 6];
+            for j in 0..6 {
+                columns[j].copy_from_slice(&sides[j].0[q..q + LANES]);
+            }
+            write_color_pairs(columns, &mut colors[q..q + LANES]);
+            q += LANES;
+        }
+        for (i, c) in colors.iter_mut().enumerate().skip(q) {
             c.write([front.lane(i), back.lane(i)]);
         }
     }
+}
+
+/// Lanes `q..q + 8` of `v` from three columns.
+#[inline(always)]
+fn put_lanes<const N: usize>(v: &mut Vec3s<N>, q: usize, [x, y, z]: [[f32; LANES]; 3]) {
+    v.x.0[q..q + LANES].copy_from_slice(&x);
+    v.y.0[q..q + LANES].copy_from_slice(&y);
+    v.z.0[q..q + LANES].copy_from_slice(&z);
 }
 
 #[cfg(test)]
@@ -284,6 +318,51 @@ mod tests {
             let got = unsafe { got.assume_init() };
             let want = window_vertex(clip_from_world * p.extend(1.0), &planes, width, height);
             assert_eq!(bits(&got), bits(&want), "{p}: {got:?} against {want:?}");
+        }
+    }
+
+    /// Lit in batches (their lanes moved in and out in registers, and the
+    /// last batch's one by one), each vertex gets the bits of its own
+    /// lighting alone, in every lane: on 77 vertices (two whole batches
+    /// and a part) of two materials.
+    #[test]
+    fn batched_vertex_colors_are_each_vertex_alone() {
+        use crate::lighting::{Light, LightingModel, Material, Viewer};
+        let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
+        let mut unit = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
+        let n = 77;
+        let positions: Vec<Vec3> = (0..n).map(|_| Vec3::new(unit(), unit(), unit())).collect();
+        let normals: Vec<Vec3> = (0..n).map(|_| Vec3::new(unit(), unit(), unit()).normalize_or_zero()).collect();
+        let mut shiny = Material::default();
+        (shiny.diffuse, shiny.shininess) = (Color::new(0.2, 0.7, 0.4), 60.0);
+        let g = ObjectGeometry {
+            positions,
+            normals,
+            vertex_materials: (0..n).map(|i| u32::from(i % 5 == 0)).collect(),
+            triangles: Vec::new(),
+            triangle_materials: Vec::new(),
+            materials: vec![Material::default(), shiny],
+            shading: crate::scene::Shading::Gouraud,
+            interpolation: crate::scene::Interpolation::Perspective,
+            cull: crate::scene::Cull::None,
+            bounds: (glam::DVec3::ZERO, glam::DVec3::ZERO),
+        };
+        let mut point = Light::headlight(Vec3::Z);
+        point.kind = crate::lighting::LightKind::Point { position: Vec3::new(0.5, 1.0, 2.0) };
+        let env = Environment {
+            model: LightingModel { two_sided: true, local_viewer: true, ..LightingModel::default() },
+            lights: vec![Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()), point],
+            viewer: Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) },
+        };
+        let mut batched = Vec::new();
+        gouraud_colors_wide(&g, &env, &mut batched);
+        assert_eq!(batched.len(), n);
+        let bits = |c: Color| [c.r, c.g, c.b].map(f32::to_bits);
+        for (v, got) in batched.iter().enumerate() {
+            let (p, normal) = (Vec3s::<VERTEX_BATCH>::splat(g.positions[v]), Vec3s::splat(g.normals[v]));
+            let m = MaterialS::splat(&g.materials[g.vertex_materials[v] as usize]);
+            let [front, back] = shade_both_sides(p, normal, &m, &env);
+            assert_eq!(got.map(bits), [front.lane(0), back.lane(0)].map(bits), "vertex {v}");
         }
     }
 

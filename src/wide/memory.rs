@@ -128,6 +128,77 @@ pub fn transpose_8x4(columns: [[u32; 8]; 4]) -> [[u32; 4]; 8] {
     }
 }
 
+/// The coordinates of the first eight of `v` as three columns of eight
+/// lanes. Each value is read as 16 bytes, its own twelve and the next
+/// one's first four (so `v` holds at least nine), then transposed in
+/// registers as [`transpose_4x8`] does: where each coordinate moved into
+/// its lane alone, Gouraud's vertex lighting spent a fifth of its time
+/// gathering.
+#[inline(always)]
+pub fn vec3_columns(v: &[glam::Vec3]) -> [[f32; 8]; 3] {
+    assert!(v.len() > 8, "eight values and the next");
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{__m128i, _mm_loadu_si128};
+        let p = v.as_ptr().cast::<u8>();
+        // SAFETY: SSE2 is part of x86-64's baseline; value i's 16 bytes
+        // from `p + 12 i` lie within `v`'s `12 len` (i + 1 < len), and are
+        // floats, all initialized; the loads are unaligned.
+        let row = |i: usize| unsafe { _mm_loadu_si128(p.add(12 * i).cast::<__m128i>()) };
+        let low = transpose_4x4([row(0), row(1), row(2), row(3)]);
+        let high = transpose_4x4([row(4), row(5), row(6), row(7)]);
+        // SAFETY: two 16-byte vectors are eight floats, in lane order.
+        let column = |j: usize| unsafe { std::mem::transmute::<[__m128i; 2], [f32; 8]>([low[j], high[j]]) };
+        [column(0), column(1), column(2)]
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let mut columns = [[0f32; 8]; 3];
+        for i in 0..8 {
+            (columns[0][i], columns[1][i], columns[2][i]) = (v[i].x, v[i].y, v[i].z);
+        }
+        columns
+    }
+}
+
+/// Writes eight pairs of colors from their six channels' columns (front
+/// red, green, blue, back red, green, blue): lane `i` of column `j` is
+/// word `j` of `out[i]`. Transposed in registers and stored as a 16-byte
+/// and an 8-byte row per pair, straight into `out`: built lane by lane,
+/// each color was put together from three vectors, and rows put together
+/// on the stack were read back before their pieces had landed.
+#[inline(always)]
+pub fn write_color_pairs(columns: [[f32; 8]; 6], out: &mut [std::mem::MaybeUninit<[crate::lighting::Color; 2]>]) {
+    assert!(out.len() >= 8, "eight pairs");
+    let mut words = [[0u32; 8]; 6];
+    for j in 0..6 {
+        for i in 0..8 {
+            words[j][i] = columns[j][i].to_bits();
+        }
+    }
+    let four = transpose_8x4([words[0], words[1], words[2], words[3]]);
+    let two = transpose_8x4([words[4], words[5], words[4], words[5]]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{__m128i, _mm_loadu_si128, _mm_storel_epi64, _mm_storeu_si128};
+        let to = out.as_mut_ptr().cast::<u8>();
+        for i in 0..8 {
+            // SAFETY: SSE2 is part of x86-64's baseline; pair i's 24 bytes
+            // from `to + 24 i` lie within `out` (i < 8 <= len), written as
+            // 16 + 8 bytes, unaligned; every word a float's bits.
+            unsafe {
+                _mm_storeu_si128(to.add(24 * i).cast::<__m128i>(), _mm_loadu_si128(four[i].as_ptr().cast()));
+                _mm_storel_epi64(to.add(24 * i + 16).cast::<__m128i>(), _mm_loadu_si128(two[i].as_ptr().cast()));
+            }
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..8 {
+        let w = |k: usize| f32::from_bits(if k < 4 { four[i][k] } else { two[i][k - 4] });
+        out[i].write([crate::lighting::Color::new(w(0), w(1), w(2)), crate::lighting::Color::new(w(3), w(4), w(5))]);
+    }
+}
+
 /// A 16-byte value's words in a register.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
@@ -229,6 +300,33 @@ mod tests {
         let back = transpose_8x4(columns);
         for (i, row) in back.iter().enumerate() {
             assert_eq!(*row, rows[i].0, "row {i}");
+        }
+    }
+
+    #[test]
+    fn vec3_columns_are_the_coordinates_of_eight_values() {
+        let v: Vec<glam::Vec3> = (0..9).map(|i| glam::Vec3::new(i as f32, 10.0 + i as f32, -(i as f32))).collect();
+        let [x, y, z] = vec3_columns(&v);
+        for i in 0..8 {
+            assert_eq!([x[i], y[i], z[i]], v[i].to_array(), "value {i}");
+        }
+    }
+
+    #[test]
+    fn color_pairs_are_written_from_their_columns() {
+        use crate::lighting::Color;
+        let mut columns = [[0f32; 8]; 6];
+        for (j, column) in columns.iter_mut().enumerate() {
+            *column = std::array::from_fn(|i| (10 * i + j) as f32);
+        }
+        // One pair more than written, which must stay as it was.
+        let mut out = [std::mem::MaybeUninit::new([Color::new(-1.0, -1.0, -1.0); 2]); 9];
+        write_color_pairs(columns, &mut out[..8]);
+        for (i, pair) in out.iter().enumerate() {
+            // SAFETY: every pair was initialized above.
+            let [front, back] = unsafe { pair.assume_init() };
+            let want = if i < 8 { std::array::from_fn(|j| (10 * i + j) as f32) } else { [-1.0; 6] };
+            assert_eq!([front.r, front.g, front.b, back.r, back.g, back.b], want, "pair {i}");
         }
     }
 
