@@ -1,6 +1,7 @@
 //! Setup and binning: which triangles each tile must rasterize.
 
 use super::setup8::{self, Outcome};
+use super::slabs::{SLAB, SlabPool, Slabs};
 use super::triangle::{RasterTriangle, ShadingKey, record};
 use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
@@ -9,6 +10,7 @@ use crate::scene::Interpolation;
 use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line, transpose_4x8};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Triangles per chunk of setup work. Fixed, so that binning (and so the
 /// image) does not depend on the number of threads.
@@ -91,7 +93,7 @@ pub(super) struct Chunk {
     /// `b * BLOCK`. Kept from frame to frame, so that their pages are not
     /// touched fresh; only the slots the chains name hold this frame's
     /// records.
-    slabs: Vec<Slab>,
+    slabs: Slabs,
     /// Blocks in use this frame.
     blocks: usize,
     /// Per tile, its bin's ends, side by side (read together).
@@ -114,46 +116,10 @@ struct Bin {
     end: u32,
 }
 
-/// Blocks per slab: 64 KiB of raster records and 32 KiB of keys. (A
-/// chunk's last slab is mostly unused but allocated whole; 64 blocks to a
-/// slab measured the same speed and 4 MB more peak memory on the dragon.)
-const SLAB_BLOCKS: usize = 16;
-
-/// Slots per slab.
-const SLAB: usize = SLAB_BLOCKS * BLOCK;
-
-/// A slab of blocks: where a growing `Vec` would copy what it holds and
-/// initialize what it adds (the first frame of the dragon measured 20–25
-/// ms slower so), a slab is allocated zeroed and never moves.
-struct Slab {
-    raster: Box<[RasterTriangle; SLAB]>,
-    keys: Box<[ShadingKey; SLAB]>,
-}
-
-impl Slab {
-    fn new() -> Slab {
-        // SAFETY: both records hold only integers and floats, for which
-        // all-zero bytes are valid values.
-        unsafe { Slab { raster: zeroed_box(), keys: zeroed_box() } }
-    }
-}
-
-/// A `T` of zero bytes on the heap, allocated zeroed (`Box::new_zeroed`
-/// is newer than this crate's oldest supported Rust).
-///
-/// # Safety
-/// All-zero bytes must be a valid `T`, and `T` not zero-sized.
-unsafe fn zeroed_box<T>() -> Box<T> {
-    let layout = std::alloc::Layout::new::<T>();
-    // SAFETY: the layout is not zero-sized (the caller's promise).
-    let p = unsafe { std::alloc::alloc_zeroed(layout) }.cast::<T>();
-    if p.is_null() {
-        std::alloc::handle_alloc_error(layout);
-    }
-    // SAFETY: `p` was allocated by the global allocator with `T`'s layout,
-    // and holds a valid `T` (zero bytes, the caller's promise).
-    unsafe { Box::from_raw(p) }
-}
+/// Blocks per slab (64 KiB of raster records and 32 KiB of keys; a
+/// chunk's last slab is mostly unused: 64 blocks to a slab measured the
+/// same speed and 4 MB more peak memory on the dragon).
+const SLAB_BLOCKS: usize = SLAB / BLOCK;
 
 /// The runs of one tile's bin in a chunk, in draw order: per block, its
 /// first slot and its records.
@@ -192,20 +158,20 @@ impl Chunk {
     /// The raster record in slot `i`.
     #[inline(always)]
     pub fn raster(&self, i: usize) -> &RasterTriangle {
-        &self.slabs[i / SLAB].raster[i % SLAB]
+        &self.slabs.get(i / SLAB).raster[i % SLAB]
     }
 
     /// The shading key in slot `i`.
     #[inline(always)]
     pub fn key(&self, i: usize) -> &ShadingKey {
-        &self.slabs[i / SLAB].keys[i % SLAB]
+        &self.slabs.get(i / SLAB).keys[i % SLAB]
     }
 
     /// The `len` records from slot `start`, of one block.
     #[inline(always)]
     pub fn records(&self, start: usize, len: usize) -> &[RasterTriangle] {
         let at = start % SLAB;
-        &self.slabs[start / SLAB].raster[at..at + len]
+        &self.slabs.get(start / SLAB).raster[at..at + len]
     }
 
     /// The runs binned into tile `t`.
@@ -231,7 +197,7 @@ impl Chunk {
         let b = self.blocks;
         self.blocks += 1;
         if self.slabs.len() * SLAB_BLOCKS < self.blocks {
-            self.slabs.push(Slab::new());
+            self.slabs.grow();
         }
         if self.next.len() < self.blocks {
             self.next.resize(self.blocks, NO_BLOCK);
@@ -266,7 +232,7 @@ impl Chunk {
                     slot = self.new_block(t);
                 }
                 self.bins[t].end = slot as u32 + 1;
-                let slab = &mut self.slabs[slot / SLAB];
+                let slab = self.slabs.get_mut(slot / SLAB);
                 let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
                 if stream {
                     stream_line(raster, r);
@@ -283,7 +249,13 @@ impl Chunk {
 /// Sets up and bins every triangle of every object, in draw order, into
 /// `chunks` (whose memory is reused: fresh pages cost more than the copy
 /// into them, 10 % of a dragon frame).
-pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid: &Grid, clip_from_world: Mat4) {
+pub(super) fn bin_all(
+    chunks: &mut Vec<Chunk>,
+    pool: &Arc<SlabPool>,
+    objects: &[ObjectVertices],
+    grid: &Grid,
+    clip_from_world: Mat4,
+) {
     let mut work = Vec::new();
     for (o, obj) in objects.iter().enumerate() {
         let n = obj.geometry.triangles.len();
@@ -297,7 +269,7 @@ pub(super) fn bin_all(chunks: &mut Vec<Chunk>, objects: &[ObjectVertices], grid:
     let triangles: usize = objects.iter().map(|o| o.geometry.triangles.len()).sum();
     let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
-    chunks.resize_with(work.len(), Chunk::default);
+    chunks.resize_with(work.len(), || Chunk { slabs: Slabs::new(pool.clone()), ..Chunk::default() });
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };
         set_up_chunk(chunk, &frame, o, range)

@@ -24,6 +24,7 @@
 mod bin;
 mod setup8;
 mod shade;
+mod slabs;
 mod tile;
 mod triangle;
 
@@ -46,6 +47,8 @@ pub const TILE: usize = 64;
 #[derive(Default)]
 pub struct Workspace {
     chunks: Vec<bin::Chunk>,
+    /// Where the chunks' bins take their memory.
+    slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
     vertices: Vec<(Vec<WindowVertex>, Vec<[Color; 2]>)>,
     pub stages: Stages,
@@ -100,7 +103,7 @@ pub fn draw(
     let vertex = start.elapsed();
     let grid = bin::Grid::new(w, h);
     let mut chunks = std::mem::take(&mut fb.workspace.0.chunks);
-    bin::bin_all(&mut chunks, &vertices, &grid, clip_from_world);
+    bin::bin_all(&mut chunks, &fb.workspace.0.slabs, &vertices, &grid, clip_from_world);
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let band_samples = TILE * w as usize;
