@@ -269,6 +269,7 @@ pub(super) fn bin_all(
     let triangles: usize = objects.iter().map(|o| o.geometry.triangles.len()).sum();
     let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
+    pool.settle();
     chunks.resize_with(work.len(), || Chunk { slabs: Slabs::new(pool.clone()), ..Chunk::default() });
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };

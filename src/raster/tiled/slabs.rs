@@ -1,13 +1,14 @@
 //! Memory for the bins: fixed slabs of records, carved out of large
-//! regions that Linux backs with 2 MiB pages.
+//! regions that Linux moves into 2 MiB pages once a second frame reuses
+//! them.
 //!
 //! Why: a tile's records lie in one 4 KiB block per chunk, so with small
 //! pages rasterizing a tile walks the page tables once for nearly every run
 //! of records it reads, and a page walk is costly in a virtual machine (in
 //! `perf`, a sixth of the dragon's rasterization sat on the prefetches of
 //! the records). With the bins in 2 MiB pages the dragon's frame on two
-//! threads measured 27.9 → 26.4 ms, and its first frame takes a few dozen
-//! page faults for the bins instead of thousands.
+//! threads measured 26.5 → 25.9 ms. The first frame keeps small pages
+//! (see [`SlabPool::settle`]).
 //!
 //! A [`SlabPool`] hands each slab to one chunk's [`Slabs`], which gives
 //! them back when dropped; the slabs keep the pool (and so their memory)
@@ -39,8 +40,8 @@ const LARGE_PAGE: usize = 2 << 20;
 
 const _: () = assert!(REGION_BYTES % LARGE_PAGE == 0, "whole large pages");
 
-/// Where the slabs come from: regions taken from the system, zeroed, and
-/// the slabs given back by dropped [`Slabs`].
+/// Where the slabs come from: regions from the global allocator, and the
+/// slabs given back by dropped [`Slabs`].
 #[derive(Default)]
 pub(crate) struct SlabPool(Mutex<Pool>);
 
@@ -49,7 +50,7 @@ struct Pool {
     regions: Vec<Region>,
     /// Slabs handed out of the last region.
     used: usize,
-    /// Slabs given back, to hand out again.
+    /// Slabs given back, to hand out again (holding old records).
     free: Vec<NonNull<SlabMemory>>,
 }
 
@@ -60,19 +61,38 @@ unsafe impl Send for Pool {}
 impl SlabPool {
     /// A slab no one else holds.
     fn take(&self) -> NonNull<SlabMemory> {
+        let fresh = {
+            let mut pool = self.0.lock().unwrap_or_else(PoisonError::into_inner);
+            if let Some(slab) = pool.free.pop() {
+                return slab;
+            }
+            if pool.regions.is_empty() || pool.used == REGION_SLABS {
+                pool.regions.push(Region::new());
+                pool.used = 0;
+            }
+            let base = pool.regions.last().expect("a region").base;
+            pool.used += 1;
+            // SAFETY: `used - 1 < REGION_SLABS`: the slab lies within the
+            // region.
+            unsafe { base.add(pool.used - 1) }
+        };
+        // Zeroed outside the lock (the other workers take slabs meanwhile):
+        // no one else holds it, and zeroed it holds valid records.
+        // SAFETY: the slab is within a live region and ours alone.
+        unsafe { fresh.write_bytes(0, 1) };
+        fresh
+    }
+
+    /// Moves the regions a frame has already used into large pages: called
+    /// before binning each frame, so that a one-frame render never waits on
+    /// them (fresh large pages measured 20 to 200 ms for the dragon's first
+    /// frame, from one run to the next, on this project's virtual machine),
+    /// and later frames read their records without page walks.
+    pub fn settle(&self) {
         let mut pool = self.0.lock().unwrap_or_else(PoisonError::into_inner);
-        if let Some(slab) = pool.free.pop() {
-            return slab;
+        for region in pool.regions.iter_mut().filter(|r| !r.large) {
+            region.make_large();
         }
-        if pool.regions.is_empty() || pool.used == REGION_SLABS {
-            pool.regions.push(Region::new());
-            pool.used = 0;
-        }
-        let base = pool.regions.last().expect("a region").base;
-        // SAFETY: `used < REGION_SLABS`, so the slab lies within the region.
-        let slab = unsafe { base.add(pool.used) };
-        pool.used += 1;
-        slab
     }
 
     fn give_back(&self, slabs: &mut Vec<NonNull<SlabMemory>>) {
@@ -118,8 +138,9 @@ impl Slabs {
     #[inline(always)]
     pub fn get(&self, s: usize) -> &SlabMemory {
         // SAFETY: the slab is ours alone and alive (see `Send for Slabs`);
-        // its bytes are zeros or records written since, valid values of
-        // both record types (integers and floats).
+        // its bytes are zeros or records written since (`take` zeroes a
+        // fresh slab), valid values of both record types (integers and
+        // floats).
         unsafe { self.taken[s].as_ref() }
     }
 
@@ -136,75 +157,56 @@ impl Drop for Slabs {
     }
 }
 
-/// Zeroed memory for [`REGION_SLABS`] slabs, aligned to a large page.
+/// Memory for [`REGION_SLABS`] slabs, aligned to a large page, from the
+/// global allocator (so that a one-frame render reuses what loading
+/// freed), not initialized: [`SlabPool::take`] zeroes each slab it hands
+/// out for the first time.
 struct Region {
     base: NonNull<SlabMemory>,
-    /// What was taken from the system, to give back.
-    mapping: (NonNull<u8>, usize),
+    /// Whether the region has been asked to be backed by large pages.
+    large: bool,
 }
 
 impl Region {
-    /// On Linux, a private anonymous mapping (zero pages, not touched
-    /// yet), asked to be backed by large pages before anything touches it.
-    #[cfg(target_os = "linux")]
-    fn new() -> Region {
-        let len = REGION_BYTES + LARGE_PAGE;
-        // SAFETY: a fresh anonymous mapping; no existing memory is named.
-        let p = unsafe {
-            libc::mmap(
-                std::ptr::null_mut(),
-                len,
-                libc::PROT_READ | libc::PROT_WRITE,
-                libc::MAP_PRIVATE | libc::MAP_ANONYMOUS,
-                -1,
-                0,
-            )
-        };
-        if p == libc::MAP_FAILED {
-            std::alloc::handle_alloc_error(std::alloc::Layout::from_size_align(len, LARGE_PAGE).expect("a layout"));
-        }
-        let start = p.cast::<u8>();
-        let base = start.wrapping_add(start.align_offset(LARGE_PAGE));
-        // SAFETY: `base..base + REGION_BYTES` lies within the mapping (the
-        // alignment takes less than the extra large page). A hint: if it is
-        // refused, the region has small pages.
-        unsafe { libc::madvise(base.cast(), REGION_BYTES, libc::MADV_HUGEPAGE) };
-        Region {
-            base: NonNull::new(base.cast()).expect("mapped"),
-            mapping: (NonNull::new(start).expect("mapped"), len),
-        }
+    fn layout() -> std::alloc::Layout {
+        std::alloc::Layout::from_size_align(REGION_BYTES, LARGE_PAGE).expect("a layout")
     }
 
-    /// Elsewhere, zeroed memory from the global allocator.
-    #[cfg(not(target_os = "linux"))]
     fn new() -> Region {
         let layout = Self::layout();
         // SAFETY: the layout is not zero-sized.
-        let p = unsafe { std::alloc::alloc_zeroed(layout) };
+        let p = unsafe { std::alloc::alloc(layout) };
         let Some(p) = NonNull::new(p) else { std::alloc::handle_alloc_error(layout) };
-        Region { base: p.cast(), mapping: (p, REGION_BYTES) }
+        Region { base: p.cast(), large: false }
+    }
+
+    /// Moves the region into large pages now (Linux 6.1 and later; a hint,
+    /// which may be refused).
+    #[cfg(target_os = "linux")]
+    fn make_large(&mut self) {
+        /// `MADV_COLLAPSE` (the same on every architecture; the `libc`
+        /// crate names it for glibc only).
+        const MADV_COLLAPSE: libc::c_int = 25;
+        // SAFETY: the range is this region's allocation; both calls only
+        // change how its pages are backed, not what they hold.
+        unsafe {
+            libc::madvise(self.base.as_ptr().cast(), REGION_BYTES, libc::MADV_HUGEPAGE);
+            libc::madvise(self.base.as_ptr().cast(), REGION_BYTES, MADV_COLLAPSE);
+        }
+        self.large = true;
     }
 
     #[cfg(not(target_os = "linux"))]
-    fn layout() -> std::alloc::Layout {
-        std::alloc::Layout::from_size_align(REGION_BYTES, LARGE_PAGE).expect("a layout")
+    fn make_large(&mut self) {
+        self.large = true;
     }
 }
 
 impl Drop for Region {
     fn drop(&mut self) {
-        let (p, len) = self.mapping;
-        // SAFETY: the mapping (or allocation) is this region's, and no slab
-        // of it is held any more: every `Slabs` keeps the pool alive.
-        #[cfg(target_os = "linux")]
-        unsafe {
-            libc::munmap(p.as_ptr().cast(), len)
-        };
-        #[cfg(not(target_os = "linux"))]
-        unsafe {
-            let _ = len;
-            std::alloc::dealloc(p.as_ptr(), Self::layout())
-        };
+        // SAFETY: allocated in `new` with this layout, and no slab of it is
+        // held any more: every `Slabs` keeps the pool alive.
+        unsafe { std::alloc::dealloc(self.base.as_ptr().cast(), Self::layout()) };
     }
 }
 
@@ -212,8 +214,9 @@ impl Drop for Region {
 mod tests {
     use super::*;
 
-    /// Slabs are distinct, zeroed when new, and handed out again once
-    /// given back; a pool of several regions.
+    /// Slabs are distinct, zeroed when new, keep their records when the
+    /// pool settles, and are handed out again once given back; a pool of
+    /// several regions.
     #[test]
     fn slabs_are_distinct_and_reused() {
         let pool = Arc::new(SlabPool::default());
@@ -227,7 +230,10 @@ mod tests {
         assert_eq!(seen.len(), REGION_SLABS + 3, "distinct slabs");
         assert!(a.get(REGION_SLABS + 2).keys.iter().all(|k| k.vertices == [0; 3]), "zeroed");
         a.get_mut(0).keys[5] = ShadingKey::new([7, 8, 9], 1, true, [1.0; 3]);
+        // Moved into large pages (where the system allows), the records stay.
+        pool.settle();
         assert_eq!(a.get(0).keys[5].vertices, [7, 8, 9]);
+        assert!(pool.0.lock().unwrap().regions.iter().all(|r| r.large));
         drop(a);
         let mut b = Slabs::new(pool.clone());
         b.grow();
