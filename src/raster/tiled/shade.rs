@@ -178,7 +178,7 @@ fn prefetch_ahead(job: &TileJob, order: &[u32], i: usize) {
 /// rebuilds its interpolation weights. No closures here: they would not
 /// inherit the kernel's target features.
 #[inline(always)]
-fn resolve(job: &TileJob, order: &[u32], i: usize) -> Resolved {
+fn resolve<const AVX2: bool>(job: &TileJob, order: &[u32], i: usize) -> Resolved {
     let d = job.scratch.drawn[order[i] as usize];
     let chunk = &job.chunks[d.chunk as usize];
     let (raster, tri) = (chunk.raster(d.triangle as usize), chunk.key(d.triangle as usize));
@@ -220,7 +220,7 @@ fn resolve(job: &TileJob, order: &[u32], i: usize) -> Resolved {
     Resolved {
         x0: raster.x0,
         y0: raster.y0,
-        lambda: weights(raster, tri, &chunk.big),
+        lambda: weights::<AVX2>(raster, tri, &chunk.big),
         a,
         b,
         object: chunk.object as u32,
@@ -364,12 +364,13 @@ kernel! {
     /// Shades tile `job.tile` into its band of the framebuffer (`color` and
     /// `depth` start at the tile's first row).
     pub(super) fn shade_tile(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
-        shade_tile_body(job, shade, color, depth)
+        shade_tile_body::<AVX2>(job, shade, color, depth)
     }
 }
 
+/// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
-fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
+fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
     find_visible(job.scratch, shade);
     group_samples(job.scratch, shade);
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
@@ -395,7 +396,7 @@ fn shade_tile_body(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color],
     local.fill(background);
     for r in 0..order.len() {
         prefetch_ahead(job, order, r);
-        let resolved = &resolve(job, order, r);
+        let resolved = &resolve::<AVX2>(job, order, r);
         let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         for start in (first[r] as usize..end).step_by(LANES) {

@@ -146,8 +146,9 @@ fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
 /// ([`Planes`]). Normalized by their sum they are the barycentric
 /// coordinates (perspective-correct, or screen-linear with `inv_w` 1).
 /// Computed in f64 from the exact edge functions, then rounded once.
+/// `AVX2`: called from the AVX2 version of a kernel.
 #[inline(always)]
-pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> Planes {
+pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle]) -> Planes {
     // No closures here (nor `map` with one): shading calls this inside a
     // kernel, and a closure would not inherit its target features (an
     // array `map` here stayed an out-of-line call, ~1.5 % of a dragon frame).
@@ -161,13 +162,60 @@ pub(super) fn weights(r: &RasterTriangle, key: &ShadingKey, big: &[SetupTriangle
         }
         return Planes::new([at, step_x, step_y], inv_w, s.area as f64);
     }
+    // A small triangle's edge values are i32: below 2^29 and its bias 1
+    // (see `SMALL_EXTENT`).
     let (at, area) = small_edges(r);
-    let (mut ordered, mut step_x, mut step_y) = ([0f64; 3], [0f64; 3], [0f64; 3]);
+    let (mut e, mut step_x, mut step_y) = ([0i32; 4], [0i32; 4], [0i32; 4]);
     for j in 0..3 {
         let k = corner_edge(key.front(), j);
-        (ordered[j], step_x[j], step_y[j]) = (at[k] as f64, f64::from(r.step_x[k]), f64::from(r.step_y[k]));
+        (e[j], step_x[j], step_y[j]) = (at[k] as i32, r.step_x[k], r.step_y[k]);
     }
-    Planes::new([ordered, step_x, step_y], inv_w, area as f64)
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        let inv_w = [key.inv_w[0], key.inv_w[1], key.inv_w[2], 0.0];
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        return unsafe { small_planes_avx2([e, step_x, step_y], inv_w, area as f64) };
+    }
+    let mut exact = [[0f64; 3]; 3];
+    for (row, e) in exact.iter_mut().zip([e, step_x, step_y]) {
+        for j in 0..3 {
+            row[j] = f64::from(e[j]);
+        }
+    }
+    Planes::new(exact, inv_w, area as f64)
+}
+
+/// [`Planes::new`] for a small triangle's i32 edge values (lane 3 unused),
+/// four lanes of f64 at a time, operation for operation (so with the same
+/// bits): the scalar form's conversions and products, one per value, were
+/// most of the resolve's arithmetic.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn small_planes_avx2(e: [[i32; 4]; 3], inv_w: [f32; 4], area: f64) -> Planes {
+    use std::arch::x86_64::{
+        __m128, __m128i, _mm_loadu_ps, _mm_loadu_si128, _mm_storeu_ps, _mm256_cvtepi32_pd, _mm256_cvtpd_ps,
+        _mm256_cvtps_pd, _mm256_mul_pd, _mm256_set1_pd,
+    };
+    // SAFETY (all below): AVX2 is enabled; the loads and stores are of
+    // whole four-lane arrays, unaligned.
+    unsafe {
+        let w = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(inv_w.as_ptr())), _mm256_set1_pd(1.0 / area));
+        let mut p = [[0f32; 4]; 3];
+        for (plane, e) in p.iter_mut().zip(&e) {
+            let exact = _mm256_cvtepi32_pd(_mm_loadu_si128(e.as_ptr().cast::<__m128i>()));
+            let rounded: __m128 = _mm256_cvtpd_ps(_mm256_mul_pd(exact, w));
+            _mm_storeu_ps(plane.as_mut_ptr(), rounded);
+        }
+        Planes {
+            at: [p[0][0], p[0][1], p[0][2]],
+            step_x: [p[1][0], p[1][1], p[1][2]],
+            step_y: [p[2][0], p[2][1], p[2][2]],
+        }
+    }
 }
 
 /// Which edge's function weighs corner `j` of the given order: setup
@@ -235,7 +283,12 @@ mod tests {
             assert!(!small.is_big());
             let as_big = RasterTriangle { e: [0; 3], step_x: [0; 3], step_y: [0; 3], ..small };
             let key = ShadingKey::new([0, 1, 2], 0, s.front, win.map(|v| v.inv_w));
-            assert_eq!(weights(&small, &key, &[]), weights(&as_big, &key, &[s]), "{win:?}");
+            let want = weights::<false>(&as_big, &key, &[s]);
+            assert_eq!(weights::<false>(&small, &key, &[]), want, "{win:?}");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                assert_eq!(weights::<true>(&small, &key, &[]), want, "AVX2, {win:?}");
+            }
             checked += 1;
             fronts += usize::from(s.front);
         }
