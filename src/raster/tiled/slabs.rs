@@ -6,9 +6,9 @@
 //! pages rasterizing a tile walks the page tables once for nearly every run
 //! of records it reads, and a page walk is costly in a virtual machine (in
 //! `perf`, a sixth of the dragon's rasterization sat on the prefetches of
-//! the records). With the bins in 2 MiB pages the dragon's frame on two
-//! threads measured 26.5 → 25.9 ms. The first frame keeps small pages
-//! (see [`SlabPool::settle`]).
+//! the records). With the bins in 2 MiB pages from the second frame on,
+//! the dragon's frame on two threads measured 26.7 → 25.7 ms. The first
+//! frame keeps small pages (see [`SlabPool::settle`]).
 //!
 //! A [`SlabPool`] hands each slab to one chunk's [`Slabs`], which gives
 //! them back when dropped; the slabs keep the pool (and so their memory)
