@@ -155,6 +155,11 @@ impl<'a> Iterator for Runs<'a> {
 }
 
 impl Chunk {
+    /// An empty chunk whose bins take their slabs from `pool`.
+    fn new(pool: &Arc<SlabPool>) -> Chunk {
+        Chunk { slabs: Slabs::new(pool.clone()), ..Chunk::default() }
+    }
+
     /// The raster record in slot `i`.
     #[inline(always)]
     pub fn raster(&self, i: usize) -> &RasterTriangle {
@@ -270,7 +275,7 @@ pub(super) fn bin_all(
     let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
     pool.settle();
-    chunks.resize_with(work.len(), || Chunk { slabs: Slabs::new(pool.clone()), ..Chunk::default() });
+    chunks.resize_with(work.len(), || Chunk::new(pool));
     chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };
         set_up_chunk(chunk, &frame, o, range)

@@ -176,6 +176,7 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
         // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
         return unsafe { small_planes_avx2([e, step_x, step_y], inv_w, area as f64) };
     }
+    // The same in f64 scalars.
     let mut exact = [[0f64; 3]; 3];
     for (row, e) in exact.iter_mut().zip([e, step_x, step_y]) {
         for j in 0..3 {
