@@ -14,6 +14,7 @@ pub mod fuzzing;
 pub mod lighting;
 pub mod mesh;
 pub mod output;
+mod pages;
 pub mod pictures;
 pub mod pipeline;
 pub mod raster;

@@ -76,8 +76,12 @@ impl SlabPool {
             // region.
             unsafe { base.add(pool.used - 1) }
         };
-        // Zeroed outside the lock (the other workers take slabs meanwhile):
-        // no one else holds it, and zeroed it holds valid records.
+        // Faulted in and zeroed outside the lock (the other workers take
+        // slabs meanwhile): no one else holds it, and zeroed it holds valid
+        // records. Its pages are asked for first in one call (see
+        // `pages::populate`): faulted in by the zeroing one at a time, the
+        // dragon's first frame took ~4 ms longer to bin.
+        crate::pages::populate(fresh.as_ptr().cast(), size_of::<SlabMemory>());
         // SAFETY: the slab is within a live region and ours alone.
         unsafe { fresh.write_bytes(0, 1) };
         fresh
@@ -180,24 +184,10 @@ impl Region {
         Region { base: p.cast(), large: false }
     }
 
-    /// Moves the region into large pages now (Linux 6.1 and later; a hint,
-    /// which may be refused).
-    #[cfg(target_os = "linux")]
+    /// Moves the region into large pages now (a hint, which may be
+    /// refused).
     fn make_large(&mut self) {
-        /// `MADV_COLLAPSE` (the same on every architecture; the `libc`
-        /// crate names it for glibc only).
-        const MADV_COLLAPSE: libc::c_int = 25;
-        // SAFETY: the range is this region's allocation; both calls only
-        // change how its pages are backed, not what they hold.
-        unsafe {
-            libc::madvise(self.base.as_ptr().cast(), REGION_BYTES, libc::MADV_HUGEPAGE);
-            libc::madvise(self.base.as_ptr().cast(), REGION_BYTES, MADV_COLLAPSE);
-        }
-        self.large = true;
-    }
-
-    #[cfg(not(target_os = "linux"))]
-    fn make_large(&mut self) {
+        crate::pages::make_large(self.base.as_ptr().cast(), REGION_BYTES);
         self.large = true;
     }
 }
