@@ -84,10 +84,16 @@ fn layouts(header: &Header) -> Option<(Vec<Layout<'_>>, u64, u64)> {
 }
 
 /// The pieces' bodies joined in order; `None` if any piece failed.
-fn join(parts: impl IntoIterator<Item = Option<Body>>) -> Option<Body> {
-    let mut out = Body::default();
+fn join(parts: Vec<Option<Body>>) -> Option<Body> {
+    let parts: Vec<Body> = parts.into_iter().collect::<Option<_>>()?;
+    // Each list reserved whole: grown by doubling, the lists were copied
+    // again and again into fresh pages.
+    let mut out = Body {
+        positions: Vec::with_capacity(parts.iter().map(|p| p.positions.len()).sum()),
+        normals: Vec::with_capacity(parts.iter().map(|p| p.normals.len()).sum()),
+        triangles: Vec::with_capacity(parts.iter().map(|p| p.triangles.len()).sum()),
+    };
     for part in parts {
-        let part = part?;
         out.positions.extend_from_slice(&part.positions);
         out.normals.extend_from_slice(&part.normals);
         out.triangles.extend_from_slice(&part.triangles);
