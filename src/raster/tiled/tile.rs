@@ -178,38 +178,12 @@ fn rasterize_narrow<const AVX2: bool>(
     id: u32,
     lanes: &Lanes,
 ) -> bool {
-    let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
-    let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
-    let (block_column, block_row) = (lanes.column, lanes.row);
-    let column = block_column + I32x8::splat(x0 - s.x0);
-    let row = block_row + I32x8::splat(y0 - s.y0);
-    // No closures here: they would not inherit the kernel's target features.
-    let (e0, e1, e2) = (
-        column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
-        column * s.step_x[1] + row * s.step_y[1] + I32x8::splat(s.e[1]),
-        column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
-    );
-    let (d0, d1, d2) = (I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2]));
-    let in_columns = block_column.le(x1 - x0);
-    let z_row = F32x8::splat(s.depth.z) + column.to_f32() * s.depth.dzdx;
-    let rows = NarrowRows {
-        e: [e0, e1, e2],
-        step: [d0, d1, d2],
-        in_columns,
-        block_row,
-        row,
-        z_row,
-        dzdy: s.depth.dzdy,
-        rows: [y0, y1],
-        first: (y0 - t.y0) as usize * TILE + (x0 - t.x0) as usize,
-        id,
-    };
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
         // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
-        return unsafe { narrow_rows_avx2(scratch, &rows) };
+        return unsafe { narrow_rows_avx2(scratch, &NarrowRows::new_avx2(s, t, id, lanes)) };
     }
-    narrow_rows(scratch, &rows)
+    narrow_rows(scratch, &NarrowRows::new(s, t, id, lanes))
 }
 
 /// A narrow triangle set up for its rows, two at a time from `rows[0]` to
@@ -230,6 +204,84 @@ struct NarrowRows {
     rows: [i32; 2],
     first: usize,
     id: u32,
+}
+
+impl NarrowRows {
+    /// A narrow triangle's blocks within tile `t`.
+    #[inline(always)]
+    fn new(s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> NarrowRows {
+        let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
+        let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+        let (block_column, block_row) = (lanes.column, lanes.row);
+        let column = block_column + I32x8::splat(x0 - s.x0);
+        let row = block_row + I32x8::splat(y0 - s.y0);
+        // No closures here: they would not inherit the kernel's target features.
+        let e = [
+            column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
+            column * s.step_x[1] + row * s.step_y[1] + I32x8::splat(s.e[1]),
+            column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
+        ];
+        let step = [I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2])];
+        NarrowRows {
+            e,
+            step,
+            in_columns: block_column.le(x1 - x0),
+            block_row,
+            row,
+            z_row: F32x8::splat(s.depth.z) + column.to_f32() * s.depth.dzdx,
+            dzdy: s.depth.dzdy,
+            rows: [y0, y1],
+            first: (y0 - t.y0) as usize * TILE + (x0 - t.x0) as usize,
+            id,
+        }
+    }
+
+    /// [`NarrowRows::new`] in AVX2, operation for operation (so with the
+    /// same bits): left to the vectorizer, the three edges' lanes were
+    /// assembled with a dozen inserts, shuffles and blends per triangle.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn new_avx2(s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> NarrowRows {
+        use std::arch::x86_64::*;
+        use std::mem::transmute;
+        let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
+        let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+        // SAFETY: AVX2 is enabled (the caller's promise); the lane types are
+        // 32 bytes of eight 32-bit lanes, as the registers are.
+        unsafe {
+            let block_column = transmute::<I32x8, __m256i>(lanes.column);
+            let column = _mm256_add_epi32(block_column, _mm256_set1_epi32(x0 - s.x0));
+            let row = _mm256_add_epi32(transmute::<I32x8, __m256i>(lanes.row), _mm256_set1_epi32(y0 - s.y0));
+            // No closures here: they would not inherit the target features.
+            let mut e = [I32x8::splat(0); 3];
+            for (k, e) in e.iter_mut().enumerate() {
+                let across = _mm256_mullo_epi32(column, _mm256_set1_epi32(s.step_x[k]));
+                let down = _mm256_mullo_epi32(row, _mm256_set1_epi32(s.step_y[k]));
+                *e = transmute::<__m256i, I32x8>(_mm256_add_epi32(
+                    _mm256_add_epi32(across, down),
+                    _mm256_set1_epi32(s.e[k]),
+                ));
+            }
+            let past = _mm256_cmpgt_epi32(block_column, _mm256_set1_epi32(x1 - x0));
+            let dx = _mm256_mul_ps(_mm256_cvtepi32_ps(column), _mm256_set1_ps(s.depth.dzdx));
+            NarrowRows {
+                e,
+                step: [I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2])],
+                in_columns: transmute::<__m256i, M32x8>(_mm256_xor_si256(past, _mm256_set1_epi32(-1))),
+                block_row: lanes.row,
+                row: transmute::<__m256i, I32x8>(row),
+                z_row: transmute::<__m256, F32x8>(_mm256_add_ps(_mm256_set1_ps(s.depth.z), dx)),
+                dzdy: s.depth.dzdy,
+                rows: [y0, y1],
+                first: (y0 - t.y0) as usize * TILE + (x0 - t.x0) as usize,
+                id,
+            }
+        }
+    }
 }
 
 /// Depth-tests a narrow triangle's blocks of two rows by four columns.
