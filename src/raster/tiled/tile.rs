@@ -433,6 +433,52 @@ fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangl
 mod tests {
     use super::*;
 
+    /// A narrow triangle's lanes set up in AVX2 have the same bits as the
+    /// portable setup, within and across the tile's edges.
+    #[test]
+    fn narrow_setup_has_the_same_bits_in_avx2() {
+        #[cfg(target_arch = "x86_64")]
+        if crate::wide::has_avx2() {
+            let bits = |r: &NarrowRows| {
+                (r.e, r.step, r.in_columns, r.block_row, r.row, r.z_row.0.map(f32::to_bits), r.dzdy.to_bits())
+            };
+            let places = |r: &NarrowRows| (r.rows, r.first, r.id);
+            let mut rng = crate::test_rng::XorShift(0x05ee_d0fa_11e5);
+            let lanes = Lanes::new();
+            let t = TileRect { index: 0, x0: 128, y0: 64, x1: 192, y1: 128 };
+            let mut checked = 0;
+            for round in 0..5000 {
+                let mut below = |range: i32| rng.below(range);
+                let (x0, y0) = (t.x0 - 6 + below(76), t.y0 - 6 + below(76));
+                let mut value = |range: i32| below(2 * range) - range;
+                let s = RasterTriangle {
+                    x0,
+                    y0,
+                    x1: x0 + value(2) + 1,
+                    y1: y0 + value(5) + 4,
+                    e: [value(1 << 28), value(1 << 28), value(1 << 28)],
+                    step_x: [value(1 << 20), value(1 << 20), value(1 << 20)],
+                    step_y: [value(1 << 20), value(1 << 20), value(1 << 20)],
+                    depth: crate::pipeline::setup::DepthPlane {
+                        z: (value(1 << 19) + (1 << 19)) as f32 / (1 << 20) as f32,
+                        dzdx: value(1000) as f32 * 1e-5,
+                        dzdy: value(1000) as f32 * 1e-5,
+                    },
+                };
+                if s.x1.min(t.x1 - 1) - s.x0.max(t.x0) >= 4 {
+                    continue;
+                }
+                let portable = NarrowRows::new(&s, t, round, &lanes);
+                // SAFETY: the CPU has AVX2 (checked above).
+                let twin = unsafe { NarrowRows::new_avx2(&s, t, round, &lanes) };
+                assert_eq!(bits(&portable), bits(&twin), "round {round}: {s:?}");
+                assert_eq!(places(&portable), places(&twin), "round {round}");
+                checked += 1;
+            }
+            assert!(checked > 3000, "{checked} narrow triangles");
+        }
+    }
+
     /// The AVX2 twin of the narrow rows' loop leaves the same depths and
     /// winners, and reports the same win, as the portable loop.
     #[test]
