@@ -98,7 +98,7 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
                 rasterize_narrow::<AVX2>(scratch, tri, t, id, &lanes)
             } else {
-                rasterize_small(scratch, tri, t, id, &lanes)
+                rasterize_small::<AVX2>(scratch, tri, t, id, &lanes)
             };
             if won {
                 scratch.drawn.push(Drawn { chunk: run.chunk, triangle: (start + k) as u32 });
@@ -369,7 +369,24 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
 /// A triangle whose edge functions fit in i32: eight centres of a row at a
 /// time, coverage from the edge functions stepped exactly.
 #[inline(always)]
-fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
+fn rasterize_small<const AVX2: bool>(
+    scratch: &mut Scratch,
+    s: &RasterTriangle,
+    t: TileRect,
+    id: u32,
+    lanes: &Lanes,
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        return unsafe { small_rows_avx2(scratch, s, t, id, lanes) };
+    }
+    small_rows(scratch, s, t, id, lanes)
+}
+
+/// The rows of a small triangle, eight centres at a time.
+#[inline(always)]
+fn small_rows(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
     let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let mut won = false;
@@ -404,6 +421,76 @@ fn rasterize_small(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u
         e2 = e2 + sy2;
     }
     won
+}
+
+/// [`small_rows`] in AVX2, operation for operation (so with the same
+/// bits): left to the vectorizer, each eight-sample depth test was put
+/// together from 4-wide halves with blends and unpacks.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
+    use std::arch::x86_64::*;
+    use std::mem::transmute;
+    let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
+    let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+    if x1 < x0 || y1 < y0 {
+        return false;
+    }
+    let last_run = x0 + (x1 - x0) / LANES as i32 * LANES as i32;
+    let end = (y1 - t.y0) as usize * TILE + (last_run - t.x0) as usize + LANES;
+    assert!(end <= scratch.depth.len() && end <= scratch.visible.len(), "runs within the tile buffers");
+    let (depth, visible) = (scratch.depth.as_mut_ptr(), scratch.visible.as_mut_ptr().cast::<f32>());
+    // SAFETY: the CPU has AVX2 (the caller's promise); the lane types are
+    // 32 bytes of eight 32-bit lanes, as the registers are; every run of
+    // eight lies below `end`, within both buffers (checked above).
+    unsafe {
+        let iota = transmute::<I32x8, __m256i>(lanes.iota);
+        let columns = _mm256_add_epi32(iota, _mm256_set1_epi32(x0 - s.x0));
+        let mut e = [_mm256_setzero_si256(); 3];
+        let (mut down, mut across) = ([_mm256_setzero_si256(); 3], [_mm256_setzero_si256(); 3]);
+        for k in 0..3 {
+            let start = _mm256_set1_epi32(s.e[k] + s.step_y[k] * (y0 - s.y0));
+            e[k] = _mm256_add_epi32(_mm256_mullo_epi32(columns, _mm256_set1_epi32(s.step_x[k])), start);
+            down[k] = _mm256_set1_epi32(s.step_y[k]);
+            across[k] = _mm256_set1_epi32(s.step_x[k] * 8);
+        }
+        let (z, dzdx) = (_mm256_set1_ps(s.depth.z), _mm256_set1_ps(s.depth.dzdx));
+        let (span, id) = (_mm256_set1_epi32(x1 - x0), _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)));
+        let mut won = 0;
+        for y in y0..=y1 {
+            let dz_row = _mm256_set1_ps(s.depth.dzdy * (y - s.y0) as f32);
+            let mut r = e;
+            let mut x = x0;
+            while x <= x1 {
+                let step = _mm256_set1_epi32(x - x0);
+                let all = _mm256_or_si256(_mm256_or_si256(r[0], r[1]), r[2]);
+                let covered = _mm256_cmpgt_epi32(all, _mm256_set1_epi32(-1));
+                let past = _mm256_cmpgt_epi32(_mm256_add_epi32(iota, step), span);
+                let inside = _mm256_castsi256_ps(_mm256_andnot_si256(past, covered));
+                let dx = _mm256_cvtepi32_ps(_mm256_add_epi32(columns, step));
+                let z = _mm256_add_ps(_mm256_add_ps(z, _mm256_mul_ps(dx, dzdx)), dz_row);
+                let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
+                let old = _mm256_loadu_ps(depth.add(local));
+                let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+                _mm256_storeu_ps(depth.add(local), _mm256_blendv_ps(old, z, pass));
+                let winner = _mm256_loadu_ps(visible.add(local));
+                _mm256_storeu_ps(visible.add(local), _mm256_blendv_ps(winner, id, pass));
+                won |= _mm256_movemask_ps(pass);
+                for k in 0..3 {
+                    r[k] = _mm256_add_epi32(r[k], across[k]);
+                }
+                x += LANES as i32;
+            }
+            for k in 0..3 {
+                e[k] = _mm256_add_epi32(e[k], down[k]);
+            }
+        }
+        won != 0
+    }
 }
 
 /// A large triangle: each row's covered span solved exactly (in i64), then
@@ -476,6 +563,55 @@ mod tests {
                 checked += 1;
             }
             assert!(checked > 3000, "{checked} narrow triangles");
+        }
+    }
+
+    /// The AVX2 twin of the eight-wide rows leaves the same depths and
+    /// winners, and reports the same win, as the portable loop, for small
+    /// triangles within and across the tile's edges.
+    #[test]
+    fn small_rows_have_the_same_bits_in_avx2() {
+        #[cfg(target_arch = "x86_64")]
+        if crate::wide::has_avx2() {
+            let mut rng = crate::test_rng::XorShift(0x1357_9bdf_2468_ace0);
+            let lanes = Lanes::new();
+            let t = TileRect { index: 0, x0: 64, y0: 128, x1: 128, y1: 192 };
+            let (mut wins, mut losses) = (0, 0);
+            for round in 0..3000 {
+                let mut scratch = Scratch::default();
+                for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
+                    (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
+                }
+                let mut below = |range: i32| rng.below(range);
+                let (x0, y0) = (t.x0 - 20 + below(100), t.y0 - 10 + below(80));
+                let mut value = |range: i32| below(2 * range) - range;
+                let s = RasterTriangle {
+                    x0,
+                    y0,
+                    x1: x0 + value(15) + 19,
+                    y1: y0 + value(6) + 6,
+                    e: [value(1 << 12) + 3000, value(1 << 12) + 3000, value(1 << 12) + 3000],
+                    step_x: [value(1 << 8), value(1 << 8), value(1 << 8)],
+                    step_y: [value(1 << 8), value(1 << 8), value(1 << 8)],
+                    depth: crate::pipeline::setup::DepthPlane {
+                        z: (value(500) + 500) as f32 / 1000.0,
+                        dzdx: value(1000) as f32 * 1e-5,
+                        dzdy: value(1000) as f32 * 1e-5,
+                    },
+                };
+                let mut twin =
+                    Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
+                let won = rasterize_small::<false>(&mut scratch, &s, t, 99, &lanes);
+                let twin_won = rasterize_small::<true>(&mut twin, &s, t, 99, &lanes);
+                assert_eq!(won, twin_won, "round {round}: {s:?}");
+                assert!(
+                    scratch.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "round {round}: {s:?}"
+                );
+                assert_eq!(scratch.visible, twin.visible, "round {round}: {s:?}");
+                if won { wins += 1 } else { losses += 1 }
+            }
+            assert!(wins > 1000 && losses > 200, "{wins} wins, {losses} losses");
         }
     }
 
