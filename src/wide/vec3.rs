@@ -47,8 +47,12 @@ impl<const N: usize> Vec3s<N> {
     #[inline(always)]
     pub fn normalize_or_zero(self) -> Self {
         let inv = F32s::<N>::ONE / self.length();
-        let ok = inv.lt(F32s::<N>::splat(f32::INFINITY)) & inv.gt(F32s::<N>::ZERO);
-        let s = ok.select(inv, F32s::<N>::ZERO);
+        // A sum of squares is never negative, nor -0, so neither is the
+        // length and `inv` is positive, +inf (a zero length) or NaN: below
+        // infinity is enough. (Testing `inv > 0` as well, the compiler
+        // merged both tests into one class test of the float, which it
+        // could not vectorize: a dozen scalar instructions per lane.)
+        let s = inv.lt(F32s::<N>::splat(f32::INFINITY)).select(inv, F32s::<N>::ZERO);
         Vec3s { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 }
