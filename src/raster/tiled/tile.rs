@@ -83,6 +83,12 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
     // for the record AHEAD places on: the runs are short and scattered, and
     // the hardware's own prefetcher does not foresee them.
     let lanes = Lanes::new();
+    // Every record's entry is written and kept by advancing past it if it
+    // won: most do, and a count in a register, unlike the list's length in
+    // memory, need not be reloaded after each record's stores.
+    let mut drawn = std::mem::take(&mut scratch.drawn);
+    drawn.resize(runs.iter().map(|run| run.len as usize).sum(), Drawn { chunk: 0, triangle: 0 });
+    let mut count = 0;
     let mut this = runs.first().map_or(&[][..], |first| first.records(chunks));
     this.iter().take(AHEAD).for_each(prefetch);
     for (r, run) in runs.iter().enumerate() {
@@ -92,7 +98,7 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
             if let Some(ahead) = this.get(k + AHEAD).or_else(|| following.get(k + AHEAD - this.len())) {
                 prefetch(ahead);
             }
-            let id = scratch.drawn.len() as u32;
+            let id = count as u32;
             let won = if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
@@ -100,12 +106,13 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
             } else {
                 rasterize_small::<AVX2>(scratch, tri, t, id, &lanes)
             };
-            if won {
-                scratch.drawn.push(Drawn { chunk: run.chunk, triangle: (start + k) as u32 });
-            }
+            drawn[count] = Drawn { chunk: run.chunk, triangle: (start + k) as u32 };
+            count += usize::from(won);
         }
         this = following;
     }
+    drawn.truncate(count);
+    scratch.drawn = drawn;
     scratch.runs = runs;
 }
 
