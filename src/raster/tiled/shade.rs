@@ -360,6 +360,59 @@ fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
     first[0] = 0;
 }
 
+/// One resolved triangle's samples, shaded eight at a time.
+struct Group<'r, 'a> {
+    resolved: &'r Resolved,
+    material: &'a Material,
+    /// The tile's grouped samples; this triangle's end at `end`.
+    grouped: &'r [u16],
+    end: usize,
+    /// The tile's first column and row from the triangle's bounds' first.
+    column: i32,
+    row: i32,
+}
+
+impl<'a> Group<'_, 'a> {
+    /// Shades the eight samples from `start` (those before `end`).
+    #[inline(always)]
+    fn shade(&self, start: usize, batch: &mut Batch<'a>, env: &Environment, local: &mut [Color]) {
+        let Group { resolved, material, grouped, end, column, row } = *self;
+        // Eight samples' positions; lanes past the triangle's samples take
+        // the next ones' (`grouped` has eight more) and are not written.
+        let count = (end - start).min(LANES);
+        let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
+        let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
+        for i in 0..LANES {
+            (dx[i], dy[i]) = ((target[i] as usize % TILE) as i32 + column, (target[i] as usize / TILE) as i32 + row);
+        }
+        let (dx, dy) = (I32x8(dx).to_f32(), I32x8(dy).to_f32());
+        match resolved.shading {
+            Shading::Flat => {
+                let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
+                batch.push(count, target, p, n, material, env, local);
+            }
+            Shading::Gouraud => {
+                let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
+                for i in 0..count {
+                    local[target[i] as usize] = Color::new(c.x.0[i], c.y.0[i], c.z.0[i]);
+                }
+            }
+            Shading::Phong => {
+                let w = resolved.weights(dx, dy);
+                batch.push(
+                    count,
+                    target,
+                    blend_lanes(&resolved.a, w),
+                    blend_lanes(&resolved.b, w),
+                    material,
+                    env,
+                    local,
+                );
+            }
+        }
+    }
+}
+
 kernel! {
     /// Shades tile `job.tile` into its band of the framebuffer (`color` and
     /// `depth` start at the tile's first row).
@@ -399,41 +452,15 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, co
         let resolved = &resolve::<AVX2>(job, order, r);
         let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
-        for start in (first[r] as usize..end).step_by(LANES) {
-            // Eight samples' positions; lanes past the triangle's samples
-            // take the next ones' (`grouped` has eight more) and are not
-            // written.
-            let count = (end - start).min(LANES);
-            let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
-            let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
-            for i in 0..LANES {
-                (dx[i], dy[i]) =
-                    ((target[i] as usize % TILE) as i32 + column, (target[i] as usize / TILE) as i32 + row);
-            }
-            let (dx, dy) = (I32x8(dx).to_f32(), I32x8(dy).to_f32());
-            match resolved.shading {
-                Shading::Flat => {
-                    let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
-                    batch.push(count, target, p, n, material, env, local);
-                }
-                Shading::Gouraud => {
-                    let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
-                    for i in 0..count {
-                        local[target[i] as usize] = Color::new(c.x.0[i], c.y.0[i], c.z.0[i]);
-                    }
-                }
-                Shading::Phong => {
-                    let w = resolved.weights(dx, dy);
-                    batch.push(
-                        count,
-                        target,
-                        blend_lanes(&resolved.a, w),
-                        blend_lanes(&resolved.b, w),
-                        material,
-                        env,
-                        local,
-                    );
-                }
+        // A triangle of one group apart from the loop (most are): in the
+        // loop, the compiler splats the triangle's planes and corners ahead
+        // of it and spills them to the stack, for every triangle.
+        let group = Group { resolved, material, grouped, end, column, row };
+        if end - first[r] as usize <= LANES {
+            group.shade(first[r] as usize, &mut batch, env, local);
+        } else {
+            for start in (first[r] as usize..end).step_by(LANES) {
+                group.shade(start, &mut batch, env, local);
             }
         }
     }
