@@ -48,8 +48,11 @@ pub(crate) struct SlabPool(Mutex<Pool>);
 #[derive(Default)]
 struct Pool {
     regions: Vec<Region>,
-    /// Slabs handed out of the last region.
-    used: usize,
+    /// Per worker, the region it takes fresh slabs from and how many it has
+    /// taken: each worker faults in pages of its own region, so that the
+    /// workers do not wait on each other's page-table locks (in the first
+    /// frame, a third of the setup was spent backing fresh pages).
+    current: Vec<Option<(usize, usize)>>,
     /// Slabs given back, to hand out again (holding old records).
     free: Vec<NonNull<SlabMemory>>,
 }
@@ -66,15 +69,20 @@ impl SlabPool {
             if let Some(slab) = pool.free.pop() {
                 return slab;
             }
-            if pool.regions.is_empty() || pool.used == REGION_SLABS {
-                pool.regions.push(Region::new());
-                pool.used = 0;
+            let worker = rayon::current_thread_index().unwrap_or(0);
+            if pool.current.len() <= worker {
+                pool.current.resize(worker + 1, None);
             }
-            let base = pool.regions.last().expect("a region").base;
-            pool.used += 1;
-            // SAFETY: `used - 1 < REGION_SLABS`: the slab lies within the
-            // region.
-            unsafe { base.add(pool.used - 1) }
+            let (region, used) = match pool.current[worker] {
+                Some((region, used)) if used < REGION_SLABS => (region, used),
+                _ => {
+                    pool.regions.push(Region::new());
+                    (pool.regions.len() - 1, 0)
+                }
+            };
+            pool.current[worker] = Some((region, used + 1));
+            // SAFETY: `used < REGION_SLABS`: the slab lies within the region.
+            unsafe { pool.regions[region].base.add(used) }
         };
         // Faulted in and zeroed outside the lock (the other workers take
         // slabs meanwhile): no one else holds it, and zeroed it holds valid
@@ -229,5 +237,34 @@ mod tests {
         b.grow();
         assert!(seen.contains(&(b.get(0) as *const _)), "a slab given back");
         assert_eq!(pool.0.lock().unwrap().regions.len(), 2);
+    }
+
+    /// Workers taking slabs at once get distinct ones, each from regions
+    /// of its own.
+    #[test]
+    fn workers_take_from_regions_of_their_own() {
+        let pool = Arc::new(SlabPool::default());
+        let workers = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let held: Vec<Slabs> = workers.broadcast(|_| {
+            let mut slabs = Slabs::new(pool.clone());
+            for _ in 0..REGION_SLABS + 5 {
+                slabs.grow();
+            }
+            slabs
+        });
+        let taken: Vec<(usize, Vec<usize>)> = held
+            .iter()
+            .enumerate()
+            .map(|(w, slabs)| (w, (0..slabs.len()).map(|s| slabs.get(s) as *const SlabMemory as usize).collect()))
+            .collect();
+        let regions: Vec<usize> = pool.0.lock().unwrap().regions.iter().map(|r| r.base.as_ptr() as usize).collect();
+        assert_eq!(regions.len(), 4, "two regions per worker");
+        let region_of = |a: usize| regions.iter().position(|&r| (r..r + REGION_BYTES).contains(&a)).unwrap();
+        let mut all: Vec<usize> = taken.iter().flat_map(|(_, a)| a.iter().copied()).collect();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), 2 * (REGION_SLABS + 5), "distinct slabs");
+        let mine = |w: usize| taken[w].1.iter().map(|&a| region_of(a)).collect::<std::collections::BTreeSet<_>>();
+        assert!(mine(0).is_disjoint(&mine(1)), "{:?} {:?}", mine(0), mine(1));
     }
 }
