@@ -304,7 +304,12 @@ impl<'a> Batch<'a> {
     }
 
     /// Lights the batch's lanes and writes the first `count`.
-    #[inline(always)]
+    ///
+    /// Not inlined in debug builds: there each inlined copy of the lighting
+    /// keeps every temporary in a stack slot of its own, and the shading
+    /// kernel's frame outgrew a thread's 2 MiB stack.
+    #[cfg_attr(debug_assertions, inline(never))]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
         // No closures here: they would not inherit the kernel's target features.
         let mut same = true;
