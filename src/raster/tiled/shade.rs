@@ -120,18 +120,25 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
             remap[(v as usize).min(drawn)] += 1;
         }
     }
-    shade.order.clear();
-    shade.first.clear();
-    shade.first.push(0);
-    let mut end = 0;
+    // Written at a count kept in a register, into lists sized for every
+    // drawn triangle: pushed to, their lengths went through memory.
+    let (order, first) = (&mut shade.order, &mut shade.first);
+    order.clear();
+    order.resize(drawn, 0);
+    first.clear();
+    first.resize(drawn + 1, 0);
+    let (mut visible, mut end) = (0, 0);
     for (d, slot) in remap[..drawn].iter_mut().enumerate() {
         if *slot != 0 {
             end += *slot;
-            *slot = shade.order.len() as u32;
-            shade.order.push(d as u32);
-            shade.first.push(end);
+            *slot = visible as u32;
+            order[visible] = d as u32;
+            first[visible + 1] = end;
+            visible += 1;
         }
     }
+    order.truncate(visible);
+    first.truncate(visible + 1);
 }
 
 /// Whether some triangle covers a sample of the run: the runs that none
