@@ -369,7 +369,7 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
                 Outcome::Dropped => {}
                 Outcome::Kept => {
                     let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
-                    let key = ShadingKey::new(g.triangles[t], g.triangle_materials[t], set.front(i), inv_w);
+                    let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
                     chunk.append(grid, stream, &set.raster(i), &key);
                 }
                 Outcome::Scalar => set_up_one(chunk, obj, t, grid, clip_from_world, stream),
