@@ -6,8 +6,11 @@ use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
 use crate::wide::{F32s, F32x8, I32x8, LANES, M32x8, kernel, prefetch};
 
-/// How many records ahead rasterization prefetches.
-const AHEAD: usize = 8;
+/// How many records ahead rasterization prefetches: the first read of a
+/// record still waited on memory at 8 once the per-record work had shrunk
+/// (dragon, one thread: rasterization 11.1-11.4 -> 10.5-10.8 ms at 12, the
+/// shading after it 0-0.3 ms slower; 16 gave no more).
+const AHEAD: usize = 12;
 
 /// No triangle covers the sample.
 pub(super) const NONE: u32 = u32::MAX;
