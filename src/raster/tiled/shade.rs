@@ -238,12 +238,14 @@ fn resolve<const AVX2: bool>(job: &TileJob, order: &[u32], i: usize) -> Resolved
 
 /// Samples waiting to be lit together, with normals not yet normalized,
 /// kept lane by lane in the layout the lighting reads, appended eight
-/// lanes at a time (one triangle's samples). Thirty-two are lit at a
-/// time: each operation of the lighting equation then covers four vectors
+/// lanes at a time (one triangle's samples). Sixty-four are lit at a
+/// time: each operation of the lighting equation then covers eight vectors
 /// of eight, independent of each other, which the processor overlaps
-/// (measured on the dragon's shading, one thread: 8 lanes 48.4 ms, 16
-/// lanes 43.9, 32 lanes 38.7, 64 lanes 37.9; the bunny, whose tiles end in
-/// more part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
+/// (measured on the dragon's shading, one thread, in the second session: 8
+/// lanes 48.4 ms, 16 lanes 43.9, 32 lanes 38.7, 64 lanes 37.9, when the
+/// bunny's frame, whose tiles end in more part-filled batches, was 2.12 ms
+/// at 16 lanes, 2.18 at 32, 2.24 at 64; in the eighth, 32 → 64 lanes:
+/// dragon shading 18.3 → 18.1 and 18.7 → 18.3 ms, the bunny unchanged).
 struct Batch<'a> {
     count: usize,
     /// Eight lanes more than a batch: a triangle's samples are appended
@@ -255,7 +257,7 @@ struct Batch<'a> {
 }
 
 /// Samples lit at once.
-const BATCH: usize = 4 * LANES;
+const BATCH: usize = 8 * LANES;
 
 impl<'a> Batch<'a> {
     /// Appends the first `count` of eight samples of one material.
