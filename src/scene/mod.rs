@@ -1,7 +1,7 @@
 //! The scene file (TOML, `../shared/spec/scene-format.md` in the project's
 //! history; see docs/SCENE.md): parsed into serde structs that keep every
-//! value's position ([`raw`]), then validated into the types below
-//! ([`validate`]), so that every error names the file, line and key.
+//! value's position (`raw`), then validated into the types below
+//! (`validate`), so that every error names the file, line and key.
 
 mod camera;
 mod error;

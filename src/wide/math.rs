@@ -72,7 +72,7 @@ pub fn pow0<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
     positive.select(r, at_zero)
 }
 
-/// One lane of [`pow0`], for scalar callers and for tests.
+/// One lane of `pow0`, for scalar callers and for tests.
 pub fn pow0_scalar(x: f32, e: f32) -> f32 {
     pow0(F32x8::splat(x), F32x8::splat(e)).0[0]
 }

@@ -2,19 +2,19 @@
 //!
 //! 1. **Vertex stage**, once per vertex, in parallel: window coordinates
 //!    and clip outcodes; Gouraud colors, thirty-two vertices at a time.
-//! 2. **Setup and binning** ([`bin`]), in parallel over fixed chunks of
+//! 2. **Setup and binning** (`bin`), in parallel over fixed chunks of
 //!    triangles: cull, drop triangles that cover no pixel centre, clip the
 //!    few that need it, and append each survivor to the bins of the 64×64
 //!    tiles its bounds touch. Chunks are fixed, not per thread, so the bins
 //!    are the same whatever the thread count.
-//! 3. **Rasterization** ([`tile`]), in parallel over bands of tiles, each
+//! 3. **Rasterization** (`tile`), in parallel over bands of tiles, each
 //!    tile owned by one worker: the tile's triangles, in draw order, update
 //!    a tile-local depth buffer and a visibility buffer that records which
 //!    triangle won each sample. Coverage, depth and barycentrics come from
 //!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
 //!    methods as the reference rasterizer, so the two agree exactly.
-//! 4. **Shading** ([`shade`]), per tile, once per visible sample, the
-//!    lighting equation on thirty-two samples at a time, into a tile buffer
+//! 4. **Shading** (`shade`), per tile, once per visible sample, the
+//!    lighting equation on sixty-four samples at a time, into a tile buffer
 //!    streamed out to the framebuffer.
 //!
 //! Why deferred: the workloads this is built for are setup-bound (a few

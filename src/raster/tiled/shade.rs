@@ -1,5 +1,5 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
-//! equation on thirty-two samples at a time; every other sample gets the
+//! equation on sixty-four samples at a time; every other sample gets the
 //! background, so the framebuffer needs no clearing pass.
 //!
 //! First the drawn triangles that some sample of the tile still shows are
