@@ -529,6 +529,26 @@ fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangl
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::XorShift;
+
+    /// A tile's buffers holding earlier triangles' random depths and
+    /// winners, and a copy of them.
+    fn random_tiles(rng: &mut XorShift) -> (Scratch, Scratch) {
+        let mut scratch = Scratch::default();
+        for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
+            (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
+        }
+        let twin = Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
+        (scratch, twin)
+    }
+
+    /// The portable form and its twin left the same depths, bit for bit,
+    /// and winners, and reported the same win.
+    fn assert_same_tiles(portable: &Scratch, twin: &Scratch, won: [bool; 2], what: &dyn std::fmt::Debug) {
+        assert_eq!(won[0], won[1], "{what:?}");
+        assert!(portable.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()), "{what:?}");
+        assert_eq!(portable.visible, twin.visible, "{what:?}");
+    }
 
     /// A narrow triangle's lanes set up in AVX2 have the same bits as the
     /// portable setup, within and across the tile's edges.
@@ -540,7 +560,7 @@ mod tests {
                 (r.e, r.step, r.in_columns, r.block_row, r.row, r.z_row.0.map(f32::to_bits), r.dzdy.to_bits())
             };
             let places = |r: &NarrowRows| (r.rows, r.first, r.id);
-            let mut rng = crate::test_rng::XorShift(0x05ee_d0fa_11e5);
+            let mut rng = XorShift(0x05ee_d0fa_11e5);
             let lanes = Lanes::new();
             let t = TileRect { index: 0, x0: 128, y0: 64, x1: 192, y1: 128 };
             let mut checked = 0;
@@ -583,15 +603,12 @@ mod tests {
     fn small_rows_have_the_same_bits_in_avx2() {
         #[cfg(target_arch = "x86_64")]
         if crate::wide::has_avx2() {
-            let mut rng = crate::test_rng::XorShift(0x1357_9bdf_2468_ace0);
+            let mut rng = XorShift(0x1357_9bdf_2468_ace0);
             let lanes = Lanes::new();
             let t = TileRect { index: 0, x0: 64, y0: 128, x1: 128, y1: 192 };
             let (mut wins, mut losses) = (0, 0);
             for round in 0..3000 {
-                let mut scratch = Scratch::default();
-                for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
-                    (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
-                }
+                let (mut scratch, mut twin) = random_tiles(&mut rng);
                 let mut below = |range: i32| rng.below(range);
                 let (x0, y0) = (t.x0 - 20 + below(100), t.y0 - 10 + below(80));
                 let mut value = |range: i32| below(2 * range) - range;
@@ -609,16 +626,9 @@ mod tests {
                         dzdy: value(1000) as f32 * 1e-5,
                     },
                 };
-                let mut twin =
-                    Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
                 let won = rasterize_small::<false>(&mut scratch, &s, t, 99, &lanes);
                 let twin_won = rasterize_small::<true>(&mut twin, &s, t, 99, &lanes);
-                assert_eq!(won, twin_won, "round {round}: {s:?}");
-                assert!(
-                    scratch.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()),
-                    "round {round}: {s:?}"
-                );
-                assert_eq!(scratch.visible, twin.visible, "round {round}: {s:?}");
+                assert_same_tiles(&scratch, &twin, [won, twin_won], &(round, s));
                 if won { wins += 1 } else { losses += 1 }
             }
             assert!(wins > 1000 && losses > 200, "{wins} wins, {losses} losses");
@@ -631,18 +641,14 @@ mod tests {
     fn narrow_rows_have_the_same_bits_in_avx2() {
         #[cfg(target_arch = "x86_64")]
         if crate::wide::has_avx2() {
-            let mut rng = crate::test_rng::XorShift(0x0bad_5eed_1234_5678);
+            let mut rng = XorShift(0x0bad_5eed_1234_5678);
             let lanes = Lanes::new();
             let (mut wins, mut losses) = (0, 0);
             for round in 0..3000 {
-                let mut scratch = Scratch::default();
-                // Earlier triangles' depths and winners in the tile.
-                for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
-                    (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
-                }
+                let (mut scratch, mut twin) = random_tiles(&mut rng);
                 let mut lane = || I32x8(std::array::from_fn(|_| rng.below(4000) - 2000));
                 let (e, step) = ([lane(), lane(), lane()], [lane(), lane(), lane()]);
-                let mut rng = crate::test_rng::XorShift(round as u64 * 7919 + 1);
+                let mut rng = XorShift(round as u64 * 7919 + 1);
                 let (x, y0) = (rng.below(TILE as i32 - 3), rng.below(TILE as i32 - 8));
                 let y1 = y0 + rng.below(7);
                 let width = rng.below(4);
@@ -658,17 +664,10 @@ mod tests {
                     first: y0 as usize * TILE + x as usize,
                     id: 99,
                 };
-                let mut twin =
-                    Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
                 let won = narrow_rows(&mut scratch, &rows);
                 // SAFETY: the CPU has AVX2 (checked above).
                 let twin_won = unsafe { narrow_rows_avx2(&mut twin, &rows) };
-                assert_eq!(won, twin_won, "round {round}");
-                assert!(
-                    scratch.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()),
-                    "round {round}"
-                );
-                assert_eq!(scratch.visible, twin.visible, "round {round}");
+                assert_same_tiles(&scratch, &twin, [won, twin_won], &round);
                 if won { wins += 1 } else { losses += 1 }
             }
             assert!(wins > 500 && losses > 200, "{wins} wins, {losses} losses");
