@@ -381,7 +381,8 @@ struct Group<'r, 'a> {
     /// The tile's grouped samples; this triangle's end at `end`.
     grouped: &'r [u16],
     end: usize,
-    /// The tile's first column and row from the triangle's bounds' first.
+    /// The tile's first column and row, counted from the first pixel of the
+    /// triangle's bounds.
     column: i32,
     row: i32,
 }
