@@ -183,6 +183,12 @@ impl Footprint {
     /// no pixel centre of the viewport.
     #[inline(always)]
     pub fn new(win: &[WinVertex; 3], width: u32, height: u32) -> Option<Footprint> {
+        // A corner at or next to the clip-space origin (w = 0, or 1/w
+        // overflowing), which clipping passes, has no window position: its
+        // triangle is not drawn.
+        if win.iter().any(|w| !w.inv_w.is_finite() || !w.z.is_finite()) {
+            return None;
+        }
         let mut p = win.map(|w| [i64::from(w.x), i64::from(w.y)]);
         let mut area = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
         if area == 0 {
@@ -372,5 +378,18 @@ mod tests {
     fn degenerate_and_offscreen_are_dropped() {
         assert!(setup([at(1.0, 1.0), at(5.0, 5.0), at(9.0, 9.0)], 16, 16, false).is_none());
         assert!(setup([at(20.0, 1.0), at(30.0, 1.0), at(20.0, 9.0)], 16, 16, false).is_none());
+    }
+
+    /// A corner without a window position (1/w infinite, depth NaN) drops
+    /// its triangle, which otherwise covers the viewport.
+    #[test]
+    fn corners_without_a_window_position_are_dropped() {
+        let corners = [at(1.0, 1.0), at(1.0, 9.0), at(9.0, 1.0)];
+        let win = |c: [ClipVertex; 3]| c.map(|c| WinVertex::new(c.clip, 16, 16));
+        assert!(Footprint::new(&win(corners), 16, 16).is_some());
+        let mut eye = corners;
+        eye[1].clip = Vec4::ZERO;
+        assert!(Footprint::new(&win(eye), 16, 16).is_none(), "{:?}", win(eye));
+        assert!(setup(eye, 16, 16, true).is_none());
     }
 }
