@@ -34,21 +34,11 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
 }
 
 /// Bits of [`WindowVertex::outside`]: one per clip plane the vertex is
-/// outside of (near, far, the four guard-band planes), one for a
-/// non-finite position, and one for the clip-space origin. The planes are
-/// those of [`super::clip`], tested the same way, so a triangle whose three
-/// vertices are all inside is exactly a triangle that clipping would pass
-/// through untouched.
+/// outside of (near, far, the four guard-band planes), and one for a
+/// non-finite position. The planes are those of [`super::clip`], tested the
+/// same way, so a triangle whose three vertices are all inside is exactly a
+/// triangle that clipping would pass through untouched.
 pub const OUTSIDE_NAN: u8 = 1 << 6;
-
-/// [`WindowVertex::outside`]'s bit for a vertex inside every plane whose w
-/// is 0, or so small that 1/w overflows: only at or next to the clip-space
-/// origin, for instance at the eye with a near plane so close that its
-/// depth rounds to 0. It has no window position, so its triangles take the
-/// scalar setup, which drops them as the reference path does, instead of
-/// the eight-lane setup (which took such a triangle's non-finite corners
-/// for a record it could not read back: a fuzzing find).
-pub const AT_EYE: u8 = 1 << 7;
 
 /// A vertex ready for triangle setup, with its clip outcode.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,9 +60,6 @@ fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> Windo
         if plane.eq.dot(c) < 0.0 {
             outside |= 1 << k;
         }
-    }
-    if outside == 0 && !(1.0 / c.w).is_finite() {
-        outside = AT_EYE;
     }
     let win = if outside == 0 { WinVertex::new(c, width, height) } else { HIDDEN };
     WindowVertex { win, outside }
@@ -193,17 +180,15 @@ fn window_lanes(p: &Vec3x8, view: &Viewport) -> WindowLanes {
             outside[i] |= behind.0[i] & (1 << k);
         }
     }
-    let inv_w = F32x8::ONE / c[3];
-    let projected = inv_w.finite();
     let mut inside = [0u32; LANES];
     for i in 0..LANES {
         outside[i] = if finite.0[i] != 0 { outside[i] } else { u32::from(OUTSIDE_NAN) };
-        outside[i] = if outside[i] == 0 && projected.0[i] == 0 { u32::from(AT_EYE) } else { outside[i] };
         inside[i] = if outside[i] == 0 { u32::MAX } else { 0 };
     }
     let inside = M32s(inside);
     // WinVertex::new, on the lanes inside every plane (the others are HIDDEN).
     let (hw, hh) = (view.width as f32 * 0.5, view.height as f32 * 0.5);
+    let inv_w = F32x8::ONE / c[3];
     let x = (c[0] * inv_w) * hw + F32x8::splat(hw);
     let y = (-(c[1] * inv_w)) * hh + F32x8::splat(hh);
     let z = (c[2] * inv_w) * 0.5 + F32x8::splat(0.5);
@@ -410,12 +395,5 @@ mod tests {
             })
             .collect();
         assert!(kinds.len() > 8 && kinds.contains(&0) && kinds.contains(&OUTSIDE_NAN), "{kinds:?}");
-        // At the clip-space origin, and where 1/w overflows: inside every
-        // plane, but with no window position.
-        let planes = super::super::clip::planes((64, 64));
-        for c in [Vec4::ZERO, Vec4::new(1e-40, 0.0, -1e-40, 1e-39)] {
-            assert_eq!(window_vertex(c, &planes, 64, 64).outside, AT_EYE, "{c:?}");
-        }
-        assert_eq!(window_vertex(Vec4::new(0.0, 0.0, 0.0, 1e-30), &planes, 64, 64).outside, 0);
     }
 }

@@ -168,9 +168,14 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         (F64x8::from_i32(step_x[1]) * dz[0] + F64x8::from_i32(step_x[2]) * dz[1]).to_f32(),
         (F64x8::from_i32(step_y[1]) * dz[0] + F64x8::from_i32(step_y[2]) * dz[1]).to_f32(),
     ];
+    // A corner whose depth is not finite (its 1/w is not: at or next to the
+    // clip-space origin, which is inside every clip plane) has no window
+    // position: the scalar setup drops its triangle, as the reference path
+    // does.
+    let projected = F32s(c.z[0]).finite() & F32s(c.z[1]).finite() & F32s(c.z[2]).finite();
     Setup {
         kept: keep,
-        scalar: !(M32x8::from_bools(c.valid) & small),
+        scalar: !(M32x8::from_bools(c.valid) & small & projected),
         front,
         bounds: [x0, y0, x1, y1],
         e: [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]],
@@ -186,6 +191,26 @@ mod tests {
     use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
     use crate::raster::tiled::triangle::record;
     use glam::Vec3;
+
+    /// A corner without a window position (non-finite depth) sends its
+    /// lane to the scalar setup, which drops it; the other lanes are kept.
+    #[test]
+    fn corners_without_a_window_position_go_to_the_scalar_setup() {
+        let mut c = Corners::default();
+        for i in 0..LANES {
+            let x0 = 256 * (1 + 4 * i as i32);
+            for (k, (dx, dy)) in [(0, 0), (0, 3 * 256), (3 * 256, 0)].into_iter().enumerate() {
+                (c.x[k][i], c.y[k][i], c.z[k][i]) = (x0 + dx, 256 + dy, 0.5);
+            }
+            c.valid[i] = true;
+        }
+        (c.z[1][2], c.z[0][5]) = (f32::NAN, f32::INFINITY);
+        let lanes = set_up(&c, 64, 16, Cull::None);
+        for i in 0..LANES {
+            let want = if i == 2 || i == 5 { Outcome::Scalar } else { Outcome::Kept };
+            assert_eq!(lanes.outcome(i), want, "lane {i}");
+        }
+    }
 
     /// The eight-lane setup keeps exactly the triangles the scalar setup
     /// keeps, with the same records, bit for bit.
