@@ -252,19 +252,18 @@ mod tests {
             }
             slabs
         });
-        let taken: Vec<(usize, Vec<usize>)> = held
+        let taken: Vec<Vec<usize>> = held
             .iter()
-            .enumerate()
-            .map(|(w, slabs)| (w, (0..slabs.len()).map(|s| slabs.get(s) as *const SlabMemory as usize).collect()))
+            .map(|slabs| (0..slabs.len()).map(|s| slabs.get(s) as *const SlabMemory as usize).collect())
             .collect();
         let regions: Vec<usize> = pool.0.lock().unwrap().regions.iter().map(|r| r.base.as_ptr() as usize).collect();
         assert_eq!(regions.len(), 4, "two regions per worker");
         let region_of = |a: usize| regions.iter().position(|&r| (r..r + REGION_BYTES).contains(&a)).unwrap();
-        let mut all: Vec<usize> = taken.iter().flat_map(|(_, a)| a.iter().copied()).collect();
+        let mut all: Vec<usize> = taken.iter().flatten().copied().collect();
         all.sort();
         all.dedup();
         assert_eq!(all.len(), 2 * (REGION_SLABS + 5), "distinct slabs");
-        let mine = |w: usize| taken[w].1.iter().map(|&a| region_of(a)).collect::<std::collections::BTreeSet<_>>();
+        let mine = |w: usize| taken[w].iter().map(|&a| region_of(a)).collect::<std::collections::BTreeSet<_>>();
         assert!(mine(0).is_disjoint(&mine(1)), "{:?} {:?}", mine(0), mine(1));
     }
 }
