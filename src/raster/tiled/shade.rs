@@ -14,7 +14,7 @@
 
 use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
-use super::triangle::{Planes, ShadingKey, weights};
+use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
@@ -152,25 +152,41 @@ fn covered(run: &[u32]) -> bool {
     all != NONE
 }
 
-/// The shading key of the `i`-th visible drawn triangle.
-#[inline(always)]
-fn key_of<'a>(job: &TileJob<'a>, order: &[u32], i: usize) -> (&'a ShadingKey, &'a ObjectVertices<'a>) {
-    let d = job.scratch.drawn[order[i] as usize];
-    let chunk = &job.chunks[d.chunk as usize];
-    (chunk.key(d.triangle as usize), &job.objects[chunk.object])
+/// A visible drawn triangle's records, looked up once: the prefetches a
+/// few triangles ahead and the resolve each read them (looked up from
+/// `order` each time, the chain of indices was ~45 instructions of the
+/// ~460 spent per visible triangle).
+struct Visible<'a> {
+    chunk: &'a Chunk,
+    raster: &'a RasterTriangle,
+    key: &'a ShadingKey,
 }
 
-/// Asks for what resolving the visible drawn triangles a few ahead of `i`
-/// reads, in two stages: the key, then (once it has arrived) its vertices'
+/// The records of the visible drawn triangles `order`, in order.
+#[inline(always)]
+fn visible_records<'a>(scratch: &Scratch, chunks: &'a [Chunk], order: &[u32]) -> Vec<Visible<'a>> {
+    let mut visible = Vec::with_capacity(order.len());
+    // No closures here: they would not inherit the kernel's target features.
+    for &d in order {
+        let d = scratch.drawn[d as usize];
+        let chunk = &chunks[d.chunk as usize];
+        let slot = d.triangle as usize;
+        visible.push(Visible { chunk, raster: chunk.raster(slot), key: chunk.key(slot) });
+    }
+    visible
+}
+
+/// Asks for what resolving the visible triangles a few ahead of `i` reads,
+/// in two stages: the key, then (once it has arrived) its vertices'
 /// attributes.
 #[inline(always)]
-fn prefetch_ahead(job: &TileJob, order: &[u32], i: usize) {
-    if i + 16 < order.len() {
-        prefetch(key_of(job, order, i + 16).0);
+fn prefetch_ahead(objects: &[ObjectVertices], visible: &[Visible], i: usize) {
+    if let Some(v) = visible.get(i + 16) {
+        prefetch(v.key);
     }
-    if i + 8 < order.len() {
-        let (key, obj) = key_of(job, order, i + 8);
-        for v in key.vertices {
+    if let Some(v) = visible.get(i + 8) {
+        let obj = &objects[v.chunk.object];
+        for v in v.key.vertices {
             if obj.geometry.shading == Shading::Gouraud {
                 prefetch(&obj.colors[v as usize]);
             } else {
@@ -181,14 +197,12 @@ fn prefetch_ahead(job: &TileJob, order: &[u32], i: usize) {
     }
 }
 
-/// Gathers what the `i`-th visible drawn triangle needs for shading, and
-/// rebuilds its interpolation weights. No closures here: they would not
-/// inherit the kernel's target features.
+/// Gathers what a visible drawn triangle needs for shading, and rebuilds
+/// its interpolation weights. No closures here: they would not inherit the
+/// kernel's target features.
 #[inline(always)]
-fn resolve<const AVX2: bool>(job: &TileJob, order: &[u32], i: usize) -> Resolved {
-    let d = job.scratch.drawn[order[i] as usize];
-    let chunk = &job.chunks[d.chunk as usize];
-    let (raster, tri) = (chunk.raster(d.triangle as usize), chunk.key(d.triangle as usize));
+fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
+    let Visible { chunk, raster, key: tri } = *visible;
     let obj = &job.objects[chunk.object];
     let g = obj.geometry;
     let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];
@@ -462,9 +476,10 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, co
     // samples, eight at a time. No closures here: they would not inherit
     // the kernel's target features.
     local.fill(background);
-    for r in 0..order.len() {
-        prefetch_ahead(job, order, r);
-        let resolved = &resolve::<AVX2>(job, order, r);
+    let visible = visible_records(scratch, job.chunks, order);
+    for (r, v) in visible.iter().enumerate() {
+        prefetch_ahead(objects, &visible, r);
+        let resolved = &resolve::<AVX2>(job, v);
         let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         // A triangle of one group apart from the loop (most are): in the
