@@ -33,27 +33,29 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
         .collect()
 }
 
-/// Bits of [`WindowVertex::outside`]: one per clip plane the vertex is
+/// Bits of a vertex's clip outcode: one per clip plane the vertex is
 /// outside of (near, far, the four guard-band planes), and one for a
 /// non-finite position. The planes are those of [`super::clip`], tested the
 /// same way, so a triangle whose three vertices are all inside is exactly a
 /// triangle that clipping would pass through untouched.
 pub const OUTSIDE_NAN: u8 = 1 << 6;
 
-/// A vertex ready for triangle setup, with its clip outcode.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WindowVertex {
-    pub win: WinVertex,
-    pub outside: u8,
-}
+/// The window position of a vertex outside some clip plane: it has none
+/// (its triangles go to clipping), and its `x` says so, so that the fast
+/// setup needs no outcodes. Inside every plane `x` is within the guard
+/// band's 2^25 fixed-point units of the viewport (or, for a vertex next to
+/// the clip-space origin, whatever 1/w's overflow makes it, which the setup
+/// drops), never `i32::MIN` in practice; one that were would only be sent
+/// to the scalar setup, which reads the outcodes.
+pub const NO_POSITION: WinVertex = WinVertex { x: i32::MIN, y: 0, z: 0.0, inv_w: 0.0 };
 
 /// A vertex's window position and outcode, from its clip-space position,
 /// one at a time: the definition the test holds [`window_vertices`] to.
 /// `planes` are [`super::clip::planes`] for the viewport.
 #[cfg(test)]
-fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> WindowVertex {
+fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> (WinVertex, u8) {
     if !c.is_finite() {
-        return WindowVertex { win: HIDDEN, outside: OUTSIDE_NAN };
+        return (NO_POSITION, OUTSIDE_NAN);
     }
     let mut outside = 0;
     for (k, plane) in planes.iter().enumerate() {
@@ -61,39 +63,44 @@ fn window_vertex(c: Vec4, planes: &[Plane; 6], width: u32, height: u32) -> Windo
             outside |= 1 << k;
         }
     }
-    let win = if outside == 0 { WinVertex::new(c, width, height) } else { HIDDEN };
-    WindowVertex { win, outside }
+    let win = if outside == 0 { WinVertex::new(c, width, height) } else { NO_POSITION };
+    (win, outside)
 }
-
-/// The window position given to a vertex outside a clip plane: never used,
-/// since such a vertex's triangles go to clipping.
-const HIDDEN: WinVertex = WinVertex { x: 0, y: 0, z: 0.0, inv_w: 0.0 };
 
 /// Vertices per parallel task of [`window_vertices`].
 const WINDOW_TASK: usize = 4096;
 
 /// Each vertex's window position and outcode, from its world position:
 /// the vertex stage of the fast path, in parallel, eight vertices at a
-/// time, into `out` (reusing its memory). Bit for bit `window_vertex` of
-/// `clip_from_world * p` (a test checks it).
+/// time, into `window` and `outcodes` (reusing their memory). Bit for bit
+/// `window_vertex` of `clip_from_world * p` (a test checks it). Apart, so
+/// that the setup gathers whole aligned 16-byte rows (with the outcode
+/// beside it, a 20-byte row straddled two cache lines one time in five).
 pub fn window_vertices(
     g: &ObjectGeometry,
     clip_from_world: Mat4,
     width: u32,
     height: u32,
-    out: &mut Vec<WindowVertex>,
+    window: &mut Vec<WinVertex>,
+    outcodes: &mut Vec<u8>,
 ) {
     let n = g.positions.len();
     let view = Viewport::new(clip_from_world, width, height);
-    out.clear();
-    out.reserve(n);
-    out.spare_capacity_mut()[..n]
+    window.clear();
+    window.reserve(n);
+    outcodes.clear();
+    outcodes.reserve(n);
+    window.spare_capacity_mut()[..n]
         .par_chunks_mut(WINDOW_TASK)
+        .zip(outcodes.spare_capacity_mut()[..n].par_chunks_mut(WINDOW_TASK))
         .zip(g.positions.par_chunks(WINDOW_TASK))
-        .for_each(|(out, positions)| window_task(positions, &view, out));
-    // SAFETY: the tasks' chunks cover the first `n` slots, and
-    // `window_task` writes every slot of its chunk.
-    unsafe { out.set_len(n) };
+        .for_each(|((window, outcodes), positions)| window_task(positions, &view, window, outcodes));
+    // SAFETY: the tasks' chunks cover the first `n` slots of both, and
+    // `window_task` writes every slot of its chunks.
+    unsafe {
+        window.set_len(n);
+        outcodes.set_len(n);
+    }
 }
 
 /// What the vertex stage transforms with. (The matrix and the planes as
@@ -115,9 +122,15 @@ impl Viewport {
 }
 
 kernel! {
-    /// Writes the window vertex of each of `positions` into `out` (as long).
+    /// Writes the window vertex and outcode of each of `positions` into
+    /// `window` and `outcodes` (as long).
     #[allow(clippy::needless_range_loop)]
-    fn window_task(positions: &[Vec3], view: &Viewport, out: &mut [MaybeUninit<WindowVertex>]) {
+    fn window_task(
+        positions: &[Vec3],
+        view: &Viewport,
+        window: &mut [MaybeUninit<WinVertex>],
+        outcodes: &mut [MaybeUninit<u8>],
+    ) {
         // The lanes go through memory on both sides (the positions in lane
         // order, as the setup's corners do; the results behind `black_box`,
         // a boundary the optimizer does not look across): otherwise the
@@ -126,7 +139,8 @@ kernel! {
         // vertices, instead of eight vertices at once (vertex stage of the
         // dragon, one thread: 5.0 ms against 3.1).
         let mut lanes = Vec3x8::splat(Vec3::ZERO);
-        for (p, out) in positions.chunks(LANES).zip(out.chunks_mut(LANES)) {
+        let rows = window.chunks_mut(LANES).zip(outcodes.chunks_mut(LANES));
+        for (p, (window, outcodes)) in positions.chunks(LANES).zip(rows) {
             // Lanes past the end repeat the last vertex and are not written.
             for i in 0..LANES {
                 let v = p[i.min(p.len() - 1)];
@@ -143,10 +157,10 @@ kernel! {
                 words[3][i] = v.inv_w.0[i].to_bits();
             }
             let rows = transpose_8x4(words);
-            for (i, out) in out.iter_mut().enumerate() {
+            for (i, (win, outcode)) in window.iter_mut().zip(outcodes.iter_mut()).enumerate() {
                 let [x, y, z, inv_w] = rows[i];
-                let win = WinVertex { x: x as i32, y: y as i32, z: f32::from_bits(z), inv_w: f32::from_bits(inv_w) };
-                out.write(WindowVertex { win, outside: v.outside[i] as u8 });
+                win.write(WinVertex { x: x as i32, y: y as i32, z: f32::from_bits(z), inv_w: f32::from_bits(inv_w) });
+                outcode.write(v.outside[i] as u8);
             }
         }
     }
@@ -186,17 +200,18 @@ fn window_lanes(p: &Vec3x8, view: &Viewport) -> WindowLanes {
         inside[i] = if outside[i] == 0 { u32::MAX } else { 0 };
     }
     let inside = M32s(inside);
-    // WinVertex::new, on the lanes inside every plane (the others are HIDDEN).
+    // WinVertex::new, on the lanes inside every plane (the others have
+    // NO_POSITION).
     let (hw, hh) = (view.width as f32 * 0.5, view.height as f32 * 0.5);
     let inv_w = F32x8::ONE / c[3];
     let x = (c[0] * inv_w) * hw + F32x8::splat(hw);
     let y = (-(c[1] * inv_w)) * hh + F32x8::splat(hh);
     let z = (c[2] * inv_w) * 0.5 + F32x8::splat(0.5);
     WindowLanes {
-        x: inside.select_i32(fixed(x), I32x8::splat(HIDDEN.x)),
-        y: inside.select_i32(fixed(y), I32x8::splat(HIDDEN.y)),
-        z: inside.select(z, F32x8::splat(HIDDEN.z)),
-        inv_w: inside.select(inv_w, F32x8::splat(HIDDEN.inv_w)),
+        x: inside.select_i32(fixed(x), I32x8::splat(NO_POSITION.x)),
+        y: inside.select_i32(fixed(y), I32x8::splat(NO_POSITION.y)),
+        z: inside.select(z, F32x8::splat(NO_POSITION.z)),
+        inv_w: inside.select(inv_w, F32x8::splat(NO_POSITION.inv_w)),
         outside,
     }
 }
@@ -303,21 +318,26 @@ fn put_lanes<const N: usize>(v: &mut Vec3s<N>, q: usize, [x, y, z]: [[f32; LANES
 mod tests {
     use super::*;
 
-    /// The bits of a window vertex, so that NaNs compare too.
-    fn bits(v: &WindowVertex) -> [u32; 5] {
-        [v.win.x as u32, v.win.y as u32, v.win.z.to_bits(), v.win.inv_w.to_bits(), u32::from(v.outside)]
+    /// The bits of a window vertex and its outcode, so that NaNs compare
+    /// too.
+    fn bits((v, outside): (WinVertex, u8)) -> [u32; 5] {
+        [v.x as u32, v.y as u32, v.z.to_bits(), v.inv_w.to_bits(), u32::from(outside)]
     }
 
     fn lanes_and_scalar(positions: &[Vec3], clip_from_world: Mat4, (width, height): (u32, u32)) {
         let view = Viewport::new(clip_from_world, width, height);
         let planes = super::super::clip::planes((width, height));
-        let mut out = vec![MaybeUninit::uninit(); positions.len()];
-        window_task(positions, &view, &mut out);
-        for (p, got) in positions.iter().zip(&out) {
-            // SAFETY: window_task writes every slot.
-            let got = unsafe { got.assume_init() };
+        let mut window = vec![MaybeUninit::uninit(); positions.len()];
+        let mut outcodes = vec![MaybeUninit::uninit(); positions.len()];
+        window_task(positions, &view, &mut window, &mut outcodes);
+        for (p, got) in positions.iter().zip(window.iter().zip(&outcodes)) {
+            // SAFETY: window_task writes every slot of both.
+            let got = unsafe { (got.0.assume_init(), got.1.assume_init()) };
             let want = window_vertex(clip_from_world * p.extend(1.0), &planes, width, height);
-            assert_eq!(bits(&got), bits(&want), "{p}: {got:?} against {want:?}");
+            assert_eq!(bits(got), bits(want), "{p}: {got:?} against {want:?}");
+            if got.1 == 0 {
+                assert_ne!(got.0.x, NO_POSITION.x, "{p}: inside every plane, yet marked as having no position");
+            }
         }
     }
 
@@ -391,7 +411,7 @@ mod tests {
             .iter()
             .map(|p| {
                 let planes = super::super::clip::planes((640, 480));
-                window_vertex(proj * view * p.extend(1.0), &planes, 640, 480).outside
+                window_vertex(proj * view * p.extend(1.0), &planes, 640, 480).1
             })
             .collect();
         assert!(kinds.len() > 8 && kinds.contains(&0) && kinds.contains(&OUTSIDE_NAN), "{kinds:?}");

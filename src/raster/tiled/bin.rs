@@ -331,24 +331,13 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
         for (i, tri) in tris.iter_mut().enumerate() {
             *tri = g.triangles[group + i.min(count - 1)];
         }
-        let mut outside = [0u8; LANES];
         let mut inv_w = [[1f32; LANES]; 3];
         for k in 0..3 {
             let mut rows = [&obj.window[tris[0][k] as usize]; LANES];
             for i in 1..LANES {
                 rows[i] = &obj.window[tris[i][k] as usize];
             }
-            let wins = [
-                &rows[0].win,
-                &rows[1].win,
-                &rows[2].win,
-                &rows[3].win,
-                &rows[4].win,
-                &rows[5].win,
-                &rows[6].win,
-                &rows[7].win,
-            ];
-            let [x, y, z, w] = transpose_4x8(wins);
+            let [x, y, z, w] = transpose_4x8(rows);
             for i in 0..LANES {
                 corners.x[k][i] = x[i] as i32;
                 corners.y[k][i] = y[i] as i32;
@@ -356,12 +345,9 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
                 if perspective {
                     inv_w[k][i] = f32::from_bits(w[i]);
                 }
-                outside[i] |= rows[i].outside;
             }
         }
-        for i in 0..LANES {
-            corners.valid[i] = i < count && outside[i] == 0;
-        }
+        corners.count = count;
         let set = setup8::set_up(&corners, grid.width, grid.height, g.cull);
         for i in 0..count {
             let t = group + i;
@@ -390,13 +376,12 @@ fn set_up_one(chunk: &mut Chunk, obj: &ObjectVertices, t: usize, grid: &Grid, cl
     let (w, h) = (grid.width, grid.height);
     let tri = g.triangles[t];
     let material = g.triangle_materials[t];
-    let v = tri.map(|i| obj.window[i as usize]);
-    let outside = [v[0].outside, v[1].outside, v[2].outside];
+    let outside = tri.map(|i| obj.outcodes[i as usize]);
     if outside[0] & outside[1] & outside[2] != 0 {
         return;
     }
     if outside[0] | outside[1] | outside[2] == 0 {
-        let win = [v[0].win, v[1].win, v[2].win];
+        let win = tri.map(|i| obj.window[i as usize]);
         let Some(f) = Footprint::new(&win, w, h) else { return };
         if g.cull.culls(f.front) || !f.may_cover_a_centre() {
             return;

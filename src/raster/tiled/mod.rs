@@ -31,7 +31,8 @@ mod triangle;
 use crate::framebuffer::Framebuffer;
 use crate::lighting::{Color, Environment};
 use crate::pipeline::geometry::ObjectGeometry;
-use crate::pipeline::vertex::{self, WindowVertex};
+use crate::pipeline::setup::WinVertex;
+use crate::pipeline::vertex;
 use crate::scene::Shading;
 use glam::Mat4;
 use rayon::prelude::*;
@@ -50,7 +51,7 @@ pub struct Workspace {
     /// Where the chunks' bins take their memory.
     slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
-    vertices: Vec<(Vec<WindowVertex>, Vec<[Color; 2]>)>,
+    vertices: Vec<VertexBuffers>,
     pub stages: Stages,
 }
 
@@ -65,10 +66,16 @@ pub struct Stages {
     pub shading: Duration,
 }
 
+/// One object's vertex-stage output buffers, kept between frames.
+type VertexBuffers = (Vec<WinVertex>, Vec<u8>, Vec<[Color; 2]>);
+
 /// One object's output of the vertex stage.
 pub(crate) struct ObjectVertices<'a> {
     pub geometry: &'a ObjectGeometry,
-    pub window: Vec<WindowVertex>,
+    /// Window positions ([`vertex::NO_POSITION`] for a vertex outside some
+    /// clip plane) and clip outcodes.
+    pub window: Vec<WinVertex>,
+    pub outcodes: Vec<u8>,
     /// Gouraud only: each vertex lit with its normal and its negation.
     pub colors: Vec<[Color; 2]>,
 }
@@ -90,14 +97,14 @@ pub fn draw(
     let vertices: Vec<ObjectVertices> = objects
         .iter()
         .zip(buffers.drain(..))
-        .map(|(g, (mut window, mut colors))| {
-            vertex::window_vertices(g, clip_from_world, w, h, &mut window);
+        .map(|(g, (mut window, mut outcodes, mut colors))| {
+            vertex::window_vertices(g, clip_from_world, w, h, &mut window, &mut outcodes);
             if g.shading == Shading::Gouraud {
                 vertex::gouraud_colors_wide(g, env, &mut colors);
             } else {
                 colors.clear();
             }
-            ObjectVertices { geometry: g, window, colors }
+            ObjectVertices { geometry: g, window, outcodes, colors }
         })
         .collect();
     let vertex = start.elapsed();
@@ -131,7 +138,7 @@ pub fn draw(
         },
     );
     fb.workspace.0.chunks = chunks;
-    fb.workspace.0.vertices = vertices.into_iter().map(|v| (v.window, v.colors)).collect();
+    fb.workspace.0.vertices = vertices.into_iter().map(|v| (v.window, v.outcodes, v.colors)).collect();
     fb.workspace.0.stages = Stages {
         vertex,
         setup_and_binning,

@@ -15,6 +15,7 @@
 
 use super::triangle::{RasterTriangle, SMALL_EXTENT};
 use crate::pipeline::setup::{DepthPlane, ONE};
+use crate::pipeline::vertex::NO_POSITION;
 use crate::scene::Cull;
 use crate::wide::{F32s, F32x8, F64x8, I32x8, LANES, M32x8};
 
@@ -26,8 +27,10 @@ pub(super) struct Corners {
     pub x: [[i32; LANES]; 3],
     pub y: [[i32; LANES]; 3],
     pub z: [[f32; LANES]; 3],
-    /// Lanes that hold a triangle the fast setup may take.
-    pub valid: [bool; LANES],
+    /// The lanes that hold a triangle: the first `count`. Of those, the
+    /// fast setup takes the ones whose corners all have a window position
+    /// (see [`NO_POSITION`]).
+    pub count: usize,
 }
 
 /// What became of a lane.
@@ -118,7 +121,9 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
     let x1 = ((max_x - half) >> 8).min(I32x8::splat(width as i32 - 1));
     let y1 = ((max_y - half) >> 8).min(I32x8::splat(height as i32 - 1));
     let culled = front.select_mask(M32x8::splat(cull.culls(true)), M32x8::splat(cull.culls(false)));
-    let mut keep = M32x8::from_bools(c.valid) & area.non_zero() & !culled & !x1.lt(x0) & !y1.lt(y0);
+    let none = I32x8::splat(NO_POSITION.x);
+    let valid = I32x8::IOTA.lt(I32x8::splat(c.count as i32)) & !ax.eq(none) & !bx.eq(none) & !cx.eq(none);
+    let mut keep = valid & area.non_zero() & !culled & !x1.lt(x0) & !y1.lt(y0);
     let extent = I32x8::splat(SMALL_EXTENT as i32 + 1);
     let small = (max_x - min_x).lt(extent) & (max_y - min_y).lt(extent);
     // Edge k runs between the corners other than k; E at the centre of
@@ -175,7 +180,7 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
     let projected = F32s(c.z[0]).finite() & F32s(c.z[1]).finite() & F32s(c.z[2]).finite();
     Setup {
         kept: keep,
-        scalar: !(M32x8::from_bools(c.valid) & small & projected),
+        scalar: !(valid & small & projected),
         front,
         bounds: [x0, y0, x1, y1],
         e: [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]],
@@ -192,8 +197,10 @@ mod tests {
     use crate::raster::tiled::triangle::record;
     use glam::Vec3;
 
-    /// A corner without a window position (non-finite depth) sends its
-    /// lane to the scalar setup, which drops it; the other lanes are kept.
+    /// A corner without a window position (non-finite depth: next to the
+    /// clip-space origin; or marked [`NO_POSITION`]: outside a clip plane)
+    /// sends its lane to the scalar setup, which drops or clips it, as do
+    /// the lanes past `count`; the other lanes are kept.
     #[test]
     fn corners_without_a_window_position_go_to_the_scalar_setup() {
         let mut c = Corners::default();
@@ -202,12 +209,13 @@ mod tests {
             for (k, (dx, dy)) in [(0, 0), (0, 3 * 256), (3 * 256, 0)].into_iter().enumerate() {
                 (c.x[k][i], c.y[k][i], c.z[k][i]) = (x0 + dx, 256 + dy, 0.5);
             }
-            c.valid[i] = true;
         }
+        c.count = LANES - 1;
         (c.z[1][2], c.z[0][5]) = (f32::NAN, f32::INFINITY);
+        (c.x[2][1], c.x[0][4]) = (NO_POSITION.x, NO_POSITION.x);
         let lanes = set_up(&c, 64, 16, Cull::None);
         for i in 0..LANES {
-            let want = if i == 2 || i == 5 { Outcome::Scalar } else { Outcome::Kept };
+            let want = if [1, 2, 4, 5, 7].contains(&i) { Outcome::Scalar } else { Outcome::Kept };
             assert_eq!(lanes.outcome(i), want, "lane {i}");
         }
     }
@@ -235,8 +243,8 @@ mod tests {
                     v.z = rnd(1 << 20) as f32 / (1 << 20) as f32;
                     (c.x[k][i], c.y[k][i], c.z[k][i]) = (v.x, v.y, v.z);
                 }
-                c.valid[i] = true;
             }
+            c.count = LANES;
             let lanes = set_up(&c, width as u32, height as u32, cull);
             for (i, w) in win.iter().enumerate() {
                 let scalar = Footprint::new(w, width as u32, height as u32).filter(|f| {
