@@ -16,6 +16,20 @@ pub fn prefetch<T>(v: &T) {
     let _ = v;
 }
 
+/// Asks for the cache line holding `v[i]`, without checking `i`: a
+/// prefetch reads nothing and never faults, so an index past the end only
+/// asks for a line that is not used.
+#[inline(always)]
+pub fn prefetch_at<T>(v: &[T], i: usize) {
+    // SAFETY: as in `prefetch`; the address is computed, never dereferenced.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(v.as_ptr().wrapping_add(i).cast())
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (v, i);
+}
+
 /// Writes `value`, a record of whole aligned 16-byte blocks (a cache line
 /// or part of one), into `dst` with streaming stores: the line is not read
 /// first, and does not displace the cache (the fast path's bins are written

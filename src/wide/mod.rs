@@ -29,7 +29,7 @@ pub use f64::F64x8;
 pub use int::I32x8;
 pub use math::pow0_scalar;
 pub use memory::{
-    Plain, prefetch, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4, vec3_columns,
+    Plain, prefetch, prefetch_at, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4, vec3_columns,
     write_color_pairs,
 };
 pub use vec3::{Vec3s, Vec3x8};

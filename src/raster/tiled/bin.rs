@@ -7,7 +7,7 @@ use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::Interpolation;
-use crate::wide::{LANES, kernel, prefetch, stream_fence, stream_line, transpose_4x8};
+use crate::wide::{LANES, kernel, prefetch_at, stream_fence, stream_line, transpose_4x8};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -314,22 +314,31 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
     chunk.object = o;
     chunk.clear(grid.tiles());
     let mut corners = setup8::Corners::default();
+    let triangles = &g.triangles[range.clone()];
     let mut group = range.start;
     while group < range.end {
         let count = (range.end - group).min(LANES);
+        let at = group - range.start;
         // The vertices of the group after next, asked for now: the mesh's
-        // vertex order only roughly follows its triangle order.
-        for t in (group + 2 * LANES..range.end).take(LANES) {
-            for v in g.triangles[t] {
-                prefetch(&obj.window[v as usize]);
+        // vertex order only roughly follows its triangle order. (By
+        // address, unchecked: a prefetch never faults. Checked, the
+        // prefetches were a tenth of the setup's instructions.)
+        for tri in triangles.get(at + 2 * LANES..).unwrap_or_default().iter().take(LANES) {
+            for &v in tri {
+                prefetch_at(&obj.window, v as usize);
             }
         }
         // The group's corners into lanes (the last triangle repeated past
         // the chunk's end), each corner's eight vertices transposed in
         // registers.
         let mut tris = [[0u32; 3]; LANES];
-        for (i, tri) in tris.iter_mut().enumerate() {
-            *tri = g.triangles[group + i.min(count - 1)];
+        match triangles.get(at..at + LANES) {
+            Some(whole) => tris.copy_from_slice(whole),
+            None => {
+                for (i, tri) in tris.iter_mut().enumerate() {
+                    *tri = triangles[at + i.min(count - 1)];
+                }
+            }
         }
         let mut inv_w = [[1f32; LANES]; 3];
         for k in 0..3 {
