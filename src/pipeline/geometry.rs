@@ -58,6 +58,14 @@ impl ObjectGeometry {
     /// the world's origin keeps its f32 precision: lighting depends only on
     /// differences of positions, and the camera is moved by the same offset.
     pub fn new(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3) -> Self {
+        Self::placed(object, mesh, scene, origin, world_bounds(object, mesh))
+    }
+
+    /// [`ObjectGeometry::new`] with the object's [`world_bounds`] already
+    /// computed (the frame needs them first, for its origin and camera; a
+    /// second pass over the dragon's vertices cost ~5 ms of a one-frame
+    /// render).
+    pub(crate) fn placed(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3, bounds: (DVec3, DVec3)) -> Self {
         let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
         let needs_computed = file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
         let computed = if needs_computed {
@@ -124,7 +132,7 @@ impl ObjectGeometry {
             shading: object.shading,
             interpolation: object.interpolation,
             cull: object.cull,
-            bounds: world_bounds(object, mesh),
+            bounds,
         }
     }
 }

@@ -56,8 +56,12 @@ impl Frame {
         let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
         // Everything the f32 stages see is relative to the scene's centre.
         let origin = if ((lo + hi) / 2.0).is_finite() { (lo + hi) / 2.0 } else { DVec3::ZERO };
-        let objects: Vec<ObjectGeometry> =
-            scene.objects.iter().map(|o| ObjectGeometry::new(o, &meshes[&o.mesh], scene, origin)).collect();
+        let objects: Vec<ObjectGeometry> = scene
+            .objects
+            .iter()
+            .zip(bounds)
+            .map(|(o, bounds)| ObjectGeometry::placed(o, &meshes[&o.mesh], scene, origin, bounds))
+            .collect();
         let lights = if scene.lights.is_empty() {
             vec![Light::headlight(camera.forward.as_vec3())]
         } else {
