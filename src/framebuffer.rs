@@ -1,7 +1,10 @@
 //! The framebuffer (linear color and depth per sample) and its resolve to
 //! an 8-bit image: clamp, box filter, gamma, round to nearest.
 
-use crate::color::srgb_encode;
+mod encode;
+
+pub use encode::{Encoder, quantize};
+
 use crate::lighting::Color;
 use crate::scene::Gamma;
 use aligned_vec::{AVec, ConstAlign};
@@ -95,6 +98,7 @@ impl Framebuffer {
         let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
         let mut rgb = vec![0u8; w as usize * h as usize * 3];
         let scale = 1.0 / (s * s) as f64;
+        let encoder = Encoder::new(gamma);
         // Rows in parallel: each pixel depends on its own samples only.
         rgb.par_chunks_mut(w as usize * 3).enumerate().for_each(|(y, out)| {
             for (x, pixel) in out.chunks_exact_mut(3).enumerate() {
@@ -109,23 +113,12 @@ impl Framebuffer {
                     }
                 }
                 for (p, v) in pixel.iter_mut().zip(sum) {
-                    *p = quantize(v * scale, gamma);
+                    *p = encoder.encode(v * scale);
                 }
             }
         });
         Image { width: w, height: h, rgb }
     }
-}
-
-/// One channel in 0..1 to 8 bits.
-pub fn quantize(v: f64, gamma: Gamma) -> u8 {
-    let v = v.clamp(0.0, 1.0);
-    let v = match gamma {
-        Gamma::Linear => v,
-        Gamma::Srgb => srgb_encode(v),
-    };
-    // v is in 0..=1, so truncation is the floor (and needs no libm call).
-    (255.0 * v + 0.5) as u8
 }
 
 #[cfg(test)]
@@ -140,12 +133,5 @@ mod tests {
         let img = fb.resolve(2, Gamma::Linear);
         // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
         assert_eq!(img.rgb, vec![128, 128, 128]);
-    }
-
-    #[test]
-    fn srgb_encoding() {
-        assert_eq!(quantize(0.5, Gamma::Srgb), 188);
-        assert_eq!(quantize(0.0, Gamma::Srgb), 0);
-        assert_eq!(quantize(1.0, Gamma::Srgb), 255);
     }
 }
