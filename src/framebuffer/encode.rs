@@ -55,8 +55,18 @@ impl Encoder {
             // Cheaper than the search.
             return quantize(v, Gamma::Linear);
         }
-        // The count of steps at or below v: a binary search over the 255,
-        // in eight halvings (NaN is below all of them, and quantizes to 0).
+        let (t, k) = (self.steps, self.steps_at_or_below(v));
+        let near = |step: f64| (v - step).abs() <= GUARD;
+        if (k > 0 && near(t[k])) || (k < 255 && near(t[k + 1])) {
+            return quantize(v, self.gamma);
+        }
+        k as u8
+    }
+
+    /// How many steps lie at or below `v`: a binary search over the 255,
+    /// in eight halvings (NaN is below all of them, and quantizes to 0).
+    #[inline]
+    fn steps_at_or_below(&self, v: f64) -> usize {
         let t = self.steps;
         let mut k = 0;
         for half in [128, 64, 32, 16, 8, 4, 2, 1] {
@@ -64,11 +74,7 @@ impl Encoder {
                 k += half;
             }
         }
-        let near = |step: f64| (v - step).abs() <= GUARD;
-        if (k > 0 && near(t[k])) || (k < 255 && near(t[k + 1])) {
-            return quantize(v, self.gamma);
-        }
-        k as u8
+        k
     }
 }
 
@@ -115,6 +121,16 @@ mod tests {
         }
         v.extend([f64::NAN, -0.0, -1.0, 2.0, f64::INFINITY, f64::NEG_INFINITY, 1e-300, 1.0 - f64::EPSILON]);
         v
+    }
+
+    /// The search alone (no guard) counts the steps at or below a value.
+    #[test]
+    fn the_search_counts_the_steps_below() {
+        let encoder = Encoder::new(Gamma::Srgb);
+        for v in probes(Gamma::Srgb) {
+            let want = encoder.steps[1..].iter().filter(|&&step| step <= v).count();
+            assert_eq!(encoder.steps_at_or_below(v), want, "{v:e}");
+        }
     }
 
     #[test]
