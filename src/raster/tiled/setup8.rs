@@ -17,7 +17,7 @@ use super::triangle::{RasterTriangle, SMALL_EXTENT};
 use crate::pipeline::setup::{DepthPlane, ONE};
 use crate::pipeline::vertex::NO_POSITION;
 use crate::scene::Cull;
-use crate::wide::{F32s, F32x8, F64x8, I32x8, LANES, M32x8};
+use crate::wide::{F32s, F32x8, F64x8, I32x8, LANES, M32s, M32x8};
 
 const HALF: i32 = (ONE / 2) as i32;
 
@@ -95,6 +95,27 @@ impl Setup {
     }
 }
 
+/// The first `count` lanes (at most eight), from a table: compared with
+/// the lane indices, the vectorizer widened the count to 64 bits and packed
+/// the masks down again, ~30 instructions per group.
+#[inline(always)]
+fn first_lanes(count: usize) -> M32x8 {
+    const FIRST: [[u32; LANES]; LANES + 1] = {
+        let mut t = [[0; LANES]; LANES + 1];
+        let mut n = 0;
+        while n <= LANES {
+            let mut i = 0;
+            while i < n {
+                t[n][i] = u32::MAX;
+                i += 1;
+            }
+            n += 1;
+        }
+        t
+    };
+    M32s(FIRST[count.min(LANES)])
+}
+
 /// Sets up eight triangles (see the module's documentation). Each line is
 /// an operation on all eight lanes; no closures, which would not inherit a
 /// kernel's target features.
@@ -122,7 +143,7 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
     let y1 = ((max_y - half) >> 8).min(I32x8::splat(height as i32 - 1));
     let culled = front.select_mask(M32x8::splat(cull.culls(true)), M32x8::splat(cull.culls(false)));
     let none = I32x8::splat(NO_POSITION.x);
-    let valid = I32x8::IOTA.lt(I32x8::splat(c.count as i32)) & !ax.eq(none) & !bx.eq(none) & !cx.eq(none);
+    let valid = first_lanes(c.count) & !ax.eq(none) & !bx.eq(none) & !cx.eq(none);
     let mut keep = valid & area.non_zero() & !culled & !x1.lt(x0) & !y1.lt(y0);
     let extent = I32x8::splat(SMALL_EXTENT as i32 + 1);
     let small = (max_x - min_x).lt(extent) & (max_y - min_y).lt(extent);
