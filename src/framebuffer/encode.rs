@@ -20,7 +20,7 @@ pub fn quantize(v: f64, gamma: Gamma) -> u8 {
 
 /// [`quantize`] for many values of one gamma, byte for byte. For sRGB it
 /// looks the byte up among the 255 values where [`quantize`] steps up, and
-/// evaluates [`quantize`] itself only within [`GUARD`] of one: the curve's
+/// evaluates [`quantize`] itself only within `GUARD` (2^-30) of one: the curve's
 /// `powf` per channel was most of an sRGB image's resolve (the dragon at
 /// 1920×1080: 66–72 ms, against 16–18 ms for a linear one).
 #[derive(Clone, Copy)]
@@ -35,7 +35,7 @@ pub struct Encoder {
 /// about an ulp, so where the computed curve is not monotone (if anywhere),
 /// it is within a few ulps of a step; away from the steps, the byte is the
 /// count of steps below the value.
-pub const GUARD: f64 = 1.0 / (1u64 << 30) as f64;
+const GUARD: f64 = 1.0 / (1u64 << 30) as f64;
 
 impl Encoder {
     pub fn new(gamma: Gamma) -> Encoder {
