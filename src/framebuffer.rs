@@ -121,6 +121,15 @@ impl Framebuffer {
     }
 }
 
+/// One sample as a pixel of an image without supersampling: what
+/// [`Framebuffer::resolve`] makes of it with `samples = 1`, byte for byte
+/// (its sum of one clamped sample, times one, is the sample).
+#[inline]
+pub fn encode_sample(c: Color, encoder: &Encoder) -> [u8; 3] {
+    let c = c.clamp01();
+    [encoder.encode(f64::from(c.r)), encoder.encode(f64::from(c.g)), encoder.encode(f64::from(c.b))]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,7 +13,7 @@ use common::{folder, sphere_obj, square_obj};
 use lumina::framebuffer::Framebuffer;
 use lumina::pipeline::Frame;
 use lumina::raster::Rasterizer;
-use lumina::scene::{Scene, Shading, parse_scene};
+use lumina::scene::{Gamma, Scene, Shading, parse_scene};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -62,6 +62,25 @@ fn check(what: &str, f: &Frame) {
     for threads in [1, 3] {
         let other = in_pool(threads, || f.draw_with(Rasterizer::Tiled).unwrap());
         assert!(other == tiled, "{what}: {threads} threads give other bits than 2");
+    }
+    check_written_image(what, f, &tiled);
+}
+
+/// Without supersampling the fast path writes the 8-bit image itself: the
+/// bytes of its framebuffer resolved, in either gamma, whatever the number
+/// of threads.
+fn check_written_image(what: &str, f: &Frame, tiled: &Framebuffer) {
+    if f.image.samples != 1 {
+        return;
+    }
+    for gamma in [Gamma::Linear, Gamma::Srgb] {
+        let mut frame = f.clone();
+        frame.image.gamma = gamma;
+        let want = tiled.resolve(1, gamma);
+        for threads in [1, 2] {
+            let written = in_pool(threads, || frame.render().unwrap());
+            assert!(written == want, "{what}: {gamma:?}, {threads} threads: the written image is not the resolved one");
+        }
     }
 }
 

@@ -139,13 +139,12 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         bench(&frame, n, args.rasterizer.into(), args.timings)?;
         clock.lap("bench");
     }
-    let framebuffer = frame.draw_with(args.rasterizer.into())?;
-    clock.lap("draw");
-    if args.timings && args.rasterizer == RasterizerArg::Tiled {
-        print_stages(framebuffer.fast_path_stages());
+    // Without supersampling, the fast path writes the 8-bit image itself.
+    let (image, stages) = frame.render_timed(args.rasterizer.into())?;
+    clock.lap("draw and resolve");
+    if let Some(stages) = stages.filter(|_| args.timings) {
+        print_stages(stages);
     }
-    let image = framebuffer.resolve(frame.image.samples, frame.image.gamma);
-    clock.lap("resolve");
     output::write_png(&args.output, &image)?;
     clock.lap("write PNG");
     Ok(())

@@ -10,6 +10,10 @@
 //!                 ─▶ framebuffer ─▶ resolve ─▶ image
 //! ```
 //!
+//! (Rendering an image without supersampling, the fast path's tiles write
+//! the image's bytes themselves: the same bytes, without the f32
+//! framebuffer.)
+//!
 //! Objects and their triangles are drawn in file order, so depth ties go to
 //! the first drawn.
 
@@ -21,7 +25,7 @@ pub mod shader;
 pub mod vertex;
 
 use crate::Error;
-use crate::framebuffer::{BYTES_PER_SAMPLE, Framebuffer, Image};
+use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
 use crate::lighting::{Environment, Light, Viewer};
 use crate::mesh::Mesh;
 use crate::raster::{Rasterizer, reference, tiled};
@@ -164,7 +168,30 @@ impl Frame {
     }
 
     pub fn render_with(&self, rasterizer: Rasterizer) -> Result<Image, Error> {
-        Ok(self.draw_with(rasterizer)?.resolve(self.image.samples, self.image.gamma))
+        Ok(self.render_timed(rasterizer)?.0)
+    }
+
+    /// The 8-bit image, and for the fast rasterizer how long its stages
+    /// took. Without supersampling the fast rasterizer writes the image
+    /// itself (the same bytes as drawing into a framebuffer and resolving
+    /// it; a test checks it); otherwise, and with the reference rasterizer,
+    /// the frame is drawn into a framebuffer and resolved.
+    pub fn render_timed(&self, rasterizer: Rasterizer) -> Result<(Image, Option<tiled::Stages>), Error> {
+        let ImageSettings { width, height, samples, gamma, background } = self.image;
+        if rasterizer == Rasterizer::Tiled && samples == 1 {
+            let n = width as usize * height as usize * 3;
+            let mut rgb = Vec::new();
+            rgb.try_reserve_exact(n).map_err(|_| Error::Memory(format!("cannot allocate a {width}×{height} image")))?;
+            rgb.resize(n, 0);
+            let mut image = Image { width, height, rgb };
+            let encoder = Encoder::new(gamma);
+            let stages =
+                tiled::draw_image(&self.objects, &self.env, self.clip_from_world, background, &mut image, encoder);
+            return Ok((image, Some(stages)));
+        }
+        let fb = self.draw_with(rasterizer)?;
+        let stages = (rasterizer == Rasterizer::Tiled).then(|| fb.fast_path_stages());
+        Ok((fb.resolve(samples, gamma), stages))
     }
 }
 

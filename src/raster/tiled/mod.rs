@@ -28,7 +28,7 @@ mod slabs;
 mod tile;
 mod triangle;
 
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{Encoder, Framebuffer, Image};
 use crate::lighting::{Color, Environment};
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::setup::WinVertex;
@@ -91,8 +91,51 @@ pub fn draw(
     fb: &mut Framebuffer,
 ) {
     let (w, h) = (fb.width, fb.height);
+    let band_samples = TILE * w as usize;
+    let bands = fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples));
+    let out = bands.map(|(color, depth)| shade::Out::Planes { color, depth });
+    let scene = SceneRef { objects, env, clip_from_world, background };
+    fb.workspace.0.stages = draw_bands(&scene, (w, h), &mut fb.workspace.0, out);
+}
+
+/// Draws every object straight into `image` (one sample per pixel, every
+/// pixel written): each tile encodes its colors as the framebuffer's
+/// resolve would ([`Framebuffer::resolve`] with one sample, byte for byte),
+/// so a one-frame render needs no f32 framebuffer, no depth plane written
+/// out, and no resolve pass. Returns the stages' times.
+pub fn draw_image(
+    objects: &[ObjectGeometry],
+    env: &Environment,
+    clip_from_world: Mat4,
+    background: Color,
+    image: &mut Image,
+    encoder: Encoder,
+) -> Stages {
+    let (w, h) = (image.width, image.height);
+    let mut workspace = Workspace::default();
+    let out = image.rgb.par_chunks_mut(TILE * w as usize * 3).map(|rgb| shade::Out::Bytes { rgb, encoder });
+    let scene = SceneRef { objects, env, clip_from_world, background };
+    draw_bands(&scene, (w, h), &mut workspace, out)
+}
+
+/// What a frame draws.
+struct SceneRef<'a> {
+    objects: &'a [ObjectGeometry],
+    env: &'a Environment,
+    clip_from_world: Mat4,
+    background: Color,
+}
+
+/// The stages of a frame into `out`, one band of tile rows per item.
+fn draw_bands<'o>(
+    scene: &SceneRef,
+    (w, h): (u32, u32),
+    workspace: &mut Workspace,
+    out: impl IndexedParallelIterator<Item = shade::Out<'o>>,
+) -> Stages {
+    let SceneRef { objects, env, clip_from_world, background } = *scene;
     let start = Instant::now();
-    let mut buffers = std::mem::take(&mut fb.workspace.0.vertices);
+    let mut buffers = std::mem::take(&mut workspace.vertices);
     buffers.resize_with(objects.len(), Default::default);
     let vertices: Vec<ObjectVertices> = objects
         .iter()
@@ -109,14 +152,13 @@ pub fn draw(
         .collect();
     let vertex = start.elapsed();
     let grid = bin::Grid::new(w, h);
-    let mut chunks = std::mem::take(&mut fb.workspace.0.chunks);
-    bin::bin_all(&mut chunks, &fb.workspace.0.slabs, &vertices, &grid, clip_from_world);
+    let mut chunks = std::mem::take(&mut workspace.chunks);
+    bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &grid, clip_from_world);
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
-    let band_samples = TILE * w as usize;
-    fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples)).enumerate().for_each_init(
+    out.enumerate().for_each_init(
         || (tile::Scratch::default(), shade::ShadeScratch::default()),
-        |(scratch, shade_scratch), (band, (color, depth))| {
+        |(scratch, shade_scratch), (band, mut out)| {
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
                 let t0 = Instant::now();
@@ -131,18 +173,18 @@ pub fn draw(
                     background,
                     tile: t,
                 };
-                shade::shade_tile(&job, shade_scratch, color, depth);
+                shade::shade_tile(&job, shade_scratch, &mut out);
                 raster_ns.fetch_add((t1 - t0).as_nanos() as u64, Ordering::Relaxed);
                 shade_ns.fetch_add(t1.elapsed().as_nanos() as u64, Ordering::Relaxed);
             }
         },
     );
-    fb.workspace.0.chunks = chunks;
-    fb.workspace.0.vertices = vertices.into_iter().map(|v| (v.window, v.outcodes, v.colors)).collect();
-    fb.workspace.0.stages = Stages {
+    workspace.chunks = chunks;
+    workspace.vertices = vertices.into_iter().map(|v| (v.window, v.outcodes, v.colors)).collect();
+    Stages {
         vertex,
         setup_and_binning,
         rasterization: Duration::from_nanos(raster_ns.into_inner()),
         shading: Duration::from_nanos(shade_ns.into_inner()),
-    };
+    }
 }

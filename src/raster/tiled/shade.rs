@@ -16,6 +16,7 @@ use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
+use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, stream_copy, stream_fence};
@@ -442,17 +443,23 @@ impl<'a> Group<'_, 'a> {
     }
 }
 
+/// Where a band of tiles goes: a framebuffer's color and depth planes, or
+/// an 8-bit image's rows (each starting at the band's first row).
+pub(super) enum Out<'a> {
+    Planes { color: &'a mut [Color], depth: &'a mut [f32] },
+    Bytes { rgb: &'a mut [u8], encoder: Encoder },
+}
+
 kernel! {
-    /// Shades tile `job.tile` into its band of the framebuffer (`color` and
-    /// `depth` start at the tile's first row).
-    pub(super) fn shade_tile(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
-        shade_tile_body::<AVX2>(job, shade, color, depth)
+    /// Shades tile `job.tile` into its band of the output.
+    pub(super) fn shade_tile(job: &TileJob, shade: &mut ShadeScratch, out: &mut Out) {
+        shade_tile_body::<AVX2>(job, shade, out)
     }
 }
 
 /// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
-fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, color: &mut [Color], depth: &mut [f32]) {
+fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, out: &mut Out) {
     find_visible(job.scratch, shade);
     group_samples(job.scratch, shade);
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
@@ -495,12 +502,25 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, co
         }
     }
     batch.flush(env, local);
-    for row in 0..(t.y1 - t.y0) as usize {
-        let (from, to) = (row * TILE, row * width + t.x0 as usize);
-        stream_copy(&mut color[to..to + samples], &local[from..from + samples]);
-        stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
+    match out {
+        Out::Planes { color, depth } => {
+            for row in 0..(t.y1 - t.y0) as usize {
+                let (from, to) = (row * TILE, row * width + t.x0 as usize);
+                stream_copy(&mut color[to..to + samples], &local[from..from + samples]);
+                stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
+            }
+            stream_fence();
+        }
+        Out::Bytes { rgb, encoder } => {
+            for row in 0..(t.y1 - t.y0) as usize {
+                let (from, to) = (row * TILE, (row * width + t.x0 as usize) * 3);
+                let pixels = rgb[to..to + 3 * samples].chunks_exact_mut(3);
+                for (pixel, &c) in pixels.zip(&local[from..from + samples]) {
+                    pixel.copy_from_slice(&encode_sample(c, encoder));
+                }
+            }
+        }
     }
-    stream_fence();
 }
 
 #[cfg(test)]
