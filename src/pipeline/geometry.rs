@@ -52,27 +52,42 @@ pub fn world_bounds(object: &Object, mesh: &Mesh) -> (DVec3, DVec3) {
         .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
 
+/// What placing an object needs of its mesh that does not depend on where
+/// the scene's origin falls.
+pub(crate) struct Early {
+    /// [`world_bounds`].
+    pub bounds: (DVec3, DVec3),
+    /// [`face_normals`].
+    pub computed_normals: Vec<DVec3>,
+}
+
+/// The vertex normals computed from the faces, where the scene asks for
+/// them or the file lacks some (else none).
+pub(crate) fn face_normals(mesh: &Mesh, scene: &Scene) -> Vec<DVec3> {
+    let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
+    if file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL)) {
+        computed_normals(&mesh.positions, &mesh.triangles, scene.normal_weighting)
+    } else {
+        vec![]
+    }
+}
+
 impl ObjectGeometry {
     /// Places `mesh` in the world. Positions are stored relative to
     /// `origin` (the centre of the scene's bounds), so that a mesh far from
     /// the world's origin keeps its f32 precision: lighting depends only on
     /// differences of positions, and the camera is moved by the same offset.
     pub fn new(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3) -> Self {
-        Self::placed(object, mesh, scene, origin, world_bounds(object, mesh))
+        let early = Early { bounds: world_bounds(object, mesh), computed_normals: face_normals(mesh, scene) };
+        Self::placed(object, mesh, scene, origin, early)
     }
 
-    /// [`ObjectGeometry::new`] with the object's [`world_bounds`] already
-    /// computed (the frame needs them first, for its origin and camera; a
-    /// second pass over the dragon's vertices cost ~5 ms of a one-frame
-    /// render).
-    pub(crate) fn placed(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3, bounds: (DVec3, DVec3)) -> Self {
+    /// [`ObjectGeometry::new`] with what it needs of the mesh computed
+    /// already: the frame needs the bounds first (for its origin and
+    /// camera), and computes the normals meanwhile, on the other core.
+    pub(crate) fn placed(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3, early: Early) -> Self {
+        let Early { bounds, computed_normals: computed } = early;
         let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
-        let needs_computed = file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL));
-        let computed = if needs_computed {
-            computed_normals(&mesh.positions, &mesh.triangles, scene.normal_weighting)
-        } else {
-            vec![]
-        };
         let materials = object_materials(&mesh.materials, &object.material);
         let default_material = (materials.len() - 1) as u32;
         let material_of = |t: usize| match mesh.triangle_materials[t] {

@@ -53,7 +53,13 @@ pub struct Frame {
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
     pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
-        let bounds: Vec<_> = scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect();
+        // The vertex normals (one pass in triangle order, for the same bits
+        // on any machine: ~12 ms for the dragon) on one core while the
+        // bounds are found on the other.
+        let (normals, bounds): (Vec<_>, Vec<_>) = rayon::join(
+            || scene.objects.iter().map(|o| geometry::face_normals(&meshes[&o.mesh], scene)).collect(),
+            || scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect(),
+        );
         let lo = bounds.iter().fold(DVec3::INFINITY, |a, b| a.min(b.0));
         let hi = bounds.iter().fold(DVec3::NEG_INFINITY, |a, b| a.max(b.1));
         let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
@@ -63,8 +69,11 @@ impl Frame {
         let objects: Vec<ObjectGeometry> = scene
             .objects
             .iter()
-            .zip(bounds)
-            .map(|(o, bounds)| ObjectGeometry::placed(o, &meshes[&o.mesh], scene, origin, bounds))
+            .zip(bounds.into_iter().zip(normals))
+            .map(|(o, (bounds, computed_normals))| {
+                let early = geometry::Early { bounds, computed_normals };
+                ObjectGeometry::placed(o, &meshes[&o.mesh], scene, origin, early)
+            })
             .collect();
         let lights = if scene.lights.is_empty() {
             vec![Light::headlight(camera.forward.as_vec3())]
