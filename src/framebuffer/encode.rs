@@ -20,15 +20,16 @@ pub fn quantize(v: f64, gamma: Gamma) -> u8 {
 
 /// [`quantize`] for many values of one gamma, byte for byte. For sRGB it
 /// looks the byte up among the 255 values where [`quantize`] steps up, and
-/// evaluates [`quantize`] itself only within `GUARD` (2^-30) of one: the curve's
-/// `powf` per channel was most of an sRGB image's resolve (the dragon at
-/// 1920×1080: 66–72 ms, against 16–18 ms for a linear one).
+/// evaluates [`quantize`] itself only within `GUARD` (2^-30) of one: the
+/// curve's `powf` per channel was most of an sRGB image's resolve (the
+/// dragon at 1920×1080: 55–79 ms, against 12–22 ms for a linear one).
+/// Linear values are quantized directly, which is cheaper than the search.
 #[derive(Clone, Copy)]
 pub struct Encoder {
-    gamma: Gamma,
-    /// `steps[k]`, for k in 1..=255: the least value in 0..=1 that
-    /// [`quantize`] takes to k or more (`steps[0]` is not used).
-    steps: &'static [f64; 256],
+    /// sRGB: `steps[k]`, for k in 1..=255, the least value in 0..=1 that
+    /// [`quantize`] takes to k or more (`steps[0]` is not used). Linear:
+    /// none.
+    steps: Option<&'static [f64; 256]>,
 }
 
 /// How close to a step a value is evaluated exactly. `powf` is accurate to
@@ -40,42 +41,39 @@ const GUARD: f64 = 1.0 / (1u64 << 30) as f64;
 impl Encoder {
     pub fn new(gamma: Gamma) -> Encoder {
         static SRGB: OnceLock<[f64; 256]> = OnceLock::new();
-        static LINEAR: OnceLock<[f64; 256]> = OnceLock::new();
         let steps = match gamma {
-            Gamma::Linear => LINEAR.get_or_init(|| steps(Gamma::Linear)),
-            Gamma::Srgb => SRGB.get_or_init(|| steps(Gamma::Srgb)),
+            Gamma::Linear => None,
+            Gamma::Srgb => Some(SRGB.get_or_init(|| steps(Gamma::Srgb))),
         };
-        Encoder { gamma, steps }
+        Encoder { steps }
     }
 
     /// `quantize(v, gamma)`.
     #[inline]
     pub fn encode(&self, v: f64) -> u8 {
-        if self.gamma == Gamma::Linear {
-            // Cheaper than the search.
+        let Some(t) = self.steps else {
             return quantize(v, Gamma::Linear);
-        }
-        let (t, k) = (self.steps, self.steps_at_or_below(v));
+        };
+        let k = steps_at_or_below(t, v);
         let near = |step: f64| (v - step).abs() <= GUARD;
         if (k > 0 && near(t[k])) || (k < 255 && near(t[k + 1])) {
-            return quantize(v, self.gamma);
+            return quantize(v, Gamma::Srgb);
         }
         k as u8
     }
+}
 
-    /// How many steps lie at or below `v`: a binary search over the 255,
-    /// in eight halvings (NaN is below all of them, and quantizes to 0).
-    #[inline]
-    fn steps_at_or_below(&self, v: f64) -> usize {
-        let t = self.steps;
-        let mut k = 0;
-        for half in [128, 64, 32, 16, 8, 4, 2, 1] {
-            if t[k + half] <= v {
-                k += half;
-            }
+/// How many of the steps `t` lie at or below `v`: a binary search over the
+/// 255, in eight halvings (NaN is below all of them, and quantizes to 0).
+#[inline]
+fn steps_at_or_below(t: &[f64; 256], v: f64) -> usize {
+    let mut k = 0;
+    for half in [128, 64, 32, 16, 8, 4, 2, 1] {
+        if t[k + half] <= v {
+            k += half;
         }
-        k
     }
+    k
 }
 
 /// Where [`quantize`] steps up to each byte: by bisection over the bits of
@@ -126,10 +124,10 @@ mod tests {
     /// The search alone (no guard) counts the steps at or below a value.
     #[test]
     fn the_search_counts_the_steps_below() {
-        let encoder = Encoder::new(Gamma::Srgb);
+        let t = steps(Gamma::Srgb);
         for v in probes(Gamma::Srgb) {
-            let want = encoder.steps[1..].iter().filter(|&&step| step <= v).count();
-            assert_eq!(encoder.steps_at_or_below(v), want, "{v:e}");
+            let want = t[1..].iter().filter(|&&step| step <= v).count();
+            assert_eq!(steps_at_or_below(&t, v), want, "{v:e}");
         }
     }
 
