@@ -47,6 +47,15 @@ struct Layout<'a> {
     normal: Option<[usize; 3]>,
     /// The face's vertex list, for a face element.
     list: Option<usize>,
+    /// What its records are: matched once per element, not by name per line.
+    kind: Kind,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Vertex,
+    Face,
+    Other,
 }
 
 /// How to read each element's records, the number of records (lines) in
@@ -73,8 +82,14 @@ fn layouts(header: &Header) -> Option<(Vec<Layout<'_>>, u64, u64)> {
                 .properties
                 .iter()
                 .position(|p| p.list.is_some() && (p.name == "vertex_indices" || p.name == "vertex_index")),
+            kind: match element.name.as_str() {
+                "vertex" => Kind::Vertex,
+                "face" => Kind::Face,
+                _ => Kind::Other,
+            },
         };
-        if (element.name == "vertex" && layout.xyz.is_none()) || (element.name == "face" && layout.list.is_none()) {
+        if (layout.kind == Kind::Vertex && layout.xyz.is_none()) || (layout.kind == Kind::Face && layout.list.is_none())
+        {
             return None;
         }
         line = line.checked_add(element.count)?;
@@ -280,6 +295,96 @@ fn token<'a>(bytes: &'a [u8], pos: &mut usize) -> Option<&'a [u8]> {
     (i > start).then(|| &bytes[start..i])
 }
 
+/// The digits from `bytes[i..]` on: their value (wrapping, past 19 digits)
+/// and where they end.
+#[inline(always)]
+fn digits_from(bytes: &[u8], i: usize) -> (u64, usize) {
+    let mut w = 0u64;
+    let mut end = i;
+    // An iterator, not indexing: no bounds check per byte.
+    for &b in &bytes[i.min(bytes.len())..] {
+        let d = b.wrapping_sub(b'0');
+        if d >= 10 {
+            break;
+        }
+        w = w.wrapping_mul(10).wrapping_add(u64::from(d));
+        end += 1;
+    }
+    (w, end)
+}
+
+/// Where the spaces (not the newline) from `bytes[i..]` on end.
+#[inline(always)]
+fn skip_spaces(bytes: &[u8], i: usize) -> usize {
+    let spaces = bytes[i.min(bytes.len())..].iter().take_while(|&&b| b != b'\n' && b.is_ascii_whitespace()).count();
+    i + spaces
+}
+
+/// Whether a token ends at `bytes[i]`.
+#[inline(always)]
+fn ends(bytes: &[u8], i: usize) -> bool {
+    bytes.get(i).is_none_or(|b| b.is_ascii_whitespace())
+}
+
+/// The next number of the line at `bytes[*pos..]`, leaving `pos` after it:
+/// [`token`] then [`text::index`], the same value or `None`, in one pass
+/// over a plain decimal's bytes (the two passes, each byte looked at twice,
+/// were 34 instructions a byte of the dragon's text). Anything but a plain
+/// decimal followed by whitespace goes through those two.
+#[inline(always)]
+fn number_at(bytes: &[u8], pos: &mut usize) -> Option<f64> {
+    let start = skip_spaces(bytes, *pos);
+    let negative = bytes.get(start) == Some(&b'-');
+    let (whole, point) = digits_from(bytes, start + usize::from(negative));
+    let (mut w, mut end, mut fraction) = (whole, point, 0);
+    if bytes.get(point) == Some(&b'.') {
+        let (part, after) = digits_from(bytes, point + 1);
+        fraction = after - point - 1;
+        // 10^fraction overflows past 19 digits, where the value is not used.
+        w = whole.wrapping_mul(10u64.wrapping_pow(fraction as u32)).wrapping_add(part);
+        end = after;
+    }
+    let digits = end - start - usize::from(negative) - usize::from(end != point);
+    if ends(bytes, end) && (1..=text::PLAIN_DIGITS).contains(&digits) {
+        *pos = end;
+        return Some(text::plain(negative, w, fraction));
+    }
+    *pos = start;
+    text::index(token(bytes, pos)?)
+}
+
+/// The next number of the line as a whole number below 2^32 ([`number_at`]
+/// and the check that it is one), without going through f64 for the plain
+/// digits that list sizes and vertex indices are.
+#[inline(always)]
+fn whole_at(bytes: &[u8], pos: &mut usize) -> Option<u32> {
+    let start = skip_spaces(bytes, *pos);
+    let (w, end) = digits_from(bytes, start);
+    // Nine digits are below 2^32.
+    if (1..=9).contains(&(end - start)) && ends(bytes, end) {
+        *pos = end;
+        return Some(w as u32);
+    }
+    let v = number_at(bytes, pos)?;
+    ((v as u32) as f64 == v).then_some(v as u32)
+}
+
+/// The end of a record's line: nothing but spaces left on it. Leaves `pos`
+/// past the newline.
+#[inline(always)]
+fn end_of_line(bytes: &[u8], pos: &mut usize) -> Option<()> {
+    let end = skip_spaces(bytes, *pos);
+    *pos = end + 1;
+    (end >= bytes.len() || bytes[end] == b'\n').then_some(())
+}
+
+/// The next vertex index of a face's list.
+#[inline(always)]
+fn index_at(bytes: &[u8], pos: &mut usize, vertex_count: u64) -> Option<u32> {
+    let v = whole_at(bytes, pos)?;
+    (u64::from(v) < vertex_count).then_some(v)
+}
+
 /// Parses the lines of one piece, the first being line `first` of the body.
 fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex_count: u64) -> Option<Body> {
     let mut body = Body::default();
@@ -293,50 +398,71 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
             e += 1;
         }
         let layout = &layouts[e];
-        let properties = &layout.element.properties;
-        values.resize(properties.len(), 0.0);
-        corners.clear();
-        for (k, p) in properties.iter().enumerate() {
-            match p.list {
-                None => values[k] = text::index(token(piece, &mut pos)?)?,
-                Some(_) => {
-                    let n = text::index(token(piece, &mut pos)?)?;
-                    if (n as u32) as f64 != n {
+        // The element's lines in this piece, read in one loop.
+        let end = layouts.get(e + 1).map_or(records, |next| next.first_line).min(records);
+        if layout.kind == Kind::Face && layout.element.properties.len() == 1 {
+            // A face of its vertex list alone, as most writers give it: most
+            // lines of a mesh, and most lists of three (the general loop
+            // below kept its state in memory, ~150 instructions a line).
+            while line < end && pos < piece.len() {
+                let n = whole_at(piece, &mut pos)?;
+                if n == 3 {
+                    let a = index_at(piece, &mut pos, vertex_count)?;
+                    let b = index_at(piece, &mut pos, vertex_count)?;
+                    let c = index_at(piece, &mut pos, vertex_count)?;
+                    body.triangles.push([a, b, c]);
+                } else {
+                    corners.clear();
+                    for _ in 0..n {
+                        corners.push(index_at(piece, &mut pos, vertex_count)?);
+                    }
+                    if corners.len() < 3 {
                         return None;
                     }
-                    for _ in 0..n as u32 {
-                        let v = text::index(token(piece, &mut pos)?)?;
-                        if Some(k) == layout.list {
-                            if (v as u32) as f64 != v || v >= vertex_count as f64 {
-                                return None;
+                    fan(&corners, |t| body.triangles.push(t));
+                }
+                end_of_line(piece, &mut pos)?;
+                line += 1;
+            }
+            continue;
+        }
+        let properties = &layout.element.properties;
+        values.resize(properties.len(), 0.0);
+        while line < end && pos < piece.len() {
+            corners.clear();
+            for (k, p) in properties.iter().enumerate() {
+                match p.list {
+                    None => values[k] = number_at(piece, &mut pos)?,
+                    Some(_) => {
+                        let n = whole_at(piece, &mut pos)?;
+                        for _ in 0..n {
+                            if Some(k) == layout.list {
+                                corners.push(index_at(piece, &mut pos, vertex_count)?);
+                            } else {
+                                number_at(piece, &mut pos)?;
                             }
-                            corners.push(v as u32);
                         }
                     }
                 }
             }
-        }
-        // Nothing else on the line.
-        if token(piece, &mut pos).is_some() {
-            return None;
-        }
-        pos += 1;
-        line += 1;
-        match layout.element.name.as_str() {
-            "vertex" => {
-                let [x, y, z] = layout.xyz?;
-                body.positions.push(DVec3::new(values[x], values[y], values[z]));
-                if let Some([a, b, c]) = layout.normal {
-                    body.normals.push(DVec3::new(values[a], values[b], values[c]));
+            end_of_line(piece, &mut pos)?;
+            line += 1;
+            match layout.kind {
+                Kind::Vertex => {
+                    let [x, y, z] = layout.xyz?;
+                    body.positions.push(DVec3::new(values[x], values[y], values[z]));
+                    if let Some([a, b, c]) = layout.normal {
+                        body.normals.push(DVec3::new(values[a], values[b], values[c]));
+                    }
                 }
-            }
-            "face" => {
-                if corners.len() < 3 {
-                    return None;
+                Kind::Face => {
+                    if corners.len() < 3 {
+                        return None;
+                    }
+                    fan(&corners, |t| body.triangles.push(t));
                 }
-                fan(&corners, |t| body.triangles.push(t));
+                Kind::Other => {}
             }
-            _ => {}
         }
     }
     Some(body)
@@ -388,6 +514,86 @@ mod tests {
         // A record over two lines is read by the token reader.
         let split = text.replacen("\n4 ", "\n4\n", 1);
         assert_eq!(streamed(split.as_bytes()).unwrap().triangles, whole.triangles);
+    }
+
+    /// `number_at` and `whole_at` read what `token` then `text::index` read
+    /// (and leave the same position), on lines of random tokens of the
+    /// characters numbers are written with, and others.
+    #[test]
+    fn numbers_read_as_token_then_index() {
+        let mut rng = crate::test_rng::XorShift(0x853c_49e6_748f_ea9b);
+        let alphabet = b"0123456789012345678901234567890123456789...--e+x \t\r";
+        let (mut plain, mut wholes) = (0, 0);
+        for _ in 0..200_000 {
+            let len = rng.below(22) as usize;
+            let mut line: Vec<u8> = (0..len).map(|_| alphabet[rng.below(alphabet.len() as i32) as usize]).collect();
+            line.push(b'\n');
+            let start = rng.below(line.len() as i32) as usize;
+            let (mut want_pos, mut got_pos) = (start, start);
+            let want = token(&line, &mut want_pos).and_then(text::index);
+            let got = number_at(&line, &mut got_pos);
+            assert_eq!(
+                got.map(f64::to_bits),
+                want.map(f64::to_bits),
+                "{:?} from {start}",
+                String::from_utf8_lossy(&line)
+            );
+            if want.is_some() {
+                assert_eq!(got_pos, want_pos, "{:?} from {start}", String::from_utf8_lossy(&line));
+                plain += 1;
+            }
+            let mut whole_pos = start;
+            let whole = want.filter(|&v| (v as u32) as f64 == v).map(|v| v as u32);
+            assert_eq!(whole_at(&line, &mut whole_pos), whole, "{:?} from {start}", String::from_utf8_lossy(&line));
+            if whole.is_some() {
+                assert_eq!(whole_pos, want_pos);
+                wholes += 1;
+            }
+        }
+        assert!(plain > 20_000 && wholes > 10_000, "{plain} numbers, {wholes} whole");
+    }
+
+    #[test]
+    fn a_record_ends_with_its_line() {
+        let mut pos = 1;
+        assert_eq!(end_of_line(b"3 \t\r\n4", &mut pos), Some(()));
+        assert_eq!(pos, 5, "past the newline");
+        let mut pos = 0;
+        assert_eq!(end_of_line(b"  ", &mut pos), Some(()), "the end of the data ends a line");
+        for more in [&b" 5\n"[..], b"\t-\n", b"x"] {
+            assert_eq!(end_of_line(more, &mut 0), None, "{more:?}");
+        }
+    }
+
+    /// A mesh of triangles (the faces read by their own loop), with the
+    /// line ends and spaces writers give, reads as the token reader reads
+    /// it; an index out of range still sends it to the token reader.
+    #[test]
+    fn triangle_faces_equal_the_token_reader() {
+        let n = 120;
+        let mut text = format!(
+            "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+            n * n,
+            2 * (n - 1) * (n - 1)
+        );
+        for i in 0..n * n {
+            text += &format!("{} -{} 0.{} \r\n", (i % n) as f64 * 0.01, (i / n) as f64 * 0.013, i % 89);
+        }
+        for i in 0..(n - 1) * (n - 1) {
+            let v = (i / (n - 1)) * n + i % (n - 1);
+            text += &format!("3 {} {} {}\n3\t{} {} {}  \n", v, v + 1, v + n + 1, v, v + n + 1, v + n);
+        }
+        assert!(text.len() > 3 * PIECE_BYTES, "several pieces");
+        let whole = super::super::ply::parse(Path::new("t.ply"), text.as_bytes()).unwrap();
+        let header = parse_header(Path::new("t.ply"), text.as_bytes()).unwrap();
+        let fast = read(&header, &text.as_bytes()[header.body..]).expect("the fast reader takes it");
+        assert_eq!(fast.positions, whole.positions);
+        assert_eq!(fast.triangles, whole.triangles);
+        assert_eq!(fast.triangles.len(), 2 * (n - 1) * (n - 1));
+        assert_eq!(streamed(text.as_bytes()).unwrap().triangles, whole.triangles);
+        let out_of_range = text.replacen("\n3 0 1 121\n", &format!("\n3 0 1 {}\n", n * n), 1);
+        assert_ne!(out_of_range, text);
+        assert!(read(&header, &out_of_range.as_bytes()[header.body..]).is_none());
     }
 
     #[test]

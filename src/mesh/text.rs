@@ -66,7 +66,6 @@ impl<'a> Tokens<'a> {
 /// correctly rounded division `w / 10^k` is the correctly rounded value,
 /// the same bits as `str::parse` gives.
 pub(super) fn index(word: &[u8]) -> Option<f64> {
-    const POW10: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
     let (negative, digits) = match word.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, word),
@@ -82,15 +81,27 @@ pub(super) fn index(word: &[u8]) -> Option<f64> {
             b'.' if !point => point = true,
             _ => return number(word),
         }
-        if count > 15 {
+        if count > PLAIN_DIGITS {
             return number(word);
         }
     }
     if count == 0 {
         return number(word);
     }
+    Some(plain(negative, w, fraction))
+}
+
+/// The most digits of a decimal [`plain`] takes: below 2^53.
+pub(super) const PLAIN_DIGITS: usize = 15;
+
+/// The value of a plain decimal: its digits `w` (at most [`PLAIN_DIGITS`]),
+/// `fraction` of them after the point (see [`index`]).
+#[inline(always)]
+pub(super) fn plain(negative: bool, w: u64, fraction: usize) -> f64 {
+    const POW10: [f64; PLAIN_DIGITS + 1] =
+        [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
     let v = w as f64 / POW10[fraction];
-    Some(if negative { -v } else { v })
+    if negative { -v } else { v }
 }
 
 #[cfg(test)]
