@@ -13,8 +13,10 @@
 //! one record as the header describes (a record split over lines, a blank
 //! line, a bad number, an index out of range, too few lines) makes [`read`]
 //! return `None`, and the token-by-token reader in [`super::ply`] reads the
-//! file again and reports the problem with its line. Values are parsed by
-//! the same functions as there, so both readers give the same mesh.
+//! file again and reports the problem with its line. Values are parsed as
+//! there (each plain decimal in one pass by [`number_at`], which gives what
+//! the token reader's `text::index` gives, and anything else by those very
+//! functions), so both readers give the same mesh.
 
 use super::ply::{Element, Header, mesh_of, parse_header};
 use super::read::io_reason;
