@@ -8,6 +8,7 @@ use crate::pictures::profile::profile;
 use crate::pictures::turntable::{Axis, orbit};
 use crate::pictures::{Meshes, Variant};
 use crate::pipeline::Frame;
+use crate::raster::Rasterizer;
 use crate::scene::{Interpolation, Scene, Shading};
 use clap::{Args, ValueEnum};
 use std::io::{IsTerminal, Write};
@@ -143,7 +144,8 @@ fn prepare(input: &Path, size: Option<(u32, u32)>, default_width: Option<u32>) -
     }
     scene.warnings.iter().for_each(warn);
     let meshes = load_meshes(&scene)?;
-    Frame::new(&scene, &meshes)?.check_memory(available_memory())?;
+    let frame = Frame::new(&scene, &meshes)?;
+    frame.check_memory(frame.render_bytes(Rasterizer::Tiled), available_memory())?;
     Ok((scene, meshes))
 }
 

@@ -124,7 +124,9 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     // The frame holds its own copy of the geometry: the meshes' memory is
     // free for drawing.
     drop(meshes);
-    frame.check_memory(available_memory())?;
+    // `--bench` draws into a framebuffer, dropped before the render.
+    let bench_bytes = if args.bench.is_some() { frame.framebuffer_bytes() } else { 0 };
+    frame.check_memory(frame.render_bytes(args.rasterizer.into()).max(bench_bytes), available_memory())?;
     clock.lap("place geometry");
     if let Some((x, y)) = args.debug_pixel {
         if x >= frame.image.width || y >= frame.image.height {

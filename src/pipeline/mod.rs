@@ -104,11 +104,26 @@ impl Frame {
         (self.image.width * self.image.samples, self.image.height * self.image.samples)
     }
 
-    /// Checks that the frame's buffers fit in `available` bytes.
-    pub fn check_memory(&self, available: u64) -> Result<(), Error> {
+    /// Bytes of a framebuffer of the frame's sample grid
+    /// ([`Frame::draw_with`]; what `lumina render --bench` draws into).
+    pub fn framebuffer_bytes(&self) -> u64 {
         let (w, h) = self.sample_grid();
-        let need = u64::from(w) * u64::from(h) * BYTES_PER_SAMPLE
-            + u64::from(self.image.width) * u64::from(self.image.height) * 3;
+        u64::from(w) * u64::from(h) * BYTES_PER_SAMPLE
+    }
+
+    /// Bytes of the buffers [`Frame::render_timed`] allocates with
+    /// `rasterizer`: the 8-bit image, and a framebuffer unless the fast
+    /// rasterizer writes a one-sample image itself (a 16384×16384 image
+    /// needs 0.75 GiB then, not 4.75).
+    pub fn render_bytes(&self, rasterizer: Rasterizer) -> u64 {
+        let image = u64::from(self.image.width) * u64::from(self.image.height) * 3;
+        let writes_image = rasterizer == Rasterizer::Tiled && self.image.samples == 1;
+        image + if writes_image { 0 } else { self.framebuffer_bytes() }
+    }
+
+    /// Checks that `need` bytes of buffers ([`Frame::render_bytes`],
+    /// [`Frame::framebuffer_bytes`]) fit in `available` bytes.
+    pub fn check_memory(&self, need: u64, available: u64) -> Result<(), Error> {
         if need > available {
             return Err(Error::Memory(format!(
                 "a {}×{} image with samples = {} needs {:.1} GiB of buffers, more than the {:.1} GiB available",
@@ -220,5 +235,41 @@ fn draw_object(g: &ObjectGeometry, clip: &[glam::Vec4], fb: &mut Framebuffer, mu
                 reference::draw(&s, fb, |bary| shader.fragment(bary));
             }
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::NO_MATERIAL;
+    use std::path::Path;
+
+    fn frame(width: u32, height: u32, samples: u32) -> Frame {
+        let path = Path::new("t.obj");
+        let mut scene = Scene::for_mesh(path);
+        (scene.image.width, scene.image.height, scene.image.samples) = (width, height, samples);
+        let mesh = Mesh {
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+            triangles: vec![[0, 1, 2]],
+            triangle_materials: vec![NO_MATERIAL],
+            ..Mesh::default()
+        };
+        Frame::new(&scene, &HashMap::from([(path.to_path_buf(), mesh)])).unwrap()
+    }
+
+    /// A one-sample image from the fast rasterizer needs no framebuffer;
+    /// the reference rasterizer, supersampling and `--bench` do.
+    #[test]
+    fn render_bytes_count_the_framebuffer_only_where_one_is_drawn() {
+        let one = frame(16384, 16384, 1);
+        let (image, fb) = (16384 * 16384 * 3, 16384 * 16384 * BYTES_PER_SAMPLE);
+        assert_eq!(one.framebuffer_bytes(), fb);
+        assert_eq!(one.render_bytes(Rasterizer::Tiled), image);
+        assert_eq!(one.render_bytes(Rasterizer::Reference), image + fb);
+        let four = frame(100, 50, 2);
+        assert_eq!(four.render_bytes(Rasterizer::Tiled), 100 * 50 * 3 + 200 * 100 * BYTES_PER_SAMPLE);
+        let e = one.check_memory(image + fb, image + fb - 1).unwrap_err();
+        assert!(e.to_string().contains("a 16384×16384 image with samples = 1 needs 4.8 GiB of buffers"), "{e}");
+        assert!(one.check_memory(image, image).is_ok());
     }
 }
