@@ -297,24 +297,6 @@ fn token<'a>(bytes: &'a [u8], pos: &mut usize) -> Option<&'a [u8]> {
     (i > start).then(|| &bytes[start..i])
 }
 
-/// The digits from `bytes[i..]` on: their value (wrapping, past 19 digits)
-/// and where they end.
-#[inline(always)]
-fn digits_from(bytes: &[u8], i: usize) -> (u64, usize) {
-    let mut w = 0u64;
-    let mut end = i;
-    // An iterator, not indexing: no bounds check per byte.
-    for &b in &bytes[i.min(bytes.len())..] {
-        let d = b.wrapping_sub(b'0');
-        if d >= 10 {
-            break;
-        }
-        w = w.wrapping_mul(10).wrapping_add(u64::from(d));
-        end += 1;
-    }
-    (w, end)
-}
-
 /// Where the spaces (not the newline) from `bytes[i..]` on end.
 #[inline(always)]
 fn skip_spaces(bytes: &[u8], i: usize) -> usize {
@@ -336,20 +318,11 @@ fn ends(bytes: &[u8], i: usize) -> bool {
 #[inline(always)]
 fn number_at(bytes: &[u8], pos: &mut usize) -> Option<f64> {
     let start = skip_spaces(bytes, *pos);
-    let negative = bytes.get(start) == Some(&b'-');
-    let (whole, point) = digits_from(bytes, start + usize::from(negative));
-    let (mut w, mut end, mut fraction) = (whole, point, 0);
-    if bytes.get(point) == Some(&b'.') {
-        let (part, after) = digits_from(bytes, point + 1);
-        fraction = after - point - 1;
-        // 10^fraction overflows past 19 digits, where the value is not used.
-        w = whole.wrapping_mul(10u64.wrapping_pow(fraction as u32)).wrapping_add(part);
-        end = after;
-    }
-    let digits = end - start - usize::from(negative) - usize::from(end != point);
-    if ends(bytes, end) && (1..=text::PLAIN_DIGITS).contains(&digits) {
-        *pos = end;
-        return Some(text::plain(negative, w, fraction));
+    if let Some((v, len)) = text::plain_prefix(bytes.get(start..).unwrap_or_default())
+        && ends(bytes, start + len)
+    {
+        *pos = start + len;
+        return Some(v);
     }
     *pos = start;
     text::index(token(bytes, pos)?)
@@ -361,10 +334,10 @@ fn number_at(bytes: &[u8], pos: &mut usize) -> Option<f64> {
 #[inline(always)]
 fn whole_at(bytes: &[u8], pos: &mut usize) -> Option<u32> {
     let start = skip_spaces(bytes, *pos);
-    let (w, end) = digits_from(bytes, start);
+    let (w, n) = text::digits(bytes.get(start..).unwrap_or_default());
     // Nine digits are below 2^32.
-    if (1..=9).contains(&(end - start)) && ends(bytes, end) {
-        *pos = end;
+    if (1..=9).contains(&n) && ends(bytes, start + n) {
+        *pos = start + n;
         return Some(w as u32);
     }
     let v = number_at(bytes, pos)?;
@@ -378,6 +351,17 @@ fn end_of_line(bytes: &[u8], pos: &mut usize) -> Option<()> {
     let end = skip_spaces(bytes, *pos);
     *pos = end + 1;
     (end >= bytes.len() || bytes[end] == b'\n').then_some(())
+}
+
+/// A face's triangles, fanned from its first corner; `None` for fewer than
+/// three corners.
+#[inline(always)]
+fn face(corners: &[u32], triangles: &mut Vec<[u32; 3]>) -> Option<()> {
+    if corners.len() < 3 {
+        return None;
+    }
+    fan(corners, |t| triangles.push(t));
+    Some(())
 }
 
 /// The next vertex index of a face's list.
@@ -418,10 +402,7 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
                     for _ in 0..n {
                         corners.push(index_at(piece, &mut pos, vertex_count)?);
                     }
-                    if corners.len() < 3 {
-                        return None;
-                    }
-                    fan(&corners, |t| body.triangles.push(t));
+                    face(&corners, &mut body.triangles)?;
                 }
                 end_of_line(piece, &mut pos)?;
                 line += 1;
@@ -457,12 +438,7 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
                         body.normals.push(DVec3::new(values[a], values[b], values[c]));
                     }
                 }
-                Kind::Face => {
-                    if corners.len() < 3 {
-                        return None;
-                    }
-                    fan(&corners, |t| body.triangles.push(t));
-                }
+                Kind::Face => face(&corners, &mut body.triangles)?,
                 Kind::Other => {}
             }
         }

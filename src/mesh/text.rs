@@ -66,42 +66,56 @@ impl<'a> Tokens<'a> {
 /// correctly rounded division `w / 10^k` is the correctly rounded value,
 /// the same bits as `str::parse` gives.
 pub(super) fn index(word: &[u8]) -> Option<f64> {
-    let (negative, digits) = match word.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, word),
-    };
-    let (mut w, mut count, mut fraction, mut point) = (0u64, 0usize, 0usize, false);
-    for &b in digits {
-        match b {
-            b'0'..=b'9' => {
-                w = w * 10 + u64::from(b - b'0');
-                count += 1;
-                fraction += usize::from(point);
-            }
-            b'.' if !point => point = true,
-            _ => return number(word),
-        }
-        if count > PLAIN_DIGITS {
-            return number(word);
-        }
+    match plain_prefix(word) {
+        Some((v, len)) if len == word.len() => Some(v),
+        _ => number(word),
     }
-    if count == 0 {
-        return number(word);
-    }
-    Some(plain(negative, w, fraction))
 }
 
-/// The most digits of a decimal [`plain`] takes: below 2^53.
-pub(super) const PLAIN_DIGITS: usize = 15;
+/// The most digits of a decimal [`plain_prefix`] takes: below 2^53.
+const PLAIN_DIGITS: usize = 15;
 
-/// The value of a plain decimal: its digits `w` (at most [`PLAIN_DIGITS`]),
-/// `fraction` of them after the point (see [`index`]).
+/// The plain decimal that `bytes` start with (`-`, digits, at most one
+/// point): its value (as [`index`] says) and its length in bytes, if it
+/// has one to [`PLAIN_DIGITS`] digits. The one scanner of the fast case,
+/// for whole tokens ([`index`]) and for a line read in place (the PLY
+/// reader's).
 #[inline(always)]
-pub(super) fn plain(negative: bool, w: u64, fraction: usize) -> f64 {
+pub(super) fn plain_prefix(bytes: &[u8]) -> Option<(f64, usize)> {
     const POW10: [f64; PLAIN_DIGITS + 1] =
         [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
+    let negative = bytes.first() == Some(&b'-');
+    let start = usize::from(negative);
+    let (whole, mut count) = digits(&bytes[start..]);
+    let (mut w, mut fraction, mut end) = (whole, 0, start + count);
+    if bytes.get(end) == Some(&b'.') {
+        let (part, n) = digits(&bytes[end + 1..]);
+        // 10^n overflows past 19 digits, where the value is not used.
+        w = whole.wrapping_mul(10u64.wrapping_pow(n as u32)).wrapping_add(part);
+        (count, fraction, end) = (count + n, n, end + 1 + n);
+    }
+    if !(1..=PLAIN_DIGITS).contains(&count) {
+        return None;
+    }
     let v = w as f64 / POW10[fraction];
-    if negative { -v } else { v }
+    Some((if negative { -v } else { v }, end))
+}
+
+/// The digits that `bytes` start with: their value (wrapping, past 19
+/// digits) and how many.
+#[inline(always)]
+pub(super) fn digits(bytes: &[u8]) -> (u64, usize) {
+    let (mut w, mut n) = (0u64, 0);
+    // An iterator, not indexing: no bounds check per byte.
+    for &b in bytes {
+        let d = b.wrapping_sub(b'0');
+        if d >= 10 {
+            break;
+        }
+        w = w.wrapping_mul(10).wrapping_add(u64::from(d));
+        n += 1;
+    }
+    (w, n)
 }
 
 #[cfg(test)]
