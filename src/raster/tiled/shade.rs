@@ -443,6 +443,19 @@ impl<'a> Group<'_, 'a> {
     }
 }
 
+/// Fills `colors` with `c`, eight at a time: `fill` stored each 12-byte
+/// color in two pieces (the dragon at 1080p: 9.9 M instructions a frame,
+/// for the background of every tile).
+#[inline(always)]
+fn fill(colors: &mut [Color], c: Color) {
+    let eight = [c; LANES];
+    let mut runs = colors.chunks_exact_mut(LANES);
+    for run in &mut runs {
+        run.copy_from_slice(&eight);
+    }
+    runs.into_remainder().fill(c);
+}
+
 /// Where a band of tiles goes: a framebuffer's color and depth planes, or
 /// an 8-bit image's rows (each starting at the band's first row).
 pub(super) enum Out<'a> {
@@ -482,7 +495,7 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     // The background first, in one pass; then each resolved triangle's
     // samples, eight at a time. No closures here: they would not inherit
     // the kernel's target features.
-    local.fill(background);
+    fill(local, background);
     let visible = visible_records(scratch, job.chunks, order);
     for (r, v) in visible.iter().enumerate() {
         prefetch_ahead(objects, &visible, r);
@@ -535,6 +548,17 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
 mod tests {
     use super::*;
     use crate::raster::tiled::tile::Drawn;
+
+    /// `fill` writes every color, whole runs of eight and the rest.
+    #[test]
+    fn fill_writes_every_color() {
+        let c = Color::new(0.25, 0.5, 0.75);
+        for n in 0..=19 {
+            let mut colors = vec![Color::BLACK; n];
+            fill(&mut colors, c);
+            assert_eq!(colors, vec![c; n], "{n} colors");
+        }
+    }
 
     /// The grouped samples are the covered ones, each once, by visible
     /// triangle in draw order and in scan order within a triangle.
