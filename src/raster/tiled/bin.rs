@@ -230,23 +230,35 @@ impl Chunk {
     #[inline(always)]
     fn append(&mut self, grid: &Grid, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
         let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(r);
+        if tx0 == tx1 && ty0 == ty1 {
+            // Most triangles touch one tile: the loops' bounds and counts
+            // cost as much as the append itself.
+            self.append_to(ty0 * grid.tiles_x + tx0, stream, r, key);
+            return;
+        }
         for ty in ty0..=ty1 {
             for t in ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1 {
-                let mut slot = self.bins[t].end as usize;
-                if slot % BLOCK == 0 {
-                    slot = self.new_block(t);
-                }
-                self.bins[t].end = slot as u32 + 1;
-                let slab = self.slabs.get_mut(slot / SLAB);
-                let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
-                if stream {
-                    stream_line(raster, r);
-                    stream_line(keys, key);
-                } else {
-                    *raster = *r;
-                    *keys = *key;
-                }
+                self.append_to(t, stream, r, key);
             }
+        }
+    }
+
+    /// Appends a record to tile `t`'s bin.
+    #[inline(always)]
+    fn append_to(&mut self, t: usize, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
+        let mut slot = self.bins[t].end as usize;
+        if slot % BLOCK == 0 {
+            slot = self.new_block(t);
+        }
+        self.bins[t].end = slot as u32 + 1;
+        let slab = self.slabs.get_mut(slot / SLAB);
+        let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
+        if stream {
+            stream_line(raster, r);
+            stream_line(keys, key);
+        } else {
+            *raster = *r;
+            *keys = *key;
         }
     }
 }
