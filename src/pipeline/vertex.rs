@@ -246,6 +246,27 @@ pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<
     unsafe { out.set_len(n) };
 }
 
+/// The materials of vertices `base..` (the last one repeated past the
+/// end), splatted where they are all one: for an object of one material
+/// without looking each up (the dragon's Gouraud frame: 7 M instructions).
+#[inline(always)]
+fn lane_materials(g: &ObjectGeometry, base: usize) -> MaterialS<VERTEX_BATCH> {
+    if let [only] = &g.materials[..] {
+        return MaterialS::splat(only);
+    }
+    // No closures here: they would not inherit the kernel's target features.
+    let last = g.positions.len() - 1;
+    let mut material = [&g.materials[0]; VERTEX_BATCH];
+    for (i, m) in material.iter_mut().enumerate() {
+        *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
+    }
+    let mut same = true;
+    for m in &material {
+        same &= std::ptr::eq(*m, material[0]);
+    }
+    if same { MaterialS::splat(material[0]) } else { MaterialS::from_lanes(&material) }
+}
+
 /// Vertices lit at once: four vectors of eight, whose chains of operations
 /// overlap (as in the tiled shading).
 const VERTEX_BATCH: usize = 4 * LANES;
@@ -273,15 +294,7 @@ kernel! {
             }
             (Vec3s::from_lanes(&p), Vec3s::from_lanes(&normal))
         };
-        let mut material = [&g.materials[0]; VERTEX_BATCH];
-        for (i, m) in material.iter_mut().enumerate() {
-            *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
-        }
-        let mut same = true;
-        for m in &material {
-            same &= std::ptr::eq(*m, material[0]);
-        }
-        let m = if same { MaterialS::splat(material[0]) } else { MaterialS::from_lanes(&material) };
+        let m = lane_materials(g, base);
         let [front, back] = if env.model.two_sided {
             shade_both_sides(p, normal, &m, env)
         } else {
@@ -344,9 +357,15 @@ mod tests {
     /// Lit in batches (their lanes moved in and out in registers, and the
     /// last batch's one by one), each vertex gets the bits of its own
     /// lighting alone, in every lane: on 77 vertices (two whole batches
-    /// and a part) of two materials.
+    /// and a part) of two materials, and of one.
     #[test]
     fn batched_vertex_colors_are_each_vertex_alone() {
+        for materials in [2, 1] {
+            vertex_colors_of(materials);
+        }
+    }
+
+    fn vertex_colors_of(materials: u32) {
         use crate::lighting::{Light, LightingModel, Material, Viewer};
         let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
         let mut unit = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
@@ -358,10 +377,10 @@ mod tests {
         let g = ObjectGeometry {
             positions,
             normals,
-            vertex_materials: (0..n).map(|i| u32::from(i % 5 == 0)).collect(),
+            vertex_materials: (0..n).map(|i| u32::from(i % 5 == 0) % materials).collect(),
             triangles: Vec::new(),
             triangle_materials: Vec::new(),
-            materials: vec![Material::default(), shiny],
+            materials: [shiny, Material::default()][..materials as usize].to_vec(),
             shading: crate::scene::Shading::Gouraud,
             interpolation: crate::scene::Interpolation::Perspective,
             cull: crate::scene::Cull::None,
