@@ -19,7 +19,7 @@ use super::{ObjectVertices, TILE};
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
-use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, stream_copy, stream_fence};
+use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 use glam::Vec3A;
 
 /// Everything shading a tile reads.
@@ -187,12 +187,14 @@ fn prefetch_ahead(objects: &[ObjectVertices], visible: &[Visible], i: usize) {
     }
     if let Some(v) = visible.get(i + 8) {
         let obj = &objects[v.chunk.object];
+        // By address, unchecked: a prefetch never faults (checked, they
+        // were ~40 instructions per visible triangle).
         for v in v.key.vertices {
             if obj.geometry.shading == Shading::Gouraud {
-                prefetch(&obj.colors[v as usize]);
+                prefetch_at(&obj.colors, v as usize);
             } else {
-                prefetch(&obj.geometry.positions[v as usize]);
-                prefetch(&obj.geometry.normals[v as usize]);
+                prefetch_at(&obj.geometry.positions, v as usize);
+                prefetch_at(&obj.geometry.normals, v as usize);
             }
         }
     }
