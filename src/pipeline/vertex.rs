@@ -140,11 +140,19 @@ kernel! {
         // dragon, one thread: 5.0 ms against 3.1).
         let mut lanes = Vec3x8::splat(Vec3::ZERO);
         let rows = window.chunks_mut(LANES).zip(outcodes.chunks_mut(LANES));
-        for (p, (window, outcodes)) in positions.chunks(LANES).zip(rows) {
-            // Lanes past the end repeat the last vertex and are not written.
-            for i in 0..LANES {
-                let v = p[i.min(p.len() - 1)];
-                (lanes.x.0[i], lanes.y.0[i], lanes.z.0[i]) = (v.x, v.y, v.z);
+        for (c, (p, (window, outcodes))) in positions.chunks(LANES).zip(rows).enumerate() {
+            let rest = &positions[c * LANES..];
+            if rest.len() > LANES {
+                // Transposed in registers (one position at a time, each
+                // coordinate's lane was a tenth of the stage).
+                [lanes.x.0, lanes.y.0, lanes.z.0] = vec3_columns(rest);
+            } else {
+                // Lanes past the end repeat the last vertex and are not
+                // written.
+                for i in 0..LANES {
+                    let v = p[i.min(p.len() - 1)];
+                    (lanes.x.0[i], lanes.y.0[i], lanes.z.0[i]) = (v.x, v.y, v.z);
+                }
             }
             let v = std::hint::black_box(window_lanes(&lanes, view));
             // Into 16-byte rows in registers (no closures nor array `map`:
