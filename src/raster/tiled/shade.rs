@@ -445,7 +445,7 @@ impl<'a> Group<'_, 'a> {
     }
 }
 
-/// Fills `colors` with `c`, eight at a time: `fill` stored each 12-byte
+/// Fills `colors` with `c`, eight at a time: `slice::fill` stored each 12-byte
 /// color in two pieces (the dragon at 1080p: 9.9 M instructions a frame,
 /// for the background of every tile).
 #[inline(always)]
