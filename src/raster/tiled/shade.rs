@@ -447,15 +447,47 @@ impl<'a> Group<'_, 'a> {
 
 /// Fills `colors` with `c`, eight at a time: `slice::fill` stored each 12-byte
 /// color in two pieces (the dragon at 1080p: 9.9 M instructions a frame,
-/// for the background of every tile).
+/// for the background of every tile). `AVX2`: called from the AVX2 version
+/// of a kernel.
 #[inline(always)]
-fn fill(colors: &mut [Color], c: Color) {
+fn fill<const AVX2: bool>(colors: &mut [Color], c: Color) {
     let eight = [c; LANES];
     let mut runs = colors.chunks_exact_mut(LANES);
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        unsafe { fill_runs_avx2(&mut runs, &eight) };
+    }
     for run in &mut runs {
         run.copy_from_slice(&eight);
     }
     runs.into_remainder().fill(c);
+}
+
+/// [`fill`]'s runs of eight as three 32-byte stores each, from registers:
+/// left to the compiler, the copy of the pattern became sixteen scalar
+/// stores after an unrelated change elsewhere in the kernel.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn fill_runs_avx2(runs: &mut std::slice::ChunksExactMut<'_, Color>, eight: &[Color; LANES]) {
+    use std::arch::x86_64::{_mm256_loadu_ps, _mm256_storeu_ps};
+    let p = eight.as_ptr().cast::<f32>();
+    // SAFETY: AVX2 is enabled (the caller's promise); `Color` is `repr(C)`
+    // of three f32, so eight of them are 24 f32, read and written as three
+    // unaligned runs of eight within the pattern and within each run.
+    unsafe {
+        let pattern = [_mm256_loadu_ps(p), _mm256_loadu_ps(p.add(8)), _mm256_loadu_ps(p.add(16))];
+        for run in runs {
+            let q = run.as_mut_ptr().cast::<f32>();
+            for (k, v) in pattern.iter().enumerate() {
+                _mm256_storeu_ps(q.add(8 * k), *v);
+            }
+        }
+    }
 }
 
 /// Where a band of tiles goes: a framebuffer's color and depth planes, or
@@ -497,7 +529,7 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     // The background first, in one pass; then each resolved triangle's
     // samples, eight at a time. No closures here: they would not inherit
     // the kernel's target features.
-    fill(local, background);
+    fill::<AVX2>(local, background);
     let visible = visible_records(scratch, job.chunks, order);
     for (r, v) in visible.iter().enumerate() {
         prefetch_ahead(objects, &visible, r);
@@ -557,8 +589,14 @@ mod tests {
         let c = Color::new(0.25, 0.5, 0.75);
         for n in 0..=19 {
             let mut colors = vec![Color::BLACK; n];
-            fill(&mut colors, c);
+            fill::<false>(&mut colors, c);
             assert_eq!(colors, vec![c; n], "{n} colors");
+            #[cfg(target_arch = "x86_64")]
+            if crate::wide::has_avx2() {
+                let mut twin = vec![Color::BLACK; n];
+                fill::<true>(&mut twin, c);
+                assert_eq!(twin, vec![c; n], "{n} colors, AVX2");
+            }
         }
     }
 
