@@ -224,12 +224,13 @@ impl Footprint {
         [Edge::new(p[1], p[2]), Edge::new(p[2], p[0]), Edge::new(p[0], p[1])]
     }
 
-    /// Whether any pixel centre is covered. Exact; cheap when the bounds
-    /// are small (the common case of tiny triangles), and for larger bounds
+    /// Whether any pixel centre is covered. Exact for bounds of at most
+    /// four columns by four rows (the common case of tiny triangles, which
+    /// the fast path's eight-lane setup tests so), and for larger bounds
     /// answered `true` without looking.
     #[inline]
     pub fn may_cover_a_centre(&self) -> bool {
-        if (self.x1 - self.x0 + 1) * (self.y1 - self.y0 + 1) > 4 {
+        if self.x1 - self.x0 >= 4 || self.y1 - self.y0 >= 4 {
             return true;
         }
         let e = self.edges();

@@ -312,13 +312,18 @@ kernel! {
         o: usize,
         range: std::ops::Range<usize>,
     ) {
-        set_up_chunk_body(chunk, frame, o, range)
+        set_up_chunk_body::<AVX2>(chunk, frame, o, range)
     }
 }
 
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
-fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: std::ops::Range<usize>) {
+fn set_up_chunk_body<const AVX2: bool>(
+    chunk: &mut Chunk,
+    frame: &FrameBinning,
+    o: usize,
+    range: std::ops::Range<usize>,
+) {
     let FrameBinning { objects, grid, clip_from_world, stream } = *frame;
     let obj = &objects[o];
     let g = obj.geometry;
@@ -369,7 +374,7 @@ fn set_up_chunk_body(chunk: &mut Chunk, frame: &FrameBinning, o: usize, range: s
             }
         }
         corners.count = count;
-        let set = setup8::set_up(&corners, grid.width, grid.height, g.cull);
+        let set = setup8::set_up::<AVX2>(&corners, grid.width, grid.height, g.cull);
         for i in 0..count {
             let t = group + i;
             match set.outcome(i) {
@@ -443,7 +448,8 @@ mod tests {
             y1,
             e: [0; 3],
             step_x: [1; 3],
-            step_y: [1; 3],
+            step_y: [1; 2],
+            centres: 0,
             depth: DepthPlane { z: 0.5, dzdx: 0.0, dzdy: 0.0 },
         }
     }

@@ -13,7 +13,8 @@
 //! [`setup_footprint`]: crate::pipeline::setup::setup_footprint
 #![allow(clippy::needless_range_loop)]
 
-use super::triangle::{RasterTriangle, SMALL_EXTENT};
+use super::TILE;
+use super::triangle::{FEW, RasterTriangle, SMALL_EXTENT};
 use crate::pipeline::setup::{DepthPlane, ONE};
 use crate::pipeline::vertex::NO_POSITION;
 use crate::scene::Cull;
@@ -54,6 +55,8 @@ pub(super) struct Setup {
     e: [I32x8; 3],
     step_x: [I32x8; 3],
     step_y: [I32x8; 3],
+    /// [`RasterTriangle::centres`].
+    centres: I32x8,
     /// The depth plane: z, dz/dx, dz/dy.
     depth: [F32x8; 3],
 }
@@ -89,7 +92,8 @@ impl Setup {
             y1: y1.0[i],
             e: [e[0].0[i], e[1].0[i], e[2].0[i]],
             step_x: [sx[0].0[i], sx[1].0[i], sx[2].0[i]],
-            step_y: [sy[0].0[i], sy[1].0[i], sy[2].0[i]],
+            step_y: [sy[0].0[i], sy[1].0[i]],
+            centres: self.centres.0[i] as u32,
             depth: DepthPlane { z: self.depth[0].0[i], dzdx: self.depth[1].0[i], dzdy: self.depth[2].0[i] },
         }
     }
@@ -118,9 +122,10 @@ fn first_lanes(count: usize) -> M32x8 {
 
 /// Sets up eight triangles (see the module's documentation). Each line is
 /// an operation on all eight lanes; no closures, which would not inherit a
-/// kernel's target features.
+/// kernel's target features. `AVX2`: called from the AVX2 version of a
+/// kernel.
 #[inline(always)]
-pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup {
+pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup {
     let (ax, ay, bx, by, cx, cy) =
         (I32x8(c.x[0]), I32x8(c.y[0]), I32x8(c.x[1]), I32x8(c.y[1]), I32x8(c.x[2]), I32x8(c.y[2]));
     let area =
@@ -162,30 +167,26 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         step_x[k] = (zero - dy) << 8;
         step_y[k] = dx << 8;
     }
-    // Bounds of at most four centres: does the triangle cover one? The
-    // j-th centre of a column, a 2×2 square or a row.
+    // Bounds of at most four columns and four rows (most of a dense mesh's
+    // triangles): the centres the triangle covers, as its record's bits
+    // (`4 · row + column`), and whether it covers one. The centres' edge
+    // functions are stepped from the first one's, by additions.
     let (w, h) = (x1 - x0 + I32x8::splat(1), y1 - y0 + I32x8::splat(1));
-    let n = w * h;
-    // The centres' edge functions are stepped from the first one's, by
-    // additions: the offsets are 0 to 3 (24 vector multiplies fewer).
-    let (one_column, two_columns) = (w.eq(I32x8::splat(1)), w.eq(I32x8::splat(2)));
-    let mut inside = [I32x8::splat(0).lt(n), I32x8::splat(1).lt(n), I32x8::splat(2).lt(n), I32x8::splat(3).lt(n)];
-    for k in 0..3 {
-        let (sx, sy) = (step_x[k], step_y[k]);
-        // Centre j's offset times the steps: (0, j) in a column, (j & 1,
-        // j >> 1) in a square, (j, 0) in a row.
-        let offset = [
-            zero,
-            one_column.select_i32(sy, sx),
-            one_column.select_i32(sy + sy, two_columns.select_i32(sy, sx + sx)),
-            one_column.select_i32(sy + sy + sy, two_columns.select_i32(sx + sy, sx + sx + sx)),
-        ];
-        for j in 0..4 {
-            inside[j] = inside[j] & !(at[k] + offset[j]).lt(bias[k]);
-        }
-    }
-    let covers = I32x8::splat(4).lt(n) | inside[0] | inside[1] | inside[2] | inside[3];
-    keep = keep & covers;
+    let few = w.le(FEW) & h.le(FEW);
+    let e = [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]];
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+    let (centres, within) =
+        if AVX2 { unsafe { centres_avx2(e, step_x, step_y, w, h) } } else { centres(e, step_x, step_y, w, h) };
+    #[cfg(not(target_arch = "x86_64"))]
+    let (centres, within) = centres(e, step_x, step_y, w, h);
+    let centres = few.select_i32(centres & within, zero);
+    keep = keep & (!few | !centres.eq(zero));
+    // Kept in the record only for bounds within one tile, so that the
+    // rasterizer need not clip them.
+    let shift = TILE.trailing_zeros();
+    let one_tile = (x0 >> shift).eq(x1 >> shift) & (y0 >> shift).eq(y1 >> shift);
+    let centres = one_tile.select_i32(centres, zero);
     // The depth plane, as setup_footprint computes it.
     let inv_area = F64x8::splat(1.0) / area.abs();
     let dz = [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area];
@@ -207,7 +208,88 @@ pub(super) fn set_up(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup 
         e: [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]],
         step_x,
         step_y,
+        centres,
         depth,
+    }
+}
+
+/// The centres of the first [`FEW`] columns of the first [`FEW`] rows from
+/// the bounds' first pixel whose edge functions `e` (stepped by `step_x`
+/// and `step_y`) are all `>= 0`, as [`RasterTriangle::centres`]'s bits;
+/// and the bits of the centres within bounds of `w` columns by `h` rows
+/// (meaningful where both are at most [`FEW`]). Integer arithmetic, so
+/// [`centres_avx2`] gives the same bits whatever its formulas.
+#[inline(always)]
+fn centres(e: [I32x8; 3], step_x: [I32x8; 3], step_y: [I32x8; 3], w: I32x8, h: I32x8) -> (I32x8, I32x8) {
+    let zero = I32x8::splat(0);
+    let (mut row_start, mut centres) = (e, zero);
+    for row in 0..FEW {
+        let mut e = row_start;
+        for column in 0..FEW {
+            let bit = I32x8::splat(1 << (FEW * row + column));
+            centres = centres | (e[0] | e[1] | e[2]).non_negative().select_i32(bit, zero);
+            for k in 0..3 {
+                e[k] = e[k] + step_x[k];
+            }
+        }
+        for k in 0..3 {
+            row_start[k] = row_start[k] + step_y[k];
+        }
+    }
+    let mut within = zero;
+    for row in 0..FEW {
+        for column in 0..FEW {
+            let inside = I32x8::splat(column).lt(w) & I32x8::splat(row).lt(h);
+            within = within | inside.select_i32(I32x8::splat(1 << (FEW * row + column)), zero);
+        }
+    }
+    (centres, within)
+}
+
+/// [`centres`] in AVX2: left to the vectorizer, the sixteen centres' three
+/// edge functions were computed in 4-wide halves, with broadcasts,
+/// shuffles and spills, ~300 instructions per eight triangles.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn centres_avx2(e: [I32x8; 3], step_x: [I32x8; 3], step_y: [I32x8; 3], w: I32x8, h: I32x8) -> (I32x8, I32x8) {
+    use std::arch::x86_64::*;
+    use std::mem::transmute;
+    // SAFETY (all below): AVX2 is enabled (the caller's promise); the lane
+    // types are 32 bytes of eight 32-bit lanes, as the registers are.
+    unsafe {
+        let mut row_start = transmute::<[I32x8; 3], [__m256i; 3]>(e);
+        let step_x = transmute::<[I32x8; 3], [__m256i; 3]>(step_x);
+        let step_y = transmute::<[I32x8; 3], [__m256i; 3]>(step_y);
+        let mut centres = _mm256_setzero_si256();
+        for row in 0..FEW {
+            let mut e = row_start;
+            for column in 0..FEW {
+                // Covered where all three are >= 0: the sign of their `or`.
+                let all = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]);
+                let bit = _mm256_set1_epi32(1 << (FEW * row + column));
+                centres = _mm256_or_si256(centres, _mm256_andnot_si256(_mm256_srai_epi32::<31>(all), bit));
+                for k in 0..3 {
+                    e[k] = _mm256_add_epi32(e[k], step_x[k]);
+                }
+            }
+            for k in 0..3 {
+                row_start[k] = _mm256_add_epi32(row_start[k], step_y[k]);
+            }
+        }
+        // Within the bounds: the low `w` bits of each row (`2^w - 1`), times
+        // one bit in each of the first `h` rows (no carries: the rows' bits
+        // are four apart). Counts of 32 or more shift to 0.
+        let one = _mm256_set1_epi32(1);
+        let (w, h) = (transmute::<I32x8, __m256i>(w), transmute::<I32x8, __m256i>(h));
+        let columns = _mm256_sub_epi32(_mm256_sllv_epi32(one, w), one);
+        let first_rows = _mm256_sub_epi32(_mm256_sllv_epi32(one, _mm256_slli_epi32::<2>(h)), one);
+        let rows = _mm256_and_si256(first_rows, _mm256_set1_epi32(0x1111));
+        let within = _mm256_mullo_epi32(columns, rows);
+        (transmute::<__m256i, I32x8>(centres), transmute::<__m256i, I32x8>(within))
     }
 }
 
@@ -234,7 +316,7 @@ mod tests {
         c.count = LANES - 1;
         (c.z[1][2], c.z[0][5]) = (f32::NAN, f32::INFINITY);
         (c.x[2][1], c.x[0][4]) = (NO_POSITION.x, NO_POSITION.x);
-        let lanes = set_up(&c, 64, 16, Cull::None);
+        let lanes = set_up::<false>(&c, 64, 16, Cull::None);
         for i in 0..LANES {
             let want = if [1, 2, 4, 5, 7].contains(&i) { Outcome::Scalar } else { Outcome::Kept };
             assert_eq!(lanes.outcome(i), want, "lane {i}");
@@ -242,13 +324,14 @@ mod tests {
     }
 
     /// The eight-lane setup keeps exactly the triangles the scalar setup
-    /// keeps, with the same records, bit for bit.
+    /// keeps, with the same records, bit for bit, in its portable form and
+    /// in AVX2.
     #[test]
     fn lanes_equal_the_scalar_setup() {
         let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
         let mut rnd = |range: i32| rng.below(range);
         let (width, height) = (96, 80);
-        let (mut kept, mut dropped) = (0, 0);
+        let (mut kept, mut dropped, mut with_centres) = (0, 0, 0);
         for round in 0..4000 {
             let cull = [Cull::None, Cull::Back, Cull::Front][round % 3];
             let mut c = Corners::default();
@@ -266,13 +349,23 @@ mod tests {
                 }
             }
             c.count = LANES;
-            let lanes = set_up(&c, width as u32, height as u32, cull);
+            let portable = set_up::<false>(&c, width as u32, height as u32, cull);
+            #[cfg(target_arch = "x86_64")]
+            if crate::wide::has_avx2() {
+                let twin = set_up::<true>(&c, width as u32, height as u32, cull);
+                for i in 0..LANES {
+                    assert_eq!(twin.outcome(i), portable.outcome(i), "AVX2, lane {i} of round {round}");
+                    if twin.outcome(i) == Outcome::Kept {
+                        assert_eq!(twin.raster(i).centres, portable.raster(i).centres, "AVX2, lane {i}");
+                    }
+                }
+            }
             for (i, w) in win.iter().enumerate() {
                 let scalar = Footprint::new(w, width as u32, height as u32).filter(|f| {
                     let culled = cull.culls(f.front);
                     !culled && f.may_cover_a_centre()
                 });
-                let outcome = lanes.outcome(i);
+                let outcome = portable.outcome(i);
                 let Some(f) = scalar else {
                     assert_ne!(outcome, Outcome::Kept, "lane {i} of round {round}: {w:?}");
                     dropped += 1;
@@ -285,14 +378,17 @@ mod tests {
                     continue;
                 }
                 assert_eq!(outcome, Outcome::Kept, "lane {i} of round {round}: {w:?}");
-                let r = lanes.raster(i);
+                let r = portable.raster(i);
                 assert_eq!([r.x0, r.y0, r.x1, r.y1], [raster.x0, raster.y0, raster.x1, raster.y1]);
                 assert_eq!((r.e, r.step_x, r.step_y), (raster.e, raster.step_x, raster.step_y));
+                assert_eq!(r.centres, raster.centres, "lane {i} of round {round}: {w:?}");
                 assert_eq!(r.depth, s.depth, "the depth plane the reference rasterizer uses");
-                assert_eq!(lanes.front(i), s.front);
+                assert_eq!(portable.front(i), s.front);
                 kept += 1;
+                with_centres += usize::from(r.centres != 0);
             }
         }
+        assert!(with_centres > 2_000 && kept - with_centres > 3_000, "{with_centres} of {kept} with centres");
         assert!(kept > 10_000 && dropped > 1_000, "kept {kept}, dropped {dropped}");
     }
 }

@@ -44,16 +44,20 @@ impl Run {
 pub(super) struct Scratch {
     /// The tile's runs of records, in draw order.
     pub(super) runs: Vec<Run>,
-    pub depth: Vec<f32>,
+    pub depth: Box<[f32; SCRATCH_SAMPLES]>,
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
-    pub visible: Vec<u32>,
+    pub visible: Box<[u32; SCRATCH_SAMPLES]>,
     pub drawn: Vec<Drawn>,
 }
 
+/// Samples in a tile buffer: the tile, and below it the padding (see
+/// [`Scratch`]; three rows for [`tiny_rows_avx2`]'s static bound).
+const SCRATCH_SAMPLES: usize = TILE * TILE + 3 * TILE + LANES;
+
 impl Default for Scratch {
     fn default() -> Self {
-        let n = TILE * TILE + TILE + LANES;
-        Scratch { runs: Vec::new(), depth: vec![1.0; n], visible: vec![NONE; n], drawn: Vec::new() }
+        let (depth, visible) = (Box::new([1.0; SCRATCH_SAMPLES]), Box::new([NONE; SCRATCH_SAMPLES]));
+        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new() }
     }
 }
 
@@ -102,7 +106,9 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
                 prefetch(ahead);
             }
             let id = count as u32;
-            let won = if tri.is_big() {
+            let won = if tri.centres != 0 {
+                rasterize_tiny::<AVX2>(scratch, tri, t, id, &lanes)
+            } else if tri.is_big() {
                 rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
                 rasterize_narrow::<AVX2>(scratch, tri, t, id, &lanes)
@@ -154,11 +160,14 @@ fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32
 }
 
 /// Each lane's column and row in a block of four columns by two rows, and
-/// in a run of eight.
+/// in a run of eight; and its bit in a block's byte of
+/// [`RasterTriangle::centres`].
 struct Lanes {
     column: I32x8,
+    column_f32: F32x8,
     row: I32x8,
     iota: I32x8,
+    bit: I32x8,
 }
 
 impl Lanes {
@@ -171,8 +180,10 @@ impl Lanes {
     fn new() -> Lanes {
         std::hint::black_box(Lanes {
             column: I32x8([0, 1, 2, 3, 0, 1, 2, 3]),
+            column_f32: F32s([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]),
             row: I32x8([0, 0, 0, 0, 1, 1, 1, 1]),
             iota: I32x8::IOTA,
+            bit: I32x8([1, 2, 4, 8, 16, 32, 64, 128]),
         })
     }
 }
@@ -194,6 +205,93 @@ fn rasterize_narrow<const AVX2: bool>(
         return unsafe { narrow_rows_avx2(scratch, &NarrowRows::new_avx2(s, t, id, lanes)) };
     }
     narrow_rows(scratch, &NarrowRows::new(s, t, id, lanes))
+}
+
+/// A triangle whose covered centres are in its record (its bounds at most
+/// four by four, within the tile): each two rows' depths
+/// tested as a block of two by four whose lanes are those centres, with no
+/// edge functions to set up (a narrow triangle's setup was a quarter of
+/// rasterization). The depths are the narrow path's, operation for
+/// operation, so the same bits.
+#[inline(always)]
+fn rasterize_tiny<const AVX2: bool>(
+    scratch: &mut Scratch,
+    s: &RasterTriangle,
+    t: TileRect,
+    id: u32,
+    lanes: &Lanes,
+) -> bool {
+    // The record's bounds are within this tile (see `centres`); masked so
+    // that the AVX2 loop's bound holds whatever the record says.
+    let first = ((s.y0 - t.y0) as usize % TILE) * TILE + (s.x0 - t.x0) as usize % TILE;
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version;
+        // `first` is within the tile.
+        return unsafe { tiny_rows_avx2(scratch, s, first, id, lanes) };
+    }
+    let z_row = F32x8::splat(s.depth.z) + lanes.column_f32 * s.depth.dzdx;
+    let (mut centres, mut row, mut local, mut won) = (s.centres, lanes.row, first, false);
+    while centres != 0 {
+        let inside = (I32x8::splat((centres & 0xff) as i32) & lanes.bit).eq(lanes.bit);
+        let z = z_row + row.to_f32() * s.depth.dzdy;
+        won |= depth_test_2x4(scratch, local, inside, z, id);
+        centres >>= 8;
+        row = row + I32x8::splat(2);
+        local += 2 * TILE;
+    }
+    won
+}
+
+/// [`rasterize_tiny`]'s loop in AVX2, operation for operation (so with the
+/// same bits), as [`narrow_rows_avx2`] is for the narrow rows.
+///
+/// # Safety
+/// The CPU must have AVX2, and `first` must be a sample of the tile
+/// (`< TILE * TILE`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn tiny_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, first: usize, id: u32, lanes: &Lanes) -> bool {
+    use std::arch::x86_64::*;
+    use std::mem::transmute;
+    // Rows 2 and 3 only where a centre lies in them.
+    let blocks = if s.centres >> 8 == 0 { 1 } else { 2 };
+    const { assert!(TILE * TILE - 1 + 3 * TILE + 4 <= SCRATCH_SAMPLES, "two blocks from any sample fit") };
+    debug_assert!(first < TILE * TILE);
+    let (depth, visible) = (scratch.depth.as_mut_ptr(), scratch.visible.as_mut_ptr().cast::<f32>());
+    // SAFETY: the CPU has AVX2 (the caller's promise); the lane types are
+    // 32 bytes of eight 32-bit lanes, as the registers are; the blocks'
+    // rows of four start at most three rows below sample `first` of the
+    // tile (the caller's promise), within both buffers' padding (asserted
+    // above).
+    unsafe {
+        let bit = transmute::<I32x8, __m256i>(lanes.bit);
+        let column = transmute::<F32x8, __m256>(lanes.column_f32);
+        let z_row = _mm256_add_ps(_mm256_set1_ps(s.depth.z), _mm256_mul_ps(column, _mm256_set1_ps(s.depth.dzdx)));
+        let (dzdy, id) = (_mm256_set1_ps(s.depth.dzdy), _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)));
+        let (mut row, mut won, mut local) = (transmute::<I32x8, __m256i>(lanes.row), 0, first);
+        for block in 0..blocks {
+            let byte = _mm256_set1_epi32(((s.centres >> (8 * block)) & 0xff) as i32);
+            let inside = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(byte, bit), bit));
+            let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
+            let (top, bottom) = (depth.add(local), depth.add(local + TILE));
+            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+            let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+            let new = _mm256_blendv_ps(old, z, pass);
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            let (top, bottom) = (visible.add(local), visible.add(local + TILE));
+            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+            let new = _mm256_blendv_ps(old, id, pass);
+            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+            won |= _mm256_movemask_ps(pass);
+            row = _mm256_add_epi32(row, _mm256_set1_epi32(2));
+            local += 2 * TILE;
+        }
+        won != 0
+    }
 }
 
 /// A narrow triangle set up for its rows, two at a time from `rows[0]` to
@@ -225,13 +323,14 @@ impl NarrowRows {
         let (block_column, block_row) = (lanes.column, lanes.row);
         let column = block_column + I32x8::splat(x0 - s.x0);
         let row = block_row + I32x8::splat(y0 - s.y0);
+        let step_y = s.steps_y();
         // No closures here: they would not inherit the kernel's target features.
         let e = [
-            column * s.step_x[0] + row * s.step_y[0] + I32x8::splat(s.e[0]),
-            column * s.step_x[1] + row * s.step_y[1] + I32x8::splat(s.e[1]),
-            column * s.step_x[2] + row * s.step_y[2] + I32x8::splat(s.e[2]),
+            column * s.step_x[0] + row * step_y[0] + I32x8::splat(s.e[0]),
+            column * s.step_x[1] + row * step_y[1] + I32x8::splat(s.e[1]),
+            column * s.step_x[2] + row * step_y[2] + I32x8::splat(s.e[2]),
         ];
-        let step = [I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2])];
+        let step = [I32x8::splat(2 * step_y[0]), I32x8::splat(2 * step_y[1]), I32x8::splat(2 * step_y[2])];
         NarrowRows {
             e,
             step,
@@ -260,6 +359,7 @@ impl NarrowRows {
         use std::mem::transmute;
         let (x0, x1) = (s.x0.max(t.x0), s.x1.min(t.x1 - 1));
         let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
+        let step_y = s.steps_y();
         // SAFETY: AVX2 is enabled (the caller's promise); the lane types are
         // 32 bytes of eight 32-bit lanes, as the registers are.
         unsafe {
@@ -270,7 +370,7 @@ impl NarrowRows {
             let mut e = [I32x8::splat(0); 3];
             for (k, e) in e.iter_mut().enumerate() {
                 let across = _mm256_mullo_epi32(column, _mm256_set1_epi32(s.step_x[k]));
-                let down = _mm256_mullo_epi32(row, _mm256_set1_epi32(s.step_y[k]));
+                let down = _mm256_mullo_epi32(row, _mm256_set1_epi32(step_y[k]));
                 *e = transmute::<__m256i, I32x8>(_mm256_add_epi32(
                     _mm256_add_epi32(across, down),
                     _mm256_set1_epi32(s.e[k]),
@@ -280,7 +380,7 @@ impl NarrowRows {
             let dx = _mm256_mul_ps(_mm256_cvtepi32_ps(column), _mm256_set1_ps(s.depth.dzdx));
             NarrowRows {
                 e,
-                step: [I32x8::splat(2 * s.step_y[0]), I32x8::splat(2 * s.step_y[1]), I32x8::splat(2 * s.step_y[2])],
+                step: [I32x8::splat(2 * step_y[0]), I32x8::splat(2 * step_y[1]), I32x8::splat(2 * step_y[2])],
                 in_columns: transmute::<__m256i, M32x8>(_mm256_xor_si256(past, _mm256_set1_epi32(-1))),
                 block_row: lanes.row,
                 row: transmute::<__m256i, I32x8>(row),
@@ -403,12 +503,13 @@ fn small_rows(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, l
     let columns = lanes.iota + I32x8::splat(x0 - s.x0);
     // No closures here: they would not inherit the kernel's target features.
     let [sx0, sx1, sx2] = s.step_x;
+    let step_y = s.steps_y();
     let (mut e0, mut e1, mut e2) = (
-        columns * sx0 + I32x8::splat(s.e[0] + s.step_y[0] * (y0 - s.y0)),
-        columns * sx1 + I32x8::splat(s.e[1] + s.step_y[1] * (y0 - s.y0)),
-        columns * sx2 + I32x8::splat(s.e[2] + s.step_y[2] * (y0 - s.y0)),
+        columns * sx0 + I32x8::splat(s.e[0] + step_y[0] * (y0 - s.y0)),
+        columns * sx1 + I32x8::splat(s.e[1] + step_y[1] * (y0 - s.y0)),
+        columns * sx2 + I32x8::splat(s.e[2] + step_y[2] * (y0 - s.y0)),
     );
-    let (sy0, sy1, sy2) = (I32x8::splat(s.step_y[0]), I32x8::splat(s.step_y[1]), I32x8::splat(s.step_y[2]));
+    let (sy0, sy1, sy2) = (I32x8::splat(step_y[0]), I32x8::splat(step_y[1]), I32x8::splat(step_y[2]));
     let (bx0, bx1, bx2) = (I32x8::splat(sx0 * 8), I32x8::splat(sx1 * 8), I32x8::splat(sx2 * 8));
     for y in y0..=y1 {
         let dyf = (y - s.y0) as f32;
@@ -454,6 +555,7 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
     let end = (y1 - t.y0) as usize * TILE + (last_run - t.x0) as usize + LANES;
     assert!(end <= scratch.depth.len() && end <= scratch.visible.len(), "runs within the tile buffers");
     let (depth, visible) = (scratch.depth.as_mut_ptr(), scratch.visible.as_mut_ptr().cast::<f32>());
+    let step_y = s.steps_y();
     // SAFETY: the CPU has AVX2 (the caller's promise); the lane types are
     // 32 bytes of eight 32-bit lanes, as the registers are; every run of
     // eight lies below `end`, within both buffers (checked above).
@@ -463,9 +565,9 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
         let mut e = [_mm256_setzero_si256(); 3];
         let (mut down, mut across) = ([_mm256_setzero_si256(); 3], [_mm256_setzero_si256(); 3]);
         for k in 0..3 {
-            let start = _mm256_set1_epi32(s.e[k] + s.step_y[k] * (y0 - s.y0));
+            let start = _mm256_set1_epi32(s.e[k] + step_y[k] * (y0 - s.y0));
             e[k] = _mm256_add_epi32(_mm256_mullo_epi32(columns, _mm256_set1_epi32(s.step_x[k])), start);
-            down[k] = _mm256_set1_epi32(s.step_y[k]);
+            down[k] = _mm256_set1_epi32(step_y[k]);
             across[k] = _mm256_set1_epi32(s.step_x[k] * 8);
         }
         let (z, dzdx) = (_mm256_set1_ps(s.depth.z), _mm256_set1_ps(s.depth.dzdx));
@@ -546,8 +648,60 @@ mod tests {
     /// and winners, and reported the same win.
     fn assert_same_tiles(portable: &Scratch, twin: &Scratch, won: [bool; 2], what: &dyn std::fmt::Debug) {
         assert_eq!(won[0], won[1], "{what:?}");
-        assert!(portable.depth.iter().zip(&twin.depth).all(|(a, b)| a.to_bits() == b.to_bits()), "{what:?}");
+        assert!(portable.depth.iter().zip(twin.depth.iter()).all(|(a, b)| a.to_bits() == b.to_bits()), "{what:?}");
         assert_eq!(portable.visible, twin.visible, "{what:?}");
+    }
+
+    /// A triangle whose record holds its covered centres leaves the same
+    /// depths and winners, and reports the same win, through the tiny path
+    /// (portable and AVX2) as through the narrow path, which finds them from
+    /// the edge functions; and a record gets centres only when its bounds
+    /// lie within one tile.
+    #[test]
+    fn tiny_records_rasterize_as_the_narrow_path_does() {
+        use super::super::triangle::record;
+        use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
+        let mut rng = XorShift(0x7e57_0f_ce47_2e55);
+        let lanes = Lanes::new();
+        let (width, height) = (192, 128);
+        let (mut tiny, mut across, mut wins) = (0, 0, 0);
+        for round in 0..20_000u32 {
+            let (cx, cy) = (rng.below(width * 256), rng.below(height * 256));
+            let spread = [2 * 256, 4 * 256][rng.below(2) as usize];
+            let win: [WinVertex; 3] = std::array::from_fn(|_| WinVertex {
+                x: cx + rng.below(spread) - spread / 2,
+                y: cy + rng.below(spread) - spread / 2,
+                z: rng.below(1 << 20) as f32 / (1 << 20) as f32,
+                inv_w: 1.0,
+            });
+            let Some(f) = Footprint::new(&win, width as u32, height as u32) else { continue };
+            let s = record(&setup_footprint(&f, win, [glam::Vec3::X; 3], false), 0);
+            let tile = |x: i32, y: i32| (x / TILE as i32, y / TILE as i32);
+            if tile(s.x0, s.y0) != tile(s.x1, s.y1) {
+                assert_eq!(s.centres, 0, "bounds across tiles: {s:?}");
+                across += 1;
+                continue;
+            }
+            if s.centres == 0 {
+                continue;
+            }
+            let (tx, ty) = tile(s.x0, s.y0);
+            let (x0, y0) = (tx * TILE as i32, ty * TILE as i32);
+            let t = TileRect { index: 0, x0, y0, x1: x0 + TILE as i32, y1: y0 + TILE as i32 };
+            let (mut narrow, mut portable) = random_tiles(&mut rng);
+            let mut twin = Scratch { depth: narrow.depth.clone(), visible: narrow.visible.clone(), ..Default::default() };
+            let won = rasterize_narrow::<false>(&mut narrow, &s, t, round, &lanes);
+            let tiny_won = rasterize_tiny::<false>(&mut portable, &s, t, round, &lanes);
+            assert_same_tiles(&narrow, &portable, [won, tiny_won], &s);
+            #[cfg(target_arch = "x86_64")]
+            if crate::wide::has_avx2() {
+                let twin_won = rasterize_tiny::<true>(&mut twin, &s, t, round, &lanes);
+                assert_same_tiles(&narrow, &twin, [won, twin_won], &("AVX2", s));
+            }
+            tiny += 1;
+            wins += usize::from(won);
+        }
+        assert!(tiny > 5_000 && across > 100 && wins > 1_000, "{tiny} tiny, {across} across tiles, {wins} wins");
     }
 
     /// A narrow triangle's lanes set up in AVX2 have the same bits as the
@@ -575,7 +729,8 @@ mod tests {
                     y1: y0 + value(5) + 4,
                     e: [value(1 << 28), value(1 << 28), value(1 << 28)],
                     step_x: [value(1 << 20), value(1 << 20), value(1 << 20)],
-                    step_y: [value(1 << 20), value(1 << 20), value(1 << 20)],
+                    step_y: [value(1 << 20), value(1 << 20)],
+                    centres: 0,
                     depth: crate::pipeline::setup::DepthPlane {
                         z: (value(1 << 19) + (1 << 19)) as f32 / (1 << 20) as f32,
                         dzdx: value(1000) as f32 * 1e-5,
@@ -619,7 +774,8 @@ mod tests {
                     y1: y0 + value(6) + 6,
                     e: [value(1 << 12) + 3000, value(1 << 12) + 3000, value(1 << 12) + 3000],
                     step_x: [value(1 << 8), value(1 << 8), value(1 << 8)],
-                    step_y: [value(1 << 8), value(1 << 8), value(1 << 8)],
+                    step_y: [value(1 << 8), value(1 << 8)],
+                    centres: 0,
                     depth: crate::pipeline::setup::DepthPlane {
                         z: (value(500) + 500) as f32 / 1000.0,
                         dzdx: value(1000) as f32 * 1e-5,

@@ -7,6 +7,7 @@
 //! them. Binned, both passes read a tile's triangles in order, from memory
 //! laid out in that order.
 
+use super::TILE;
 use crate::pipeline::setup::{DepthPlane, ONE, SetupTriangle};
 use crate::wide::Plain;
 
@@ -35,7 +36,16 @@ pub(super) struct RasterTriangle {
     /// index of its full setup in the chunk's `big` list.
     pub e: [i32; 3],
     pub step_x: [i32; 3],
-    pub step_y: [i32; 3],
+    /// The first two edges' steps per row: the third's is minus their sum
+    /// ([`RasterTriangle::steps_y`]), since the three edges' steps cancel,
+    /// and the word that frees holds `centres`.
+    pub step_y: [i32; 2],
+    /// For a small triangle whose bounds are at most four columns by four
+    /// rows, within one tile, the pixel centres it covers, as the setup
+    /// found them: bit `4 · (y - y0) + (x - x0)` for the centre of pixel
+    /// (x, y). 0 for any other triangle, which is rasterized from its edge
+    /// functions ([`covered_centres`] computes the bits from them).
+    pub centres: u32,
     pub depth: DepthPlane,
 }
 
@@ -46,6 +56,40 @@ impl RasterTriangle {
     pub fn is_big(&self) -> bool {
         self.step_x[0] == 0 && self.step_y[0] == 0
     }
+
+    /// The three edges' steps per row.
+    #[inline(always)]
+    pub fn steps_y(&self) -> [i32; 3] {
+        let [a, b] = self.step_y;
+        [a, b, (a + b).wrapping_neg()]
+    }
+}
+
+/// Most columns, and most rows, of a triangle's bounds for the centres it
+/// covers to be in its record ([`RasterTriangle::centres`]).
+pub(super) const FEW: i32 = 4;
+
+/// Which of the centres within a small triangle's bounds its edge
+/// functions cover, in [`RasterTriangle::centres`]'s bits, if the bounds
+/// are at most [`FEW`] columns by [`FEW`] rows; otherwise 0. Exact in i64,
+/// the reference for both setups' masks (which keep them only for bounds
+/// within one tile: [`within_a_tile`]).
+pub(super) fn covered_centres(r: &RasterTriangle) -> u32 {
+    let (w, h) = (r.x1 - r.x0 + 1, r.y1 - r.y0 + 1);
+    if r.is_big() || w > FEW || h > FEW {
+        return 0;
+    }
+    let steps_y = r.steps_y();
+    let mut centres = 0;
+    for dy in 0..h {
+        for dx in 0..w {
+            let inside = (0..3).all(|k| {
+                i64::from(r.e[k]) + i64::from(dx) * i64::from(r.step_x[k]) + i64::from(dy) * i64::from(steps_y[k]) >= 0
+            });
+            centres |= u32::from(inside) << (FEW * dy + dx);
+        }
+    }
+    centres
 }
 
 /// What shading reads of a triangle beside its raster record.
@@ -70,8 +114,8 @@ const FRONT: u32 = 1 << 31;
 
 const _: () = assert!(size_of::<RasterTriangle>() == 64 && size_of::<ShadingKey>() == 32, "whole lines");
 
-// SAFETY: both are `repr(C)` and their fields fill them: 16 + 12 + 12 + 12
-// + 12 = 64 bytes, and 12 + 4 + 12 + 4 = 32.
+// SAFETY: both are `repr(C)` and their fields fill them: 16 + 12 + 12 + 8
+// + 4 + 12 = 64 bytes, and 12 + 4 + 12 + 4 = 32.
 unsafe impl Plain for RasterTriangle {}
 // SAFETY: as above.
 unsafe impl Plain for ShadingKey {}
@@ -113,11 +157,22 @@ pub(super) fn record(s: &SetupTriangle, big: u32) -> RasterTriangle {
         y1: s.y1 as i32,
         e: if small { [0, 1, 2].map(|k| (at[k] - s.edges[k].bias) as i32) } else { [big as i32, 0, 0] },
         step_x: if small { s.edges.map(|edge| edge.step_x as i32) } else { [0; 3] },
-        step_y: if small { s.edges.map(|edge| edge.step_y as i32) } else { [0; 3] },
+        step_y: if small { [s.edges[0].step_y as i32, s.edges[1].step_y as i32] } else { [0; 2] },
+        centres: 0,
         depth: s.depth,
     };
+    let centres = if within_a_tile(r.x0, r.y0, r.x1, r.y1) { covered_centres(&r) } else { 0 };
+    let r = RasterTriangle { centres, ..r };
     debug_assert!(r.is_big() || small_edges(&r) == (at, s.area), "edges and area from the record");
+    debug_assert!(r.is_big() || r.steps_y()[2] == s.edges[2].step_y as i32, "the steps per row cancel");
     r
+}
+
+/// Whether the inclusive pixel bounds lie within one tile.
+#[inline(always)]
+pub(super) fn within_a_tile(x0: i32, y0: i32, x1: i32, y1: i32) -> bool {
+    let shift = TILE.trailing_zeros();
+    (x0 >> shift == x1 >> shift) & (y0 >> shift == y1 >> shift)
 }
 
 /// A small triangle's edge functions at the centre of (x0, y0), and twice
@@ -130,11 +185,12 @@ pub(super) fn record(s: &SetupTriangle, big: u32) -> RasterTriangle {
 #[allow(clippy::needless_range_loop)]
 fn small_edges(r: &RasterTriangle) -> ([i64; 3], i64) {
     let mut at = [0i64; 3];
+    let step_y = r.steps_y();
     for k in 0..3 {
         // `&` and `|`, not `&&` and `||`: an edge's direction is as good
         // as random from one triangle to the next, and branching on it
         // cost the dragon's shading 1 ms of 25 on one thread.
-        let top_left = (r.step_x[k] > 0) | ((r.step_x[k] == 0) & (r.step_y[k] > 0));
+        let top_left = (r.step_x[k] > 0) | ((r.step_x[k] == 0) & (step_y[k] > 0));
         at[k] = i64::from(r.e[k]) + i64::from(!top_left);
     }
     (at, at[0] + at[1] + at[2])
@@ -168,8 +224,14 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
     let (mut e, mut step_x, mut step_y) = ([0i32; 4], [0i32; 4], [0i32; 4]);
     for j in 0..3 {
         let k = corner_edge(key.front(), j);
-        (e[j], step_x[j], step_y[j]) = (at[k] as i32, r.step_x[k], r.step_y[k]);
+        (e[j], step_x[j]) = (at[k] as i32, r.step_x[k]);
     }
+    // The steps per row in the corners' order, from the two in the record
+    // without indexing a third on the stack: corners 1 and 2 take edges 1
+    // and 2, or 2 and 1, and the three steps cancel in either order.
+    let [sy0, sy1] = r.step_y;
+    let sy2 = (sy0 + sy1).wrapping_neg();
+    (step_y[0], step_y[1], step_y[2]) = if key.front() { (sy0, sy2, sy1) } else { (sy0, sy1, sy2) };
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
         let inv_w = [key.inv_w[0], key.inv_w[1], key.inv_w[2], 0.0];
@@ -282,7 +344,7 @@ mod tests {
             let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], true);
             let small = record(&s, 0);
             assert!(!small.is_big());
-            let as_big = RasterTriangle { e: [0; 3], step_x: [0; 3], step_y: [0; 3], ..small };
+            let as_big = RasterTriangle { e: [0; 3], step_x: [0; 3], step_y: [0; 2], centres: 0, ..small };
             let key = ShadingKey::new([0, 1, 2], 0, s.front, win.map(|v| v.inv_w));
             let want = weights::<false>(&as_big, &key, &[s]);
             assert_eq!(weights::<false>(&small, &key, &[]), want, "{win:?}");
