@@ -204,6 +204,24 @@ impl M32x8 {
         self.0[i] != 0
     }
 
+    /// Bit `i` set where lane `i` is. `AVX2`: called from the AVX2 version
+    /// of a kernel, which takes the lanes' signs in one instruction
+    /// (gathered lane by lane, the bits made the vectorizer rebuild a whole
+    /// eight-lane setup around them in 4-wide halves).
+    #[inline(always)]
+    pub fn bits<const AVX2: bool>(&self) -> u32 {
+        #[cfg(target_arch = "x86_64")]
+        if AVX2 {
+            // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+            return unsafe { mask_bits_avx2(self) };
+        }
+        let mut bits = 0;
+        for i in 0..LANES {
+            bits |= u32::from(self.0[i] != 0) << i;
+        }
+        bits
+    }
+
     /// `a` where the mask is set, else `b`, for i32 lanes.
     #[inline(always)]
     pub fn select_i32(self, a: I32x8, b: I32x8) -> I32x8 {
@@ -225,6 +243,20 @@ impl M32x8 {
     }
 }
 
+/// [`M32x8::bits`] in AVX2: a set lane is all ones, so its sign is set.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn mask_bits_avx2(m: &M32x8) -> u32 {
+    use std::arch::x86_64::{__m256, _mm256_movemask_ps};
+    // SAFETY: AVX2 is enabled (the caller's promise); a mask is 32 bytes of
+    // eight 32-bit lanes, as the register is.
+    unsafe { _mm256_movemask_ps(std::mem::transmute::<M32x8, __m256>(*m)) as u32 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -236,5 +268,18 @@ mod tests {
         assert_eq!(e.non_negative().0.map(|m| m != 0), [false, false, true, true, true, true, true, true]);
         assert!(!(e | I32x8::splat(i32::MIN)).non_negative().any());
         assert_eq!(I32x8::IOTA.le(2).0.map(|m| m != 0), [true, true, true, false, false, false, false, false]);
+    }
+
+    /// A mask's bits are its lanes in order, portably and in AVX2.
+    #[test]
+    fn mask_bits_are_the_lanes_in_order() {
+        for bits in 0..256u32 {
+            let m = M32x8::from_bools(std::array::from_fn(|i| bits >> i & 1 != 0));
+            assert_eq!(m.bits::<false>(), bits);
+            #[cfg(target_arch = "x86_64")]
+            if crate::wide::has_avx2() {
+                assert_eq!(m.bits::<true>(), bits, "AVX2");
+            }
+        }
     }
 }

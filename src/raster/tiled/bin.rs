@@ -1,6 +1,6 @@
 //! Setup and binning: which triangles each tile must rasterize.
 
-use super::setup8::{self, Outcome};
+use super::setup8;
 use super::slabs::{SLAB, SlabPool, Slabs};
 use super::triangle::{RasterTriangle, ShadingKey, record};
 use super::{ObjectVertices, TILE};
@@ -375,16 +375,21 @@ fn set_up_chunk_body<const AVX2: bool>(
         }
         corners.count = count;
         let set = setup8::set_up::<AVX2>(&corners, grid.width, grid.height, g.cull);
-        for i in 0..count {
+        // The kept and scalar lanes visited as set bits, in order: a branch
+        // per lane on whether a tiny triangle covers a centre is as good as
+        // random.
+        let (kept, scalar) = set.lanes::<AVX2>();
+        let mut lanes = (kept | scalar) & ((1 << count) - 1);
+        while lanes != 0 {
+            let i = lanes.trailing_zeros() as usize;
+            lanes &= lanes - 1;
             let t = group + i;
-            match set.outcome(i) {
-                Outcome::Dropped => {}
-                Outcome::Kept => {
-                    let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
-                    let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
-                    chunk.append(grid, stream, &set.raster(i), &key);
-                }
-                Outcome::Scalar => set_up_one(chunk, obj, t, grid, clip_from_world, stream),
+            if scalar & (1 << i) != 0 {
+                set_up_one(chunk, obj, t, grid, clip_from_world, stream);
+            } else {
+                let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
+                let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
+                chunk.append(grid, stream, &set.raster(i), &key);
             }
         }
         group += count;

@@ -34,9 +34,10 @@ pub(super) struct Corners {
     pub count: usize,
 }
 
-/// What became of a lane.
+/// What became of a lane (as the tests read [`Setup::lanes`]).
+#[cfg(test)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Outcome {
+enum Outcome {
     /// Culled, without area, or covering no pixel centre.
     Dropped,
     Kept,
@@ -62,15 +63,25 @@ pub(super) struct Setup {
 }
 
 impl Setup {
-    #[inline(always)]
-    pub fn outcome(&self, i: usize) -> Outcome {
-        if self.scalar.lane(i) {
+    /// Lane `i`'s outcome, from its bits in [`Setup::lanes`].
+    #[cfg(test)]
+    fn outcome<const AVX2: bool>(&self, i: usize) -> Outcome {
+        let (kept, scalar) = self.lanes::<AVX2>();
+        if scalar >> i & 1 != 0 {
             Outcome::Scalar
-        } else if self.kept.lane(i) {
+        } else if kept >> i & 1 != 0 {
             Outcome::Kept
         } else {
             Outcome::Dropped
         }
+    }
+
+    /// The kept lanes and the scalar ones, as bits (lane `i` is bit `i`).
+    /// `AVX2`: called from the AVX2 version of a kernel.
+    #[inline(always)]
+    pub fn lanes<const AVX2: bool>(&self) -> (u32, u32) {
+        let scalar = self.scalar.bits::<AVX2>();
+        (self.kept.bits::<AVX2>() & !scalar, scalar)
     }
 
     #[inline(always)]
@@ -319,7 +330,7 @@ mod tests {
         let lanes = set_up::<false>(&c, 64, 16, Cull::None);
         for i in 0..LANES {
             let want = if [1, 2, 4, 5, 7].contains(&i) { Outcome::Scalar } else { Outcome::Kept };
-            assert_eq!(lanes.outcome(i), want, "lane {i}");
+            assert_eq!(lanes.outcome::<false>(i), want, "lane {i}");
         }
     }
 
@@ -354,8 +365,9 @@ mod tests {
             if crate::wide::has_avx2() {
                 let twin = set_up::<true>(&c, width as u32, height as u32, cull);
                 for i in 0..LANES {
-                    assert_eq!(twin.outcome(i), portable.outcome(i), "AVX2, lane {i} of round {round}");
-                    if twin.outcome(i) == Outcome::Kept {
+                    let outcome = twin.outcome::<true>(i);
+                    assert_eq!(outcome, portable.outcome::<false>(i), "AVX2, lane {i} of round {round}");
+                    if outcome == Outcome::Kept {
                         assert_eq!(twin.raster(i).centres, portable.raster(i).centres, "AVX2, lane {i}");
                     }
                 }
@@ -365,7 +377,7 @@ mod tests {
                     let culled = cull.culls(f.front);
                     !culled && f.may_cover_a_centre()
                 });
-                let outcome = portable.outcome(i);
+                let outcome = portable.outcome::<false>(i);
                 let Some(f) = scalar else {
                     assert_ne!(outcome, Outcome::Kept, "lane {i} of round {round}: {w:?}");
                     dropped += 1;

@@ -661,7 +661,7 @@ mod tests {
     fn tiny_records_rasterize_as_the_narrow_path_does() {
         use super::super::triangle::record;
         use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
-        let mut rng = XorShift(0x7e57_0f_ce47_2e55);
+        let mut rng = XorShift(0x7e57_0fce_472e_5533);
         let lanes = Lanes::new();
         let (width, height) = (192, 128);
         let (mut tiny, mut across, mut wins) = (0, 0, 0);
@@ -689,7 +689,8 @@ mod tests {
             let (x0, y0) = (tx * TILE as i32, ty * TILE as i32);
             let t = TileRect { index: 0, x0, y0, x1: x0 + TILE as i32, y1: y0 + TILE as i32 };
             let (mut narrow, mut portable) = random_tiles(&mut rng);
-            let mut twin = Scratch { depth: narrow.depth.clone(), visible: narrow.visible.clone(), ..Default::default() };
+            let mut twin =
+                Scratch { depth: narrow.depth.clone(), visible: narrow.visible.clone(), ..Default::default() };
             let won = rasterize_narrow::<false>(&mut narrow, &s, t, round, &lanes);
             let tiny_won = rasterize_tiny::<false>(&mut portable, &s, t, round, &lanes);
             assert_same_tiles(&narrow, &portable, [won, tiny_won], &s);
