@@ -3,7 +3,9 @@
 //! i32 edge functions. Everything else goes to the scalar setup.
 //!
 //! Each step is a loop over the eight lanes, branch-free, which the
-//! compiler turns into vector instructions. The arithmetic is that of the
+//! compiler turns into vector instructions (the covered centres of tiny
+//! triangles are written in AVX2 beside their portable twin: the
+//! compiler's version of those spilled). The arithmetic is that of the
 //! scalar setup, operation for operation: twice the area in f64 (exact:
 //! corners are below 2^25 in fixed point, so the products are below 2^52),
 //! the depth plane in f64 from the exact edge functions, so that the depth
@@ -186,9 +188,12 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
     let few = w.le(FEW) & h.le(FEW);
     let e = [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]];
     #[cfg(target_arch = "x86_64")]
-    // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
-    let (centres, within) =
-        if AVX2 { unsafe { centres_avx2(e, step_x, step_y, w, h) } } else { centres(e, step_x, step_y, w, h) };
+    let (centres, within) = if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        unsafe { centres_avx2(e, step_x, step_y, w, h) }
+    } else {
+        centres(e, step_x, step_y, w, h)
+    };
     #[cfg(not(target_arch = "x86_64"))]
     let (centres, within) = centres(e, step_x, step_y, w, h);
     let centres = few.select_i32(centres & within, zero);
@@ -216,7 +221,7 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
         scalar: !(valid & small & projected),
         front,
         bounds: [x0, y0, x1, y1],
-        e: [at[0] - bias[0], at[1] - bias[1], at[2] - bias[2]],
+        e,
         step_x,
         step_y,
         centres,

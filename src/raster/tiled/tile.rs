@@ -208,9 +208,9 @@ fn rasterize_narrow<const AVX2: bool>(
 }
 
 /// A triangle whose covered centres are in its record (its bounds at most
-/// four by four, within the tile): each two rows' depths
-/// tested as a block of two by four whose lanes are those centres, with no
-/// edge functions to set up (a narrow triangle's setup was a quarter of
+/// four by four, within the tile): each two rows' depths tested as a block
+/// of two by four whose lanes are those centres, with no edge functions to
+/// set up (setting them up for the narrow path was a third of the dragon's
 /// rasterization). The depths are the narrow path's, operation for
 /// operation, so the same bits.
 #[inline(always)]

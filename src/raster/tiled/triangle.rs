@@ -61,7 +61,7 @@ impl RasterTriangle {
     #[inline(always)]
     pub fn steps_y(&self) -> [i32; 3] {
         let [a, b] = self.step_y;
-        [a, b, (a + b).wrapping_neg()]
+        [a, b, a.wrapping_add(b).wrapping_neg()]
     }
 }
 
