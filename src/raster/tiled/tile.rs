@@ -275,18 +275,7 @@ unsafe fn tiny_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, first: usize
             let byte = _mm256_set1_epi32(((s.centres >> (8 * block)) & 0xff) as i32);
             let inside = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(byte, bit), bit));
             let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
-            let (top, bottom) = (depth.add(local), depth.add(local + TILE));
-            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
-            let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
-            let new = _mm256_blendv_ps(old, z, pass);
-            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            let (top, bottom) = (visible.add(local), visible.add(local + TILE));
-            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
-            let new = _mm256_blendv_ps(old, id, pass);
-            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            won |= _mm256_movemask_ps(pass);
+            won |= depth_test_2x4_avx2(depth, visible, local, inside, z, id);
             row = _mm256_add_epi32(row, _mm256_set1_epi32(2));
             local += 2 * TILE;
         }
@@ -453,18 +442,7 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
             let covered = _mm256_and_si256(_mm256_cmpgt_epi32(all, _mm256_set1_epi32(-1)), in_columns);
             let inside = _mm256_castsi256_ps(_mm256_andnot_si256(below, covered));
             let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
-            let (top, bottom) = (depth.add(local), depth.add(local + TILE));
-            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
-            let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
-            let new = _mm256_blendv_ps(old, z, pass);
-            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            let (top, bottom) = (visible.add(local), visible.add(local + TILE));
-            let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
-            let new = _mm256_blendv_ps(old, id, pass);
-            _mm_storeu_ps(top, _mm256_castps256_ps128(new));
-            _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-            won |= _mm256_movemask_ps(pass);
+            won |= depth_test_2x4_avx2(depth, visible, local, inside, z, id);
             for k in 0..3 {
                 e[k] = _mm256_add_epi32(e[k], step[k]);
             }
@@ -473,6 +451,44 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
             local += 2 * TILE;
         }
         won != 0
+    }
+}
+
+/// [`depth_test_2x4`] in AVX2 on the tile buffers `depth` and `visible`
+/// (the winners' indices, as f32 bits), for the narrow and the tiny rows:
+/// the lanes of `inside` where `z` is nearer take `z` and `id`. Returns
+/// the lanes that won, as bits.
+///
+/// # Safety
+/// The CPU must have AVX2, and both rows of four from `local` and from
+/// `local + TILE` must lie within both buffers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn depth_test_2x4_avx2(
+    depth: *mut f32,
+    visible: *mut f32,
+    local: usize,
+    inside: std::arch::x86_64::__m256,
+    z: std::arch::x86_64::__m256,
+    id: std::arch::x86_64::__m256,
+) -> i32 {
+    use std::arch::x86_64::*;
+    // SAFETY: AVX2 is enabled and the rows lie within the buffers (the
+    // caller's promises); the loads and stores are unaligned.
+    unsafe {
+        let (top, bottom) = (depth.add(local), depth.add(local + TILE));
+        let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+        let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+        let new = _mm256_blendv_ps(old, z, pass);
+        _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+        _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+        let (top, bottom) = (visible.add(local), visible.add(local + TILE));
+        let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
+        let new = _mm256_blendv_ps(old, id, pass);
+        _mm_storeu_ps(top, _mm256_castps256_ps128(new));
+        _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
+        _mm256_movemask_ps(pass)
     }
 }
 
