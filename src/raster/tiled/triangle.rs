@@ -220,6 +220,11 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
     }
     // A small triangle's edge values are i32: below 2^29 and its bias 1
     // (see `SMALL_EXTENT`).
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+        return unsafe { small_weights_avx2(r, key) };
+    }
     let (at, area) = small_edges(r);
     let (mut e, mut step_x, mut step_y) = ([0i32; 4], [0i32; 4], [0i32; 4]);
     for j in 0..3 {
@@ -232,13 +237,6 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
     let [sy0, sy1] = r.step_y;
     let sy2 = (sy0 + sy1).wrapping_neg();
     (step_y[0], step_y[1], step_y[2]) = if key.front() { (sy0, sy2, sy1) } else { (sy0, sy1, sy2) };
-    #[cfg(target_arch = "x86_64")]
-    if AVX2 {
-        let inv_w = [key.inv_w[0], key.inv_w[1], key.inv_w[2], 0.0];
-        // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
-        return unsafe { small_planes_avx2([e, step_x, step_y], inv_w, area as f64) };
-    }
-    // The same in f64 scalars.
     let mut exact = [[0f64; 3]; 3];
     for (row, e) in exact.iter_mut().zip([e, step_x, step_y]) {
         for j in 0..3 {
@@ -248,29 +246,56 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
     Planes::new(exact, inv_w, area as f64)
 }
 
-/// [`Planes::new`] for a small triangle's i32 edge values (lane 3 unused),
-/// four lanes of f64 at a time, operation for operation (so with the same
-/// bits): the scalar form's conversions and products, one per value, were
-/// most of the resolve's arithmetic.
+/// [`weights`] of a small triangle in AVX2, with the same bits: the edge
+/// values, the top-left rule's biases and the corners' order taken from the
+/// record four lanes at a time (lane 3 unused), the planes in f64 as
+/// [`Planes::new`] computes them. Lane by lane, gathering, ordering and
+/// converting the nine values was most of the resolve's arithmetic.
 ///
 /// # Safety
 /// The CPU must have AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn small_planes_avx2(e: [[i32; 4]; 3], inv_w: [f32; 4], area: f64) -> Planes {
-    use std::arch::x86_64::{
-        __m128, __m128i, _mm_loadu_ps, _mm_loadu_si128, _mm_storeu_ps, _mm256_cvtepi32_pd, _mm256_cvtpd_ps,
-        _mm256_cvtps_pd, _mm256_mul_pd, _mm256_set1_pd,
-    };
-    // SAFETY (all below): AVX2 is enabled; the loads and stores are of
-    // whole four-lane arrays, unaligned.
+unsafe fn small_weights_avx2(r: &RasterTriangle, key: &ShadingKey) -> Planes {
+    use std::arch::x86_64::*;
+    // SAFETY (all below): AVX2 is enabled (the caller's promise); each load
+    // reads four words of the 64-byte record from a field's start (the
+    // fourth is the next field's, in lane 3, which nothing uses), each
+    // store writes a whole four-lane array; all unaligned.
     unsafe {
+        let e = _mm_loadu_si128(r.e.as_ptr().cast());
+        let step_x = _mm_loadu_si128(r.step_x.as_ptr().cast());
+        // The third edge's step per row: minus the other two's sum.
+        let sy01 = _mm_loadl_epi64(r.step_y.as_ptr().cast());
+        let sum = _mm_add_epi32(sy01, _mm_shuffle_epi32::<0b01>(sy01));
+        let step_y = _mm_blend_epi32::<0b0100>(sy01, _mm_sub_epi32(_mm_setzero_si128(), _mm_broadcastd_epi32(sum)));
+        // An edge with step_x > 0, or step_x = 0 and step_y > 0, is a top or
+        // left edge: its bias is 0, else 1 (see `small_edges`).
+        let zero = _mm_setzero_si128();
+        let top_left = _mm_or_si128(
+            _mm_cmpgt_epi32(step_x, zero),
+            _mm_and_si128(_mm_cmpeq_epi32(step_x, zero), _mm_cmpgt_epi32(step_y, zero)),
+        );
+        let at = _mm_add_epi32(_mm_add_epi32(e, _mm_set1_epi32(1)), top_left);
+        // Twice the area, the three values' sum: integers, so exact in f64
+        // in any order.
+        let atd = _mm256_cvtepi32_pd(at);
+        let (low, high) = (_mm256_castpd256_pd128(atd), _mm256_extractf128_pd::<1>(atd));
+        let area = _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(low, _mm_unpackhi_pd(low, low)), high));
+        // Corners 1 and 2 take edges 2 and 1 for a front face (`corner_edge`).
+        // (No closure for it: a closure would not inherit the target features.)
+        let front = _mm_set1_epi32(-i32::from(key.front()));
+        let ordered = [
+            _mm_blendv_epi8(at, _mm_shuffle_epi32::<0b11_01_10_00>(at), front),
+            _mm_blendv_epi8(step_x, _mm_shuffle_epi32::<0b11_01_10_00>(step_x), front),
+            _mm_blendv_epi8(step_y, _mm_shuffle_epi32::<0b11_01_10_00>(step_y), front),
+        ];
+        let inv_w = [key.inv_w[0], key.inv_w[1], key.inv_w[2], 0.0];
         let w = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(inv_w.as_ptr())), _mm256_set1_pd(1.0 / area));
         let mut p = [[0f32; 4]; 3];
-        for (plane, e) in p.iter_mut().zip(&e) {
-            let exact = _mm256_cvtepi32_pd(_mm_loadu_si128(e.as_ptr().cast::<__m128i>()));
-            let rounded: __m128 = _mm256_cvtpd_ps(_mm256_mul_pd(exact, w));
+        for (plane, v) in p.iter_mut().zip(ordered) {
+            let rounded: __m128 = _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtepi32_pd(v), w));
             _mm_storeu_ps(plane.as_mut_ptr(), rounded);
         }
         Planes {
