@@ -234,8 +234,7 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
     // The steps per row in the corners' order, from the two in the record
     // without indexing a third on the stack: corners 1 and 2 take edges 1
     // and 2, or 2 and 1, and the three steps cancel in either order.
-    let [sy0, sy1] = r.step_y;
-    let sy2 = (sy0 + sy1).wrapping_neg();
+    let [sy0, sy1, sy2] = r.steps_y();
     (step_y[0], step_y[1], step_y[2]) = if key.front() { (sy0, sy2, sy1) } else { (sy0, sy1, sy2) };
     let mut exact = [[0f64; 3]; 3];
     for (row, e) in exact.iter_mut().zip([e, step_x, step_y]) {
