@@ -1,8 +1,9 @@
-//! `pow` from `exp2` and `log2`, branch-free over the lanes and built from
-//! IEEE basic operations only, so that every SIMD width and the scalar twin
-//! agree bit for bit.
+//! `pow` built from IEEE basic operations only, so that every SIMD width
+//! and the scalar twin agree bit for bit: an integer exponent (a
+//! material's shininess, a spot's exponent, nearly always) by squaring in
+//! f64, any other from `exp2` and `log2`.
 
-use super::{F32s, F32x8};
+use super::{F32s, F32x8, M32s};
 
 const SQRT_2: f32 = std::f32::consts::SQRT_2;
 
@@ -58,18 +59,132 @@ fn exp2<const N: usize>(x: F32s<N>) -> F32s<N> {
     (p + 1.0) * F32s(scale)
 }
 
+/// The largest exponent raised by squaring: the scene format's shininess
+/// stops at 1000, a spot's exponent at 128.
+const BY_SQUARING: u32 = 1024;
+
 /// `x^e` lane by lane, for `x >= 0` and finite `e >= 0`, with `0^0 = 1`;
-/// bases below 2^-126 count as 0, results below 2^-126 flush to 0.
+/// bases below 2^-126 count as 0, results below 2^-126 flush to 0. A lane
+/// whose exponent is an integer up to [`BY_SQUARING`] is raised by
+/// squaring ([`by_squaring`]), any other by [`by_logarithm`]; each lane's
+/// result depends on its own `x` and `e` only, whatever its neighbours'.
 #[inline(always)]
 pub fn pow0<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
     let tiny = F32s::<N>::splat(f32::MIN_POSITIVE);
     let positive = x.ge(tiny);
-    let y = e * log2(positive.select(x, F32s::<N>::ONE));
-    let underflow = y.lt(F32s::<N>::splat(-126.0));
-    let clamped = y.max(F32s::<N>::splat(-127.0)).min(F32s::<N>::splat(127.0));
-    let r = underflow.select(F32s::<N>::ZERO, exp2(clamped));
+    let base = positive.select(x, F32s::<N>::ONE);
+    let (mut k, mut integer) = ([0u32; N], [0u32; N]);
+    for i in 0..N {
+        // SAFETY: clamped to 0..=BY_SQUARING (`max` and `min` return the
+        // other operand for NaN), so within u32. (`as u32` gives the same
+        // value, but its saturation and NaN checks keep a loop scalar.)
+        let whole: u32 = unsafe { e.0[i].max(0.0).min(BY_SQUARING as f32).to_int_unchecked() };
+        k[i] = whole;
+        integer[i] = if whole as f32 == e.0[i] { u32::MAX } else { 0 };
+    }
+    let integer = M32s(integer);
+    let r = if integer.all() {
+        by_squaring(base, k)
+    } else if !integer.any() {
+        by_logarithm(base, e)
+    } else {
+        integer.select(by_squaring(base, k), by_logarithm(base, e))
+    };
     let at_zero = e.eq(F32s::<N>::ZERO).select(F32s::<N>::ONE, F32s::<N>::ZERO);
     positive.select(r, at_zero)
+}
+
+/// `x^k` for integers `k`, by squaring in f64, where the ten squarings and
+/// products of `x^1024` err by ~2^-43 at most, so that the one rounding to
+/// f32 is nearly all the error: closer to `powf` than [`by_logarithm`].
+/// When every lane has the same exponent (one material, or a spot's), only
+/// its set bits multiply, sixteen lanes at a time so that they stay in
+/// registers; otherwise each lane multiplies where its own bit is set.
+/// Either way each lane goes through the same operations on its values, so
+/// gets the same bits.
+#[inline(always)]
+fn by_squaring<const N: usize>(x: F32s<N>, k: [u32; N]) -> F32s<N> {
+    let mut uniform = true;
+    for i in 0..N {
+        uniform &= k[i] == k[0];
+    }
+    let mut r = [0f32; N];
+    if uniform && N % 16 == 0 {
+        for (out, x) in r.chunks_exact_mut(16).zip(x.0.chunks_exact(16)) {
+            out.copy_from_slice(&raise::<16>(x.try_into().expect("16 lanes"), k[0]));
+        }
+    } else if uniform && N % 8 == 0 {
+        for (out, x) in r.chunks_exact_mut(8).zip(x.0.chunks_exact(8)) {
+            out.copy_from_slice(&raise::<8>(x.try_into().expect("8 lanes"), k[0]));
+        }
+    } else {
+        let (mut base, mut acc, mut bits) = ([0f64; N], [1f64; N], 0);
+        for i in 0..N {
+            base[i] = f64::from(x.0[i]);
+            bits |= k[i];
+        }
+        let mut bit = 0;
+        while bits >> bit != 0 {
+            for i in 0..N {
+                acc[i] = if k[i] >> bit & 1 != 0 { acc[i] * base[i] } else { acc[i] };
+            }
+            bit += 1;
+            if bits >> bit != 0 {
+                for i in 0..N {
+                    base[i] *= base[i];
+                }
+            }
+        }
+        for i in 0..N {
+            r[i] = to_f32_flushed(acc[i]);
+        }
+    }
+    F32s(r)
+}
+
+/// `C` lanes of `x^k`, for one `k`: the bases and their running products
+/// in registers while the exponent's bits are walked.
+#[inline(always)]
+fn raise<const C: usize>(x: &[f32; C], k: u32) -> [f32; C] {
+    let (mut base, mut acc) = ([0f64; C], [1f64; C]);
+    for i in 0..C {
+        base[i] = f64::from(x[i]);
+    }
+    let mut bits = k;
+    while bits != 0 {
+        if bits & 1 != 0 {
+            for i in 0..C {
+                acc[i] *= base[i];
+            }
+        }
+        bits >>= 1;
+        if bits != 0 {
+            for i in 0..C {
+                base[i] *= base[i];
+            }
+        }
+    }
+    let mut r = [0f32; C];
+    for i in 0..C {
+        r[i] = to_f32_flushed(acc[i]);
+    }
+    r
+}
+
+/// Rounded to f32, results below 2^-126 flushed to 0.
+#[inline(always)]
+fn to_f32_flushed(v: f64) -> f32 {
+    let v = v as f32;
+    if v < f32::MIN_POSITIVE { 0.0 } else { v }
+}
+
+/// `x^e` as `exp2(e · log2(x))`, for positive, normal `x`.
+#[inline(always)]
+fn by_logarithm<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
+    let y = e * log2(x);
+    let underflow = y.lt(F32s::<N>::splat(-126.0));
+    let clamped = y.max(F32s::<N>::splat(-127.0)).min(F32s::<N>::splat(127.0));
+    underflow.select(F32s::<N>::ZERO, exp2(clamped))
 }
 
 /// One lane of `pow0`, for scalar callers and for tests.
@@ -101,6 +216,61 @@ mod tests {
             }
         }
         assert!(worst < 2e-6, "worst absolute error {worst}");
+    }
+
+    /// An integer exponent's power is within one f32 step of the exact
+    /// power (f64's `powf`, rounded once), for every base of the sweep.
+    #[test]
+    fn integer_exponents_are_nearly_correctly_rounded() {
+        for i in 1..=20_000 {
+            let x = i as f32 / 20_000.0;
+            for e in [1.0f32, 2.0, 3.0, 5.0, 20.0, 32.0, 48.0, 77.0, 128.0, 500.0, 1000.0, 1024.0] {
+                let exact = (x as f64).powf(e as f64);
+                let want = if exact < f32::MIN_POSITIVE as f64 { 0.0 } else { exact as f32 };
+                let got = pow0_scalar(x, e);
+                let steps = (got.to_bits() as i64 - want.to_bits() as i64).abs();
+                assert!(steps <= 1, "{x}^{e}: {got} against {want}");
+            }
+        }
+    }
+
+    /// A lane's power depends on its own base and exponent only: the same
+    /// lanes among neighbours of the same exponent, of other integer
+    /// exponents, and of fractional ones give the same bits.
+    #[test]
+    fn a_lane_is_raised_alike_whatever_its_neighbours() {
+        let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..2_000 {
+            let x = rng.below(1_000_001) as f32 / 1_000_000.0;
+            let e = [0.0, 1.0, 7.0, 48.0, 128.0, 1000.0, 0.5, 77.7, 1500.0][rng.below(9) as usize];
+            let alone = pow0(F32x8::splat(x), F32x8::splat(e)).0[3];
+            let neighbours =
+                [[e; LANES], [0.0, 3.0, 64.0, e, 1000.0, 5.0, 48.0, 2.0], [0.5, 3.0, 64.0, e, 1.5, 5.0, 48.0, 999.9]];
+            for others in neighbours {
+                let mut bases = [0.3, 0.9, 1e-30, x, 0.0, 1.0, 0.75, 0.5];
+                bases[3] = x;
+                let got = pow0(F32s(bases), F32s(others)).0[3];
+                assert_eq!(got.to_bits(), alone.to_bits(), "{x}^{e} beside {others:?}");
+            }
+        }
+    }
+
+    /// Fractional exponents, and integers above `BY_SQUARING`, go by the
+    /// logarithm, to its bound.
+    #[test]
+    fn other_exponents_go_by_the_logarithm() {
+        for i in 0..=2000 {
+            let x = i as f32 / 2000.0;
+            for e in [0.25f32, 0.5, 2.5, 47.9, 77.7, 999.5, 1025.0, 1500.0] {
+                let want = if x > 0.0 { (x as f64).powf(e as f64) } else { 0.0 };
+                let got = pow0_scalar(x, e) as f64;
+                assert!((got - want).abs() < 2e-6, "{x}^{e}: {got} against {want}");
+                if x > 0.0 {
+                    let by_log = by_logarithm(F32x8::splat(x), F32x8::splat(e)).0[0];
+                    assert_eq!(pow0_scalar(x, e).to_bits(), by_log.to_bits(), "{x}^{e}");
+                }
+            }
+        }
     }
 
     #[test]

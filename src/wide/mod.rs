@@ -9,8 +9,9 @@
 //! compare, bit select, int conversion), the vector code and the same loop
 //! run lane by lane give the same bits: there is no approximate reciprocal
 //! and no fused multiply-add in only some backends. `pow` is the one
-//! transcendental: a polynomial `exp2(e · log2(x))` built from those same
-//! operations, so it too is identical at every width. The lane types use
+//! transcendental: repeated squaring in f64 for an integer exponent, else a
+//! polynomial `exp2(e · log2(x))`, built from those same operations, so it
+//! too is identical at every width. The lane types use
 //! no intrinsics (index loops are what the auto-vectorizer handles best,
 //! hence the `needless_range_loop` allowance); only `memory` does, for
 //! moving data: prefetches, streaming stores, and transposes into and out
@@ -139,7 +140,8 @@ impl<const N: usize> F32s<N> {
         positive.select(self.min(Self::ONE), Self::ZERO)
     }
 
-    /// `x^e` for `x >= 0` with `0^0 = 1`, to about 2e-6 (see `math`).
+    /// `x^e` for `x >= 0` with `0^0 = 1`, to about 2e-6, or nearly
+    /// correctly rounded for an integer `e` (see `math`).
     #[inline(always)]
     pub fn pow0(self, e: Self) -> Self {
         math::pow0(self, e)
@@ -171,6 +173,15 @@ impl<const N: usize> M32s<N> {
             r[i] = f32::from_bits((a.0[i].to_bits() & self.0[i]) | (b.0[i].to_bits() & !self.0[i]));
         }
         F32s(r)
+    }
+
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        let mut acc = u32::MAX;
+        for i in 0..N {
+            acc &= self.0[i];
+        }
+        acc == u32::MAX
     }
 
     #[inline(always)]
