@@ -255,12 +255,14 @@ fn inapplicable_light_keys_warn_but_render() {
 }
 
 #[test]
-fn baseline_and_avx2_kernels_write_the_same_bytes() {
-    // LUMINA_NO_AVX2 forces the baseline (SSE2) build of the SIMD kernels.
+fn baseline_avx2_and_avx512_kernels_write_the_same_bytes() {
+    // LUMINA_NO_AVX2 forces the baseline (SSE2) build of the SIMD kernels,
+    // LUMINA_NO_AVX512 the AVX2 build of the lighting (where the CPU has
+    // AVX-512; elsewhere both runs are the AVX2 build).
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     let dir = folder(&[]);
     let mut outputs = vec![];
-    for (name, no_avx2) in [("a.png", false), ("b.png", true)] {
+    for (name, switch) in [("a.png", None), ("b.png", Some("LUMINA_NO_AVX2")), ("c.png", Some("LUMINA_NO_AVX512"))] {
         let out = dir.path().join(name);
         let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"));
         cmd.args([
@@ -271,13 +273,14 @@ fn baseline_and_avx2_kernels_write_the_same_bytes() {
             "--size",
             "200x150",
         ]);
-        if no_avx2 {
-            cmd.env("LUMINA_NO_AVX2", "1");
+        if let Some(switch) = switch {
+            cmd.env(switch, "1");
         }
         assert!(cmd.status().unwrap().success());
         outputs.push(std::fs::read(out).unwrap());
     }
-    assert!(outputs[0] == outputs[1], "the two builds of the kernels disagree");
+    assert!(outputs[0] == outputs[1], "the baseline build of the kernels disagrees");
+    assert!(outputs[0] == outputs[2], "the AVX2 build of the lighting disagrees");
 }
 
 #[test]

@@ -286,6 +286,26 @@ pub fn has_avx2() -> bool {
     }
 }
 
+/// Whether the fast path's lighting of a batch runs its AVX-512 build: the
+/// CPU has AVX-512 F, VL, DQ and BW,
+/// and neither `LUMINA_NO_AVX512` nor `LUMINA_NO_AVX2` is set (switches for
+/// checking that every build gives the same bits). Decided once per
+/// process.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub fn has_avx512() -> bool {
+    use std::arch::is_x86_feature_detected as has;
+    static AVX512: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *AVX512.get_or_init(|| {
+        has!("avx512f")
+            && has!("avx512vl")
+            && has!("avx512dq")
+            && has!("avx512bw")
+            && std::env::var_os("LUMINA_NO_AVX512").is_none()
+            && has_avx2()
+    })
+}
+
 /// Defines a function whose body is compiled twice: for the baseline
 /// target, and with AVX2 enabled, chosen at run time by [`has_avx2`]. The
 /// body must reach the lanes only through `#[inline(always)]` functions, so

@@ -19,6 +19,8 @@ use super::{ObjectVertices, TILE};
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
 use crate::scene::Shading;
+#[cfg(target_arch = "x86_64")]
+use crate::wide::has_avx512;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 use glam::Vec3A;
 
@@ -329,14 +331,43 @@ impl<'a> Batch<'a> {
         self.count = 0;
     }
 
-    /// Lights the batch's lanes and writes the first `count`.
+    /// Lights the batch's lanes and writes the first `count`: in AVX-512
+    /// where the CPU has it ([`has_avx512`]), the same IEEE operations, so
+    /// the same bits. With thirty-two registers of sixteen lanes a batch's
+    /// values mostly stay in registers, where AVX2's sixteen of eight spill
+    /// at every operation (the dragon's shading 22.6 → 20.9 ms on one
+    /// thread; whole kernels built for AVX-512 measured slower, see
+    /// docs/PERFORMANCE.md).
+    #[inline(always)]
+    fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
+        #[cfg(target_arch = "x86_64")]
+        if has_avx512() {
+            // SAFETY: `has_avx512`: the CPU has the features it enables.
+            return unsafe { self.light_avx512(count, env, color) };
+        }
+        self.light_lanes(count, env, color)
+    }
+
+    /// [`Batch::light_lanes`] with AVX-512 enabled, out of line: only the
+    /// lighting runs with the wider registers.
+    ///
+    /// # Safety
+    /// The CPU must have AVX-512 F, VL, DQ and BW.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw")]
+    #[inline(never)]
+    unsafe fn light_avx512(&self, count: usize, env: &Environment, color: &mut [Color]) {
+        self.light_lanes(count, env, color)
+    }
+
+    /// [`Batch::light`] in whichever build calls it.
     ///
     /// Not inlined in debug builds: there each inlined copy of the lighting
     /// keeps every temporary in a stack slot of its own, and the shading
     /// kernel's frame outgrew a thread's 2 MiB stack.
     #[cfg_attr(debug_assertions, inline(never))]
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
+    fn light_lanes(&self, count: usize, env: &Environment, color: &mut [Color]) {
         // No closures here: they would not inherit the kernel's target features.
         let mut same = true;
         for i in 1..BATCH {
