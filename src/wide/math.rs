@@ -110,13 +110,9 @@ fn by_squaring<const N: usize>(x: F32s<N>, k: [u32; N]) -> F32s<N> {
     }
     let mut r = [0f32; N];
     if uniform && N % 16 == 0 {
-        for (out, x) in r.chunks_exact_mut(16).zip(x.0.chunks_exact(16)) {
-            out.copy_from_slice(&raise::<16>(x.try_into().expect("16 lanes"), k[0]));
-        }
+        raise_runs::<16>(&x.0, k[0], &mut r);
     } else if uniform && N % 8 == 0 {
-        for (out, x) in r.chunks_exact_mut(8).zip(x.0.chunks_exact(8)) {
-            out.copy_from_slice(&raise::<8>(x.try_into().expect("8 lanes"), k[0]));
-        }
+        raise_runs::<8>(&x.0, k[0], &mut r);
     } else {
         let (mut base, mut acc, mut bits) = ([0f64; N], [1f64; N], 0);
         for i in 0..N {
@@ -140,6 +136,14 @@ fn by_squaring<const N: usize>(x: F32s<N>, k: [u32; N]) -> F32s<N> {
         }
     }
     F32s(r)
+}
+
+/// `x^k` into `out`, `C` lanes at a time (the lengths are multiples of `C`).
+#[inline(always)]
+fn raise_runs<const C: usize>(x: &[f32], k: u32, out: &mut [f32]) {
+    for (out, x) in out.chunks_exact_mut(C).zip(x.chunks_exact(C)) {
+        out.copy_from_slice(&raise::<C>(x.try_into().expect("C lanes"), k));
+    }
 }
 
 /// `C` lanes of `x^k`, for one `k`: the bases and their running products
@@ -247,8 +251,7 @@ mod tests {
             let neighbours =
                 [[e; LANES], [0.0, 3.0, 64.0, e, 1000.0, 5.0, 48.0, 2.0], [0.5, 3.0, 64.0, e, 1.5, 5.0, 48.0, 999.9]];
             for others in neighbours {
-                let mut bases = [0.3, 0.9, 1e-30, x, 0.0, 1.0, 0.75, 0.5];
-                bases[3] = x;
+                let bases = [0.3, 0.9, 1e-30, x, 0.0, 1.0, 0.75, 0.5];
                 let got = pow0(F32s(bases), F32s(others)).0[3];
                 assert_eq!(got.to_bits(), alone.to_bits(), "{x}^{e} beside {others:?}");
             }

@@ -287,10 +287,9 @@ pub fn has_avx2() -> bool {
 }
 
 /// Whether the fast path's lighting of a batch runs its AVX-512 build: the
-/// CPU has AVX-512 F, VL, DQ and BW,
-/// and neither `LUMINA_NO_AVX512` nor `LUMINA_NO_AVX2` is set (switches for
-/// checking that every build gives the same bits). Decided once per
-/// process.
+/// CPU has AVX-512 F, VL, DQ and BW, and neither `LUMINA_NO_AVX512` nor
+/// `LUMINA_NO_AVX2` is set (switches for checking that every build gives
+/// the same bits). Decided once per process.
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn has_avx512() -> bool {
