@@ -55,6 +55,28 @@ pub fn stream_line<T: Plain>(dst: &mut T, value: &T) {
     }
 }
 
+/// [`stream_line`] for a record of whole aligned 32-byte blocks, in 32-byte
+/// stores: half as many, for the setup's records. (The streaming stores'
+/// intrinsics are inline assembly, which neither widens them nor folds
+/// their addresses.)
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+pub unsafe fn stream_line_avx<T: Plain>(dst: &mut T, value: &T) {
+    use std::arch::x86_64::{__m256i, _mm256_loadu_si256, _mm256_stream_si256};
+    const { assert!(size_of::<T>() % 32 == 0 && align_of::<T>() >= 32, "whole aligned 32-byte blocks") };
+    let (from, to) = ((value as *const T).cast::<__m256i>(), (dst as *mut T).cast::<__m256i>());
+    for k in 0..size_of::<T>() / 32 {
+        // SAFETY: AVX is enabled (the caller's promise); `to` is 32-byte
+        // aligned (T's alignment), both are whole 32-byte blocks long, and
+        // every byte of `value` is initialized (`T: Plain`).
+        unsafe { _mm256_stream_si256(to.add(k), _mm256_loadu_si256(from.add(k))) };
+    }
+}
+
 /// Orders earlier [`stream_line`] stores before later stores.
 #[inline(always)]
 pub fn stream_fence() {

@@ -7,6 +7,8 @@ use super::{ObjectVertices, TILE};
 use crate::pipeline::clip::clip_triangle;
 use crate::pipeline::setup::{Footprint, SetupTriangle, WinVertex, setup, setup_footprint};
 use crate::scene::Interpolation;
+#[cfg(target_arch = "x86_64")]
+use crate::wide::stream_line_avx;
 use crate::wide::{LANES, kernel, prefetch_at, stream_fence, stream_line, transpose_4x8};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
@@ -222,30 +224,30 @@ impl Chunk {
         if r.is_big() {
             self.big.push(s);
         }
-        self.append(grid, stream, &r, &key);
+        self.append::<false>(grid, stream, &r, &key);
     }
 
     /// Appends a record to the bins of the tiles its bounds touch, in
-    /// draw order.
+    /// draw order. `AVX2`: called from the AVX2 version of a kernel.
     #[inline(always)]
-    fn append(&mut self, grid: &Grid, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
+    fn append<const AVX2: bool>(&mut self, grid: &Grid, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
         let ([tx0, tx1], [ty0, ty1]) = grid.tiles_of(r);
         if tx0 == tx1 && ty0 == ty1 {
             // Most triangles touch one tile: the loops' bounds and counts
             // cost as much as the append itself.
-            self.append_to(ty0 * grid.tiles_x + tx0, stream, r, key);
+            self.append_to::<AVX2>(ty0 * grid.tiles_x + tx0, stream, r, key);
             return;
         }
         for ty in ty0..=ty1 {
             for t in ty * grid.tiles_x + tx0..=ty * grid.tiles_x + tx1 {
-                self.append_to(t, stream, r, key);
+                self.append_to::<AVX2>(t, stream, r, key);
             }
         }
     }
 
     /// Appends a record to tile `t`'s bin.
     #[inline(always)]
-    fn append_to(&mut self, t: usize, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
+    fn append_to<const AVX2: bool>(&mut self, t: usize, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
         let mut slot = self.bins[t].end as usize;
         if slot % BLOCK == 0 {
             slot = self.new_block(t);
@@ -254,6 +256,12 @@ impl Chunk {
         let slab = self.slabs.get_mut(slot / SLAB);
         let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
         if stream {
+            #[cfg(target_arch = "x86_64")]
+            if AVX2 {
+                // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
+                unsafe { (stream_line_avx(raster, r), stream_line_avx(keys, key)) };
+                return;
+            }
             stream_line(raster, r);
             stream_line(keys, key);
         } else {
@@ -389,7 +397,7 @@ fn set_up_chunk_body<const AVX2: bool>(
             } else {
                 let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
                 let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
-                chunk.append(grid, stream, &set.raster(i), &key);
+                chunk.append::<AVX2>(grid, stream, &set.raster(i), &key);
             }
         }
         group += count;
@@ -460,14 +468,18 @@ mod tests {
     }
 
     /// Each tile's bin holds, in draw order, the records whose bounds touch
-    /// it: across blocks and slabs, with either kind of store, and again
-    /// after the chunk is reused for another frame.
+    /// it: across blocks and slabs, with each kind of store (normal,
+    /// streamed, streamed from an AVX2 kernel), and again after the chunk
+    /// is reused for another frame.
     #[test]
     fn bins_keep_draw_order_across_blocks_and_slabs() {
         let grid = Grid::new(3 * TILE as u32 - 5, 2 * TILE as u32);
         let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
         let mut chunk = Chunk::default();
-        for (frame, stream) in [(0, false), (1, true), (2, false)] {
+        for (frame, stream, avx2) in [(0, false, false), (1, true, false), (2, false, false), (3, true, true)] {
+            if avx2 && !crate::wide::has_avx2() {
+                continue;
+            }
             chunk.clear(grid.tiles());
             let mut expected = vec![Vec::new(); grid.tiles()];
             let records = 2 * SLAB + frame * 100;
@@ -484,8 +496,16 @@ mod tests {
                     (x0 + rng.below(3) * rng.below(40)).min(grid.width as i32 - 1),
                     (y0 + rng.below(2) * rng.below(80)).min(grid.height as i32 - 1),
                 );
-                chunk.append(&grid, stream, &bounds(x0, y0, x1, y1), &ShadingKey::new([n, 0, 0], 0, false, [1.0; 3]));
-                corner.push((x0, y0));
+                // The depth plane, at the line's end, tells the record's own.
+                let depth = DepthPlane { z: n as f32, dzdx: 0.0, dzdy: 0.0 };
+                let r = RasterTriangle { depth, ..bounds(x0, y0, x1, y1) };
+                let key = ShadingKey::new([n, 0, 0], 0, false, [1.0; 3]);
+                if avx2 {
+                    chunk.append::<true>(&grid, stream, &r, &key);
+                } else {
+                    chunk.append::<false>(&grid, stream, &r, &key);
+                }
+                corner.push((x0, y0, x1, y1));
                 for ty in y0 as usize / TILE..=y1 as usize / TILE {
                     for tx in x0 as usize / TILE..=x1 as usize / TILE {
                         expected[ty * grid.tiles_x + tx].push(n);
@@ -503,7 +523,8 @@ mod tests {
                 for (r, &i) in records.zip(&slots) {
                     assert!(std::ptr::eq(r, chunk.raster(i)), "frame {frame}, tile {t}: slot {i}");
                     let n = chunk.key(i).vertices[0] as usize;
-                    assert_eq!((r.x0, r.y0), corner[n], "frame {frame}, tile {t}: the key's own record");
+                    let (got, depth) = ((r.x0, r.y0, r.x1, r.y1), r.depth.z);
+                    assert_eq!((got, depth), (corner[n], n as f32), "frame {frame}, tile {t}: the key's own record");
                 }
             }
         }
