@@ -397,7 +397,11 @@ fn set_up_chunk_body<const AVX2: bool>(
             } else {
                 let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
                 let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
-                chunk.append::<AVX2>(grid, stream, &set.raster(i), &key);
+                let r = set.raster(i);
+                match set.tile(i) {
+                    Some(tile) => chunk.append_to::<AVX2>(tile, stream, &r, &key),
+                    None => chunk.append::<AVX2>(grid, stream, &r, &key),
+                }
             }
         }
         group += count;

@@ -60,6 +60,10 @@ pub(super) struct Setup {
     step_y: [I32x8; 3],
     /// [`RasterTriangle::centres`].
     centres: I32x8,
+    /// The index of the tile that holds the bounds, or -1 where they cross
+    /// tiles: found here for eight lanes at once, where finding it for each
+    /// kept lane cost as much as a third of its append.
+    tile: I32x8,
     /// The depth plane: z, dz/dx, dz/dy.
     depth: [F32x8; 3],
 }
@@ -84,6 +88,14 @@ impl Setup {
     pub fn lanes<const AVX2: bool>(&self) -> (u32, u32) {
         let scalar = self.scalar.bits::<AVX2>();
         (self.kept.bits::<AVX2>() & !scalar, scalar)
+    }
+
+    /// The tile that lane `i`'s bounds lie within, if one does (the
+    /// index of [`Grid::tile`](super::bin::Grid::tile)).
+    #[inline(always)]
+    pub fn tile(&self, i: usize) -> Option<usize> {
+        let t = self.tile.0[i];
+        (t >= 0).then_some(t as usize)
     }
 
     #[inline(always)]
@@ -203,6 +215,8 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
     let shift = TILE.trailing_zeros();
     let one_tile = (x0 >> shift).eq(x1 >> shift) & (y0 >> shift).eq(y1 >> shift);
     let centres = one_tile.select_i32(centres, zero);
+    let tiles_x = (width as usize).div_ceil(TILE) as i32;
+    let tile = one_tile.select_i32((y0 >> shift) * tiles_x + (x0 >> shift), I32x8::splat(-1));
     // The depth plane, as setup_footprint computes it.
     let inv_area = F64x8::splat(1.0) / area.abs();
     let dz = [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area];
@@ -225,6 +239,7 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
         step_x,
         step_y,
         centres,
+        tile,
         depth,
     }
 }
@@ -313,7 +328,9 @@ unsafe fn centres_avx2(e: [I32x8; 3], step_x: [I32x8; 3], step_y: [I32x8; 3], w:
 mod tests {
     use super::*;
     use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
+    use crate::raster::tiled::bin::Grid;
     use crate::raster::tiled::triangle::record;
+    use crate::raster::tiled::triangle::within_a_tile;
     use glam::Vec3;
 
     /// A corner without a window position (non-finite depth: next to the
@@ -399,6 +416,10 @@ mod tests {
                 assert_eq!([r.x0, r.y0, r.x1, r.y1], [raster.x0, raster.y0, raster.x1, raster.y1]);
                 assert_eq!((r.e, r.step_x, r.step_y), (raster.e, raster.step_x, raster.step_y));
                 assert_eq!(r.centres, raster.centres, "lane {i} of round {round}: {w:?}");
+                let (grid, [x0, y0, x1, y1]) = (Grid::new(width as u32, height as u32), [r.x0, r.y0, r.x1, r.y1]);
+                let tile =
+                    within_a_tile(x0, y0, x1, y1).then(|| grid.tile(x0 as usize / TILE, y0 as usize / TILE).index);
+                assert_eq!(portable.tile(i), tile, "lane {i} of round {round}: {w:?}");
                 assert_eq!(r.depth, s.depth, "the depth plane the reference rasterizer uses");
                 assert_eq!(portable.front(i), s.front);
                 kept += 1;
