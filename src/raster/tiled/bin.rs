@@ -248,11 +248,17 @@ impl Chunk {
     /// Appends a record to tile `t`'s bin.
     #[inline(always)]
     fn append_to<const AVX2: bool>(&mut self, t: usize, stream: bool, r: &RasterTriangle, key: &ShadingKey) {
-        let mut slot = self.bins[t].end as usize;
-        if slot % BLOCK == 0 {
-            slot = self.new_block(t);
-        }
-        self.bins[t].end = slot as u32 + 1;
+        // The bin looked up once on the common path (indexed again after the
+        // store, it was checked again).
+        let bin = &mut self.bins[t];
+        let slot = if bin.end as usize % BLOCK != 0 {
+            bin.end += 1;
+            bin.end as usize - 1
+        } else {
+            let slot = self.new_block(t);
+            self.bins[t].end = slot as u32 + 1;
+            slot
+        };
         let slab = self.slabs.get_mut(slot / SLAB);
         let (raster, keys) = (&mut slab.raster[slot % SLAB], &mut slab.keys[slot % SLAB]);
         if stream {
@@ -365,6 +371,11 @@ fn set_up_chunk_body<const AVX2: bool>(
                 }
             }
         }
+        let mut materials = [0u32; LANES];
+        match g.triangle_materials.get(group..group + LANES) {
+            Some(whole) => materials.copy_from_slice(whole),
+            None => materials[..count].copy_from_slice(&g.triangle_materials[group..group + count]),
+        }
         let mut inv_w = [[1f32; LANES]; 3];
         for k in 0..3 {
             let mut rows = [&obj.window[tris[0][k] as usize]; LANES];
@@ -387,6 +398,7 @@ fn set_up_chunk_body<const AVX2: bool>(
         // per lane on whether a tiny triangle covers a centre is as good as
         // random.
         let (kept, scalar) = set.lanes::<AVX2>();
+        let material_words = ShadingKey::material_words(materials, set.fronts());
         let mut lanes = (kept | scalar) & ((1 << count) - 1);
         while lanes != 0 {
             let i = lanes.trailing_zeros() as usize;
@@ -396,7 +408,7 @@ fn set_up_chunk_body<const AVX2: bool>(
                 set_up_one(chunk, obj, t, grid, clip_from_world, stream);
             } else {
                 let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
-                let key = ShadingKey::new(tris[i], g.triangle_materials[t], set.front(i), inv_w);
+                let key = ShadingKey::from_word(tris[i], material_words[i], inv_w);
                 let r = set.raster(i);
                 match set.tile(i) {
                     Some(tile) => chunk.append_to::<AVX2>(tile, stream, &r, &key),

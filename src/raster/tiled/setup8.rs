@@ -98,8 +98,14 @@ impl Setup {
         (t >= 0).then_some(t as usize)
     }
 
+    /// The front faces' lanes.
     #[inline(always)]
-    pub fn front(&self, i: usize) -> bool {
+    pub fn fronts(&self) -> M32x8 {
+        self.front
+    }
+
+    #[cfg(test)]
+    fn front(&self, i: usize) -> bool {
         self.front.lane(i)
     }
 

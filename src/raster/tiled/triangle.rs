@@ -9,7 +9,7 @@
 
 use super::TILE;
 use crate::pipeline::setup::{DepthPlane, ONE, SetupTriangle};
-use crate::wide::Plain;
+use crate::wide::{LANES, M32x8, Plain};
 
 /// Largest extent, in fixed-point units, of a triangle rasterized with i32
 /// edge functions: within such a triangle's bounds every edge function
@@ -126,6 +126,25 @@ impl ShadingKey {
         debug_assert!(material < FRONT, "material indices are below 2^31");
         let material = material | if front { FRONT } else { 0 };
         ShadingKey { vertices, material, inv_w, piece: NO_INDEX }
+    }
+
+    /// [`ShadingKey::new`] with the material and facing given as eight
+    /// lanes' words ([`ShadingKey::material_words`]), put together once for
+    /// a set-up group instead of once for each kept lane.
+    #[inline(always)]
+    pub fn from_word(vertices: [u32; 3], material_word: u32, inv_w: [f32; 3]) -> Self {
+        ShadingKey { vertices, material: material_word, inv_w, piece: NO_INDEX }
+    }
+
+    /// Eight lanes' words of a material index and the front-face bit.
+    #[inline(always)]
+    pub fn material_words(materials: [u32; LANES], front: M32x8) -> [u32; LANES] {
+        debug_assert!(materials.iter().all(|&m| m < FRONT), "material indices are below 2^31");
+        let mut words = materials;
+        for i in 0..LANES {
+            words[i] |= front.0[i] & FRONT;
+        }
+        words
     }
 
     #[inline(always)]
@@ -345,6 +364,22 @@ impl Planes {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::wide::M32s;
+
+    /// A key put together from a group's words is the one `new` builds.
+    #[test]
+    fn keys_from_a_groups_words_equal_those_built_alone() {
+        let materials = [0, 1, 7, 3, 1 << 30, 5, 0, (1 << 31) - 1];
+        let front = M32s([true, false, true, true, false, false, true, false].map(|f| if f { u32::MAX } else { 0 }));
+        let words = ShadingKey::material_words(materials, front);
+        for i in 0..LANES {
+            let (v, w) = ([i as u32, 9, 4], [0.5, 1.0, i as f32]);
+            let want = ShadingKey::new(v, materials[i], front.0[i] != 0, w);
+            let got = ShadingKey::from_word(v, words[i], w);
+            assert_eq!(got, want, "lane {i}");
+            assert_eq!((got.material(), got.front()), (materials[i], front.0[i] != 0), "lane {i}");
+        }
+    }
     use crate::pipeline::setup::{Footprint, WinVertex, setup_footprint};
     use glam::Vec3;
 
