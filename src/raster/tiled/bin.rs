@@ -162,16 +162,12 @@ impl Chunk {
         Chunk { slabs: Slabs::new(pool.clone()), ..Chunk::default() }
     }
 
-    /// The raster record in slot `i`.
+    /// The raster record and the shading key in slot `i`, from one lookup
+    /// of its slab.
     #[inline(always)]
-    pub fn raster(&self, i: usize) -> &RasterTriangle {
-        &self.slabs.get(i / SLAB).raster[i % SLAB]
-    }
-
-    /// The shading key in slot `i`.
-    #[inline(always)]
-    pub fn key(&self, i: usize) -> &ShadingKey {
-        &self.slabs.get(i / SLAB).keys[i % SLAB]
+    pub fn records_in(&self, i: usize) -> (&RasterTriangle, &ShadingKey) {
+        let slab = self.slabs.get(i / SLAB);
+        (&slab.raster[i % SLAB], &slab.keys[i % SLAB])
     }
 
     /// The `len` records from slot `start`, of one block.
@@ -533,12 +529,13 @@ mod tests {
             assert!(expected.iter().all(|bin| !bin.is_empty()), "every tile has records");
             for (t, want) in expected.iter().enumerate() {
                 let slots: Vec<usize> = chunk.bin(t).flat_map(|(start, run)| start..start + run.len()).collect();
-                let got: Vec<u32> = slots.iter().map(|&i| chunk.key(i).vertices[0]).collect();
+                let got: Vec<u32> = slots.iter().map(|&i| chunk.records_in(i).1.vertices[0]).collect();
                 assert_eq!(&got, want, "frame {frame}, tile {t}");
                 let records = chunk.bin(t).flat_map(|(_, run)| run.iter());
                 for (r, &i) in records.zip(&slots) {
-                    assert!(std::ptr::eq(r, chunk.raster(i)), "frame {frame}, tile {t}: slot {i}");
-                    let n = chunk.key(i).vertices[0] as usize;
+                    let (raster, key) = chunk.records_in(i);
+                    assert!(std::ptr::eq(r, raster), "frame {frame}, tile {t}: slot {i}");
+                    let n = key.vertices[0] as usize;
                     let (got, depth) = ((r.x0, r.y0, r.x1, r.y1), r.depth.z);
                     assert_eq!((got, depth), (corner[n], n as f32), "frame {frame}, tile {t}: the key's own record");
                 }

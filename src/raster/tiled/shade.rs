@@ -159,24 +159,35 @@ fn covered(run: &[u32]) -> bool {
 /// few triangles ahead and the resolve each read them (looked up from
 /// `order` each time, the chain of indices was ~45 instructions of the
 /// ~460 spent per visible triangle).
+#[derive(Clone, Copy)]
 struct Visible<'a> {
     chunk: &'a Chunk,
     raster: &'a RasterTriangle,
     key: &'a ShadingKey,
 }
 
-/// The records of the visible drawn triangles `order`, in order.
+/// The records of the visible drawn triangles `order`, in order. Written
+/// over a filled list: pushed to, inside the shading kernel, the list's
+/// length, base and bounds lived on its stack (~40 instructions per visible
+/// triangle, ~28 now).
 #[inline(always)]
 fn visible_records<'a>(scratch: &Scratch, chunks: &'a [Chunk], order: &[u32]) -> Vec<Visible<'a>> {
-    let mut visible = Vec::with_capacity(order.len());
+    let Some(&first) = order.first() else { return Vec::new() };
+    let mut visible = vec![visible_record(scratch, chunks, first); order.len()];
     // No closures here: they would not inherit the kernel's target features.
-    for &d in order {
-        let d = scratch.drawn[d as usize];
-        let chunk = &chunks[d.chunk as usize];
-        let slot = d.triangle as usize;
-        visible.push(Visible { chunk, raster: chunk.raster(slot), key: chunk.key(slot) });
+    for (v, &d) in visible.iter_mut().zip(order) {
+        *v = visible_record(scratch, chunks, d);
     }
     visible
+}
+
+/// The records of drawn triangle `d`.
+#[inline(always)]
+fn visible_record<'a>(scratch: &Scratch, chunks: &'a [Chunk], d: u32) -> Visible<'a> {
+    let d = scratch.drawn[d as usize];
+    let chunk = &chunks[d.chunk as usize];
+    let (raster, key) = chunk.records_in(d.triangle as usize);
+    Visible { chunk, raster, key }
 }
 
 /// Asks for what resolving the visible triangles a few ahead of `i` reads,
