@@ -52,7 +52,6 @@ struct Resolved {
     /// forwarding.)
     a: [Vec3A; 3],
     b: [Vec3A; 3],
-    object: u32,
     material: u32,
     shading: Shading,
 }
@@ -161,6 +160,8 @@ fn covered(run: &[u32]) -> bool {
 /// ~460 spent per visible triangle).
 #[derive(Clone, Copy)]
 struct Visible<'a> {
+    /// The object drawn, for its vertices' attributes and materials.
+    obj: &'a ObjectVertices<'a>,
     chunk: &'a Chunk,
     raster: &'a RasterTriangle,
     key: &'a ShadingKey,
@@ -171,35 +172,35 @@ struct Visible<'a> {
 /// length, base and bounds lived on its stack (~40 instructions per visible
 /// triangle, ~28 now).
 #[inline(always)]
-fn visible_records<'a>(scratch: &Scratch, chunks: &'a [Chunk], order: &[u32]) -> Vec<Visible<'a>> {
+fn visible_records<'a>(job: &TileJob<'a>, order: &[u32]) -> Vec<Visible<'a>> {
     let Some(&first) = order.first() else { return Vec::new() };
-    let mut visible = vec![visible_record(scratch, chunks, first); order.len()];
+    let mut visible = vec![visible_record(job, first); order.len()];
     // No closures here: they would not inherit the kernel's target features.
     for (v, &d) in visible.iter_mut().zip(order) {
-        *v = visible_record(scratch, chunks, d);
+        *v = visible_record(job, d);
     }
     visible
 }
 
 /// The records of drawn triangle `d`.
 #[inline(always)]
-fn visible_record<'a>(scratch: &Scratch, chunks: &'a [Chunk], d: u32) -> Visible<'a> {
-    let d = scratch.drawn[d as usize];
-    let chunk = &chunks[d.chunk as usize];
+fn visible_record<'a>(job: &TileJob<'a>, d: u32) -> Visible<'a> {
+    let d = job.scratch.drawn[d as usize];
+    let chunk = &job.chunks[d.chunk as usize];
     let (raster, key) = chunk.records_in(d.triangle as usize);
-    Visible { chunk, raster, key }
+    Visible { obj: &job.objects[chunk.object], chunk, raster, key }
 }
 
 /// Asks for what resolving the visible triangles a few ahead of `i` reads,
 /// in two stages: the key, then (once it has arrived) its vertices'
 /// attributes.
 #[inline(always)]
-fn prefetch_ahead(objects: &[ObjectVertices], visible: &[Visible], i: usize) {
+fn prefetch_ahead(visible: &[Visible], i: usize) {
     if let Some(v) = visible.get(i + 16) {
         prefetch(v.key);
     }
     if let Some(v) = visible.get(i + 8) {
-        let obj = &objects[v.chunk.object];
+        let obj = v.obj;
         // By address, unchecked: a prefetch never faults (checked, they
         // were ~40 instructions per visible triangle).
         for v in v.key.vertices {
@@ -218,8 +219,7 @@ fn prefetch_ahead(objects: &[ObjectVertices], visible: &[Visible], i: usize) {
 /// kernel's target features.
 #[inline(always)]
 fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
-    let Visible { chunk, raster, key: tri } = *visible;
-    let obj = &job.objects[chunk.object];
+    let Visible { obj, chunk, raster, key: tri } = *visible;
     let g = obj.geometry;
     let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];
     // The rule for the back of a two-sided surface.
@@ -260,7 +260,6 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
         lambda: weights::<AVX2>(raster, tri, &chunk.big),
         a,
         b,
-        object: chunk.object as u32,
         material: tri.material(),
         shading: g.shading,
     }
@@ -552,7 +551,7 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     find_visible(job.scratch, shade);
     group_samples(job.scratch, shade);
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
-    let TileJob { scratch, objects, env, grid, background, tile: t, .. } = *job;
+    let TileJob { scratch, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
     let placeholder = Material::default();
     let mut batch = Batch {
@@ -572,11 +571,11 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     // samples, eight at a time. No closures here: they would not inherit
     // the kernel's target features.
     fill::<AVX2>(local, background);
-    let visible = visible_records(scratch, job.chunks, order);
+    let visible = visible_records(job, order);
     for (r, v) in visible.iter().enumerate() {
-        prefetch_ahead(objects, &visible, r);
+        prefetch_ahead(&visible, r);
         let resolved = &resolve::<AVX2>(job, v);
-        let material = &objects[resolved.object as usize].geometry.materials[resolved.material as usize];
+        let material = &v.obj.geometry.materials[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         // A triangle of one group apart from the loop (most are): in the
         // loop, the compiler splats the triangle's planes and corners ahead
