@@ -239,9 +239,13 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
             }
         }
         Shading::Phong => {
+            // The back's normals negated by a product with -1, exact: a
+            // branch on the side per corner made three (a visible
+            // triangle's side varies at every silhouette).
+            let side = if back { -1.0 } else { 1.0 };
             for k in 0..3 {
                 a[k] = g.positions[v[k]].into();
-                b[k] = if back { -g.normals[v[k]] } else { g.normals[v[k]] }.into();
+                b[k] = Vec3A::from(g.normals[v[k]]) * side;
             }
         }
     }
