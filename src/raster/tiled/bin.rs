@@ -350,9 +350,14 @@ fn set_up_chunk_body<const AVX2: bool>(
         // vertex order only roughly follows its triangle order. (By
         // address, unchecked: a prefetch never faults. Checked, the
         // prefetches were a tenth of the setup's instructions.)
-        for tri in triangles.get(at + 2 * LANES..).unwrap_or_default().iter().take(LANES) {
-            for &v in tri {
-                prefetch_at(&obj.window, v as usize);
+        // (A whole group or none, so that the loop's bounds are static:
+        // taken one triangle at a time, each corner's prefetch cost twice
+        // its four instructions.)
+        if let Some(ahead) = triangles.get(at + 2 * LANES..at + 3 * LANES) {
+            for tri in ahead {
+                for &v in tri {
+                    prefetch_at(&obj.window, v as usize);
+                }
             }
         }
         // The group's corners into lanes (the last triangle repeated past
