@@ -141,8 +141,8 @@ impl ShadingKey {
     pub fn material_words(materials: [u32; LANES], front: M32x8) -> [u32; LANES] {
         debug_assert!(materials.iter().all(|&m| m < FRONT), "material indices are below 2^31");
         let mut words = materials;
-        for i in 0..LANES {
-            words[i] |= front.0[i] & FRONT;
+        for (word, front) in words.iter_mut().zip(front.0) {
+            *word |= front & FRONT;
         }
         words
     }
