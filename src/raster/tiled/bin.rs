@@ -349,10 +349,9 @@ fn set_up_chunk_body<const AVX2: bool>(
         // The vertices of the group after next, asked for now: the mesh's
         // vertex order only roughly follows its triangle order. (By
         // address, unchecked: a prefetch never faults. Checked, the
-        // prefetches were a tenth of the setup's instructions.)
-        // (A whole group or none, so that the loop's bounds are static:
-        // taken one triangle at a time, each corner's prefetch cost twice
-        // its four instructions.)
+        // prefetches were a tenth of the setup's instructions. A whole group
+        // or none, so that the loop's bounds are static: taken one triangle
+        // at a time, the loop's checks added a third to each prefetch.)
         if let Some(ahead) = triangles.get(at + 2 * LANES..at + 3 * LANES) {
             for tri in ahead {
                 for &v in tri {
