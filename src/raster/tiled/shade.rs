@@ -351,7 +351,7 @@ impl<'a> Batch<'a> {
     /// values mostly stay in registers, where AVX2's sixteen of eight spill
     /// at every operation (the dragon's shading 22.6 → 20.9 ms on one
     /// thread; whole kernels built for AVX-512 measured slower, see
-    /// docs/PERFORMANCE.md).
+    /// docs/performance-history.md).
     #[inline(always)]
     fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
         #[cfg(target_arch = "x86_64")]
