@@ -95,8 +95,49 @@ pub unsafe trait Plain: Copy {}
 
 // SAFETY: a float has no padding.
 unsafe impl Plain for f32 {}
+// SAFETY: an integer has no padding.
+unsafe impl Plain for u32 {}
 // SAFETY: `Color` is `repr(C)`: three f32 without padding.
 unsafe impl Plain for crate::lighting::Color {}
+
+/// Writes eight lanes, `new`, over `dst` with one whole store, never a
+/// masked one. A depth test stores the blend of its new lanes with the ones
+/// it loaded from the same place; seeing that, LLVM writes a masked store
+/// (`vmaskmovps`, `vpmaskmovd`), which AMD's Zen cores run as ~42
+/// micro-ops, one every 12 cycles (uops.info), where the blend and a whole
+/// store it replaces are two instructions on any x86 CPU. The lanes pass
+/// through an empty piece of assembly, which the optimizer cannot see
+/// into. (A tile's buffers belong to one worker, so writing back the
+/// unchanged lanes is safe.) `AVX2`: called from the AVX2 version of a
+/// kernel; the baseline has no masked stores to avoid.
+#[inline(always)]
+pub fn store_whole<const AVX2: bool, T: Plain>(dst: &mut [T; 8], new: [T; 8]) {
+    const { assert!(size_of::<T>() == 4, "32-bit lanes") };
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is the kernel's, true only in its AVX2 version;
+        // both types are 32 bytes of plain data.
+        unsafe {
+            let lanes = hidden_ps(std::mem::transmute_copy::<[T; 8], std::arch::x86_64::__m256>(&new));
+            *dst = std::mem::transmute_copy(&lanes);
+        }
+        return;
+    }
+    *dst = new;
+}
+
+/// `v`, hidden from the optimizer (see [`store_whole`]).
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline]
+pub unsafe fn hidden_ps(mut v: std::arch::x86_64::__m256) -> std::arch::x86_64::__m256 {
+    // SAFETY: the assembly is empty: it only claims to change `v`.
+    unsafe { std::arch::asm!("/* {0} */", inout(ymm_reg) v, options(pure, nomem, nostack, preserves_flags)) };
+    v
+}
 
 /// Eight 16-byte values as four columns of eight 32-bit words: word `j` of
 /// value `i` is lane `i` of column `j`. Eight loads and two 4×4 transposes
@@ -377,6 +418,21 @@ mod tests {
                 assert_eq!(&dst[start..start + len], &src[..len], "start {start}, length {len}");
                 assert!(dst[..start].iter().chain(&dst[start + len..]).all(|&v| v == -1.0), "outside the range");
             }
+        }
+    }
+
+    #[test]
+    fn store_whole_writes_every_lane_in_both_builds() {
+        let (floats, words) = (std::array::from_fn(|i| i as f32 - 3.5), std::array::from_fn(|i| 7 * i as u32 + 1));
+        let (mut f, mut w) = ([f32::NAN; 8], [u32::MAX; 8]);
+        store_whole::<false, f32>(&mut f, floats);
+        store_whole::<false, u32>(&mut w, words);
+        assert_eq!((f, w), (floats, words));
+        if crate::wide::has_avx2() {
+            let (mut f, mut w) = ([f32::NAN; 8], [u32::MAX; 8]);
+            store_whole::<true, f32>(&mut f, floats);
+            store_whole::<true, u32>(&mut w, words);
+            assert_eq!((f, w), (floats, words));
         }
     }
 }

@@ -29,12 +29,12 @@ mod vec3;
 pub use f64::F64x8;
 pub use int::I32x8;
 pub use math::pow0_scalar;
-#[cfg(target_arch = "x86_64")]
-pub use memory::stream_line_avx;
 pub use memory::{
-    Plain, prefetch, prefetch_at, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4, vec3_columns,
-    write_color_pairs,
+    Plain, prefetch, prefetch_at, store_whole, stream_copy, stream_fence, stream_line, transpose_4x8, transpose_8x4,
+    vec3_columns, write_color_pairs,
 };
+#[cfg(target_arch = "x86_64")]
+pub use memory::{hidden_ps, stream_line_avx};
 pub use vec3::{Vec3s, Vec3x8};
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};

@@ -4,7 +4,9 @@ use super::TILE;
 use super::bin::{Chunk, TileRect};
 use super::triangle::RasterTriangle;
 use crate::pipeline::setup::SetupTriangle;
-use crate::wide::{F32s, F32x8, I32x8, LANES, M32x8, kernel, prefetch};
+#[cfg(target_arch = "x86_64")]
+use crate::wide::hidden_ps;
+use crate::wide::{F32s, F32x8, I32x8, LANES, M32x8, kernel, prefetch, store_whole};
 
 /// How many records ahead rasterization prefetches: the first read of a
 /// record still waited on memory at 8 once the per-record work had shrunk
@@ -109,7 +111,7 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
             let won = if tri.centres != 0 {
                 rasterize_tiny::<AVX2>(scratch, tri, t, id, &lanes)
             } else if tri.is_big() {
-                rasterize_big(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
+                rasterize_big::<AVX2>(scratch, tri, &chunk.big[tri.e[0] as usize], t, id)
             } else if tri.x1.min(t.x1 - 1) - tri.x0.max(t.x0) < 4 {
                 rasterize_narrow::<AVX2>(scratch, tri, t, id, &lanes)
             } else {
@@ -128,13 +130,20 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
 /// The depth test of eight neighbouring samples starting at `local` in the
 /// tile, of which those in `covered` are covered. Returns whether any won.
 #[inline(always)]
-fn depth_test(scratch: &mut Scratch, local: usize, covered: crate::wide::M32x8, z: F32x8, id: u32) -> bool {
+fn depth_test<const AVX2: bool>(
+    scratch: &mut Scratch,
+    local: usize,
+    covered: crate::wide::M32x8,
+    z: F32x8,
+    id: u32,
+) -> bool {
     let depth: &mut [f32; LANES] = (&mut scratch.depth[local..local + LANES]).try_into().expect("eight lanes");
     let visible: &mut [u32; LANES] = (&mut scratch.visible[local..local + LANES]).try_into().expect("eight lanes");
     let old = F32s(*depth);
     let pass = covered & z.lt(old);
-    *depth = pass.select(z, old).0;
-    *visible = pass.select_u32([id; LANES], *visible);
+    store_whole::<AVX2, _>(depth, pass.select(z, old).0);
+    let winners = pass.select_u32([id; LANES], *visible);
+    store_whole::<AVX2, _>(visible, winners);
     pass.any()
 }
 
@@ -537,7 +546,7 @@ fn small_rows(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, l
             let dx = (columns + I32x8::splat(step)).to_f32();
             let z = (F32x8::splat(s.depth.z) + dx * s.depth.dzdx) + F32x8::splat(s.depth.dzdy * dyf);
             let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
-            won |= depth_test(scratch, local, inside, z, id);
+            won |= depth_test::<false>(scratch, local, inside, z, id);
             r0 = r0 + bx0;
             r1 = r1 + bx1;
             r2 = r2 + bx2;
@@ -604,9 +613,11 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
                 let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
                 let old = _mm256_loadu_ps(depth.add(local));
                 let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
-                _mm256_storeu_ps(depth.add(local), _mm256_blendv_ps(old, z, pass));
+                // Hidden, so that the blends are not made masked stores (see
+                // `store_whole`).
+                _mm256_storeu_ps(depth.add(local), hidden_ps(_mm256_blendv_ps(old, z, pass)));
                 let winner = _mm256_loadu_ps(visible.add(local));
-                _mm256_storeu_ps(visible.add(local), _mm256_blendv_ps(winner, id, pass));
+                _mm256_storeu_ps(visible.add(local), hidden_ps(_mm256_blendv_ps(winner, id, pass)));
                 won |= _mm256_movemask_ps(pass);
                 for k in 0..3 {
                     r[k] = _mm256_add_epi32(r[k], across[k]);
@@ -624,7 +635,13 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
 /// A large triangle: each row's covered span solved exactly (in i64), then
 /// depth-tested eight samples at a time.
 #[inline(always)]
-fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangle, t: TileRect, id: u32) -> bool {
+fn rasterize_big<const AVX2: bool>(
+    scratch: &mut Scratch,
+    s: &RasterTriangle,
+    setup: &SetupTriangle,
+    t: TileRect,
+    id: u32,
+) -> bool {
     let (y0, y1) = (s.y0.max(t.y0), s.y1.min(t.y1 - 1));
     let mut won = false;
     for y in y0..=y1 {
@@ -637,7 +654,7 @@ fn rasterize_big(scratch: &mut Scratch, s: &RasterTriangle, setup: &SetupTriangl
             let dx = (I32x8::IOTA + I32x8::splat(x - s.x0)).to_f32();
             let z = (F32x8::splat(s.depth.z) + dx * s.depth.dzdx) + F32x8::splat(s.depth.dzdy * dyf);
             let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
-            won |= depth_test(scratch, local, inside, z, id);
+            won |= depth_test::<AVX2>(scratch, local, inside, z, id);
             x += LANES as i32;
         }
     }
