@@ -257,30 +257,36 @@ fn inapplicable_light_keys_warn_but_render() {
 #[test]
 fn baseline_avx2_and_avx512_kernels_write_the_same_bytes() {
     // LUMINA_NO_AVX2 forces the baseline (SSE2) build of the SIMD kernels,
-    // LUMINA_NO_AVX512 the AVX2 build of the lighting (where the CPU has
-    // AVX-512; elsewhere both runs are the AVX2 build).
+    // LUMINA_NO_AVX512 the AVX2 build of the lighting and of every kernel,
+    // LUMINA_AVX512_KERNELS the AVX-512 build of the kernels so marked on
+    // (1) or off (0), whatever the CPU's vendor. Where the CPU has no
+    // AVX-512, the last three runs are all the AVX2 build. The Phong dragon
+    // and the Gouraud teapot, whose vertex stage lights the vertices.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     let dir = folder(&[]);
-    let mut outputs = vec![];
-    for (name, switch) in [("a.png", None), ("b.png", Some("LUMINA_NO_AVX2")), ("c.png", Some("LUMINA_NO_AVX512"))] {
-        let out = dir.path().join(name);
-        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"));
-        cmd.args([
-            "render",
-            root.join("dragon.toml").to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--size",
-            "200x150",
-        ]);
-        if let Some(switch) = switch {
-            cmd.env(switch, "1");
+    let switches = [
+        None,
+        Some(("LUMINA_NO_AVX2", "1")),
+        Some(("LUMINA_NO_AVX512", "1")),
+        Some(("LUMINA_AVX512_KERNELS", "1")),
+        Some(("LUMINA_AVX512_KERNELS", "0")),
+    ];
+    for scene in ["dragon.toml", "teapot.toml"] {
+        let mut outputs = vec![];
+        for (i, switch) in switches.iter().enumerate() {
+            let out = dir.path().join(format!("{i}.png"));
+            let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lumina"));
+            cmd.args(["render", root.join(scene).to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "200x150"]);
+            if let Some((key, value)) = switch {
+                cmd.env(key, value);
+            }
+            assert!(cmd.status().unwrap().success());
+            outputs.push(std::fs::read(out).unwrap());
         }
-        assert!(cmd.status().unwrap().success());
-        outputs.push(std::fs::read(out).unwrap());
+        for (output, switch) in outputs.iter().zip(&switches).skip(1) {
+            assert!(output == &outputs[0], "{scene}: {switch:?} disagrees with the default build");
+        }
     }
-    assert!(outputs[0] == outputs[1], "the baseline build of the kernels disagrees");
-    assert!(outputs[0] == outputs[2], "the AVX2 build of the lighting disagrees");
 }
 
 #[test]

@@ -279,7 +279,7 @@ fn lane_materials(g: &ObjectGeometry, base: usize) -> MaterialS<VERTEX_BATCH> {
 /// overlap (as in the tiled shading).
 const VERTEX_BATCH: usize = 4 * LANES;
 
-kernel! {
+kernel! { avx512;
     /// Lights vertices `base..` into `colors` (at most [`VERTEX_BATCH`]).
     fn light_vertices(g: &ObjectGeometry, env: &Environment, base: usize, colors: &mut [MaybeUninit<[Color; 2]>]) {
         // Lanes past the end repeat the last vertex. No closures here: they

@@ -288,7 +288,8 @@ pub fn has_avx2() -> bool {
     }
 }
 
-/// Whether the fast path's lighting of a batch runs its AVX-512 build: the
+/// Whether the fast path's lighting of a batch runs its AVX-512 build (and
+/// whether [`has_avx512_kernels`] may say yes): the
 /// CPU has AVX-512 F, VL, DQ and BW, and neither `LUMINA_NO_AVX512` nor
 /// `LUMINA_NO_AVX2` is set (switches for checking that every build gives
 /// the same bits). Decided once per process.
@@ -307,6 +308,35 @@ pub fn has_avx512() -> bool {
     })
 }
 
+/// Whether the kernels marked `avx512;` in `kernel!` run their AVX-512
+/// build: the CPU has what [`has_avx512`] asks, and runs 512-bit work at
+/// full speed. AMD's cores with AVX-512 (Zen 4 and later) do; Intel's
+/// server cores lower their clock for it and give up a port, and there
+/// these builds measured slower (docs/PERFORMANCE.md). Decided once per
+/// process; `LUMINA_AVX512_KERNELS=1` or `=0` overrides the vendor's rule
+/// (for checking that every build gives the same bits).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub fn has_avx512_kernels() -> bool {
+    static KERNELS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *KERNELS.get_or_init(|| {
+        let full_speed = match std::env::var("LUMINA_AVX512_KERNELS").as_deref() {
+            Ok("1") => true,
+            Ok("0") => false,
+            _ => is_amd(),
+        };
+        full_speed && has_avx512()
+    })
+}
+
+/// Whether the CPU is AMD's (its CPUID vendor string).
+#[cfg(target_arch = "x86_64")]
+fn is_amd() -> bool {
+    let id = std::arch::x86_64::__cpuid(0);
+    let vendor: Vec<u8> = [id.ebx, id.edx, id.ecx].iter().flat_map(|r| r.to_le_bytes()).collect();
+    vendor == b"AuthenticAMD"
+}
+
 /// Defines a function whose body is compiled twice: for the baseline
 /// target, and with AVX2 enabled, chosen at run time by [`has_avx2`]. The
 /// body must reach the lanes only through `#[inline(always)]` functions, so
@@ -318,7 +348,35 @@ pub fn has_avx512() -> bool {
 /// the rare loop written out in AVX2 intrinsics beside its portable form
 /// (the rasterizer's narrow triangles): it may call the intrinsic one
 /// where `AVX2` holds.
+///
+/// Written `kernel! { avx512; fn ... }`, the body is compiled a third time,
+/// with AVX-512 as well (`AVX2` true), and that version runs where
+/// [`has_avx512_kernels`] says. The kernels so marked are those measured
+/// faster so built: thirty-two registers where AVX2's sixteen spill, the
+/// same bits (no fused multiply-add, no reassociation, in either).
 macro_rules! kernel {
+    (avx512; $(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        $crate::wide::kernel! { avx512; $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
+    };
+    (avx512; $(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
+        $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2,avx512f,avx512vl,avx512bw,avx512dq")]
+                unsafe fn avx512($($arg: $ty),*) -> $ret {
+                    #[allow(dead_code)]
+                    const AVX2: bool = true;
+                    $body
+                }
+                if $crate::wide::has_avx512_kernels() {
+                    // SAFETY: the CPU has AVX-512 F, VL, BW and DQ, and
+                    // AVX2 (`has_avx512`, which it asks).
+                    return unsafe { avx512($($arg),*) };
+                }
+            }
+            $body
+        } }
+    };
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
         $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
     };

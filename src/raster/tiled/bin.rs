@@ -314,7 +314,7 @@ pub(super) struct FrameBinning<'a> {
     stream: bool,
 }
 
-kernel! {
+kernel! { avx512;
     /// Sets up and bins one chunk: the triangles `range` of object `o`.
     fn set_up_chunk(
         chunk: &mut Chunk,

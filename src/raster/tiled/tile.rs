@@ -63,7 +63,7 @@ impl Default for Scratch {
     }
 }
 
-kernel! {
+kernel! { avx512;
     /// Rasterizes the tile's triangles, in draw order, with a less-than
     /// depth test: afterwards `visible` names each sample's front-most
     /// triangle (the first drawn, on a tie), exactly as drawing them in
