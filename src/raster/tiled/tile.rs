@@ -561,13 +561,16 @@ fn small_rows(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, l
 
 /// [`small_rows`] in AVX2, operation for operation (so with the same
 /// bits): left to the vectorizer, each eight-sample depth test was put
-/// together from 4-wide halves with blends and unpacks.
+/// together from 4-wide halves with blends and unpacks. Inlined whole into
+/// its kernel's AVX2 and AVX-512 versions, whose features its intrinsics
+/// then take: as a function of its own with AVX2 enabled, two kernels
+/// calling it, LLVM stopped inlining it.
 ///
 /// # Safety
-/// The CPU must have AVX2.
+/// The CPU must have AVX2, and the caller must be compiled with it (a
+/// kernel's AVX2 or AVX-512 version), or the intrinsics are calls.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
+#[inline(always)]
 unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect, id: u32, lanes: &Lanes) -> bool {
     use std::arch::x86_64::*;
     use std::mem::transmute;
