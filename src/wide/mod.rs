@@ -359,7 +359,8 @@ macro_rules! kernel {
         $crate::wide::kernel! { avx512; $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
     };
     (avx512; $(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
-        $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> $ret {
+        $(#[$meta])*
+        $vis fn $name($($arg: $ty),*) -> $ret {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx2,avx512f,avx512vl,avx512bw,avx512dq")]
@@ -374,8 +375,8 @@ macro_rules! kernel {
                     return unsafe { avx512($($arg),*) };
                 }
             }
-            $body
-        } }
+            $crate::wide::kernel! { @versions ($($arg: $ty),*) -> $ret $body }
+        }
     };
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
         $crate::wide::kernel! { $(#[$meta])* $vis fn $name($($arg: $ty),*) -> () $body }
@@ -383,24 +384,33 @@ macro_rules! kernel {
     ($(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
         $(#[$meta])*
         $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx2")]
-                unsafe fn avx2($($arg: $ty),*) -> $ret {
-                    #[allow(dead_code)]
-                    const AVX2: bool = true;
-                    $body
-                }
-                if $crate::wide::has_avx2() {
-                    // SAFETY: the CPU has AVX2, checked just above.
-                    return unsafe { avx2($($arg),*) };
-                }
+            $crate::wide::kernel! { @versions ($($arg: $ty),*) -> $ret $body }
+        }
+    };
+    // The AVX2 and baseline versions, each a function of its own, so that
+    // the one that runs is the only body on the stack (in an unoptimized
+    // build every local of a body takes its stack slot, taken or not).
+    (@versions ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2($($arg: $ty),*) -> $ret {
+                #[allow(dead_code)]
+                const AVX2: bool = true;
+                $body
             }
+            if $crate::wide::has_avx2() {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { avx2($($arg),*) };
+            }
+        }
+        fn baseline($($arg: $ty),*) -> $ret {
             #[allow(dead_code)]
             const AVX2: bool = false;
             $body
         }
-    };
+        baseline($($arg),*)
+    }};
 }
 pub(crate) use kernel;
 
