@@ -361,19 +361,9 @@ macro_rules! kernel {
     (avx512; $(#[$meta:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty $body:block) => {
         $(#[$meta])*
         $vis fn $name($($arg: $ty),*) -> $ret {
-            #[cfg(target_arch = "x86_64")]
-            {
-                #[target_feature(enable = "avx2,avx512f,avx512vl,avx512bw,avx512dq")]
-                unsafe fn avx512($($arg: $ty),*) -> $ret {
-                    #[allow(dead_code)]
-                    const AVX2: bool = true;
-                    $body
-                }
-                if $crate::wide::has_avx512_kernels() {
-                    // SAFETY: the CPU has AVX-512 F, VL, BW and DQ, and
-                    // AVX2 (`has_avx512`, which it asks).
-                    return unsafe { avx512($($arg),*) };
-                }
+            $crate::wide::kernel! {
+                @version avx512, "avx2,avx512f,avx512vl,avx512bw,avx512dq", $crate::wide::has_avx512_kernels(),
+                ($($arg: $ty),*) -> $ret $body
             }
             $crate::wide::kernel! { @versions ($($arg: $ty),*) -> $ret $body }
         }
@@ -387,23 +377,12 @@ macro_rules! kernel {
             $crate::wide::kernel! { @versions ($($arg: $ty),*) -> $ret $body }
         }
     };
-    // The AVX2 and baseline versions, each a function of its own, so that
-    // the one that runs is the only body on the stack (in an unoptimized
-    // build every local of a body takes its stack slot, taken or not).
+    // The AVX2 and baseline versions. Each version is a function of its
+    // own, so that the one that runs is the only body on the stack (in an
+    // unoptimized build every local of a body takes its stack slot, run or
+    // not).
     (@versions ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block) => {{
-        #[cfg(target_arch = "x86_64")]
-        {
-            #[target_feature(enable = "avx2")]
-            unsafe fn avx2($($arg: $ty),*) -> $ret {
-                #[allow(dead_code)]
-                const AVX2: bool = true;
-                $body
-            }
-            if $crate::wide::has_avx2() {
-                // SAFETY: the CPU has AVX2, checked just above.
-                return unsafe { avx2($($arg),*) };
-            }
-        }
+        $crate::wide::kernel! { @version avx2, "avx2", $crate::wide::has_avx2(), ($($arg: $ty),*) -> $ret $body }
         fn baseline($($arg: $ty),*) -> $ret {
             #[allow(dead_code)]
             const AVX2: bool = false;
@@ -411,6 +390,24 @@ macro_rules! kernel {
         }
         baseline($($arg),*)
     }};
+    // A version, named `$version` (as profiles show it), with the target
+    // features `$features` (AVX2 among them), returned from the enclosing
+    // function where `$has` says the CPU has them.
+    (@version $version:ident, $features:literal, $has:expr, ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block) => {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = $features)]
+            unsafe fn $version($($arg: $ty),*) -> $ret {
+                #[allow(dead_code)]
+                const AVX2: bool = true;
+                $body
+            }
+            if $has {
+                // SAFETY: the CPU has the features, as `$has` checked.
+                return unsafe { $version($($arg),*) };
+            }
+        }
+    };
 }
 pub(crate) use kernel;
 
