@@ -333,8 +333,8 @@ pub fn has_avx512_kernels() -> bool {
 #[cfg(target_arch = "x86_64")]
 fn is_amd() -> bool {
     let id = std::arch::x86_64::__cpuid(0);
-    let vendor: Vec<u8> = [id.ebx, id.edx, id.ecx].iter().flat_map(|r| r.to_le_bytes()).collect();
-    vendor == b"AuthenticAMD"
+    let word = |w: &[u8; 4]| u32::from_le_bytes(*w);
+    [id.ebx, id.edx, id.ecx] == [word(b"Auth"), word(b"enti"), word(b"cAMD")]
 }
 
 /// Defines a function whose body is compiled twice: for the baseline
@@ -422,6 +422,19 @@ mod tests {
         let s = m.select(F32x8::ONE, F32x8::ZERO);
         assert_eq!(s.0, [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
         assert!(m.any() && !(!m & m).any());
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn is_amd_reads_the_vendor_the_kernel_reports() {
+        // Linux names the vendor in /proc/cpuinfo; elsewhere there is nothing to hold it to.
+        if let Ok(info) = std::fs::read_to_string("/proc/cpuinfo") {
+            let vendor =
+                info.lines().find_map(|l| l.strip_prefix("vendor_id")).map(|v| v.trim_start_matches([' ', '\t', ':']));
+            if let Some(vendor) = vendor {
+                assert_eq!(is_amd(), vendor == "AuthenticAMD", "vendor {vendor:?}");
+            }
+        }
     }
 
     #[test]
