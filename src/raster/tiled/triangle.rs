@@ -235,7 +235,7 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
             let e = &s.edges[corner_edge(key.front(), j)];
             (at[j], step_x[j], step_y[j]) = (e.at(s.x0, s.y0) as f64, e.step_x as f64, e.step_y as f64);
         }
-        return Planes::new([at, step_x, step_y], inv_w, s.area as f64);
+        return Planes::new([at, step_x, step_y], inv_w);
     }
     // A small triangle's edge values are i32: below 2^29 and its bias 1
     // (see `SMALL_EXTENT`).
@@ -244,7 +244,7 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
         // SAFETY: `AVX2` is the kernel's: true only in its AVX2 version.
         return unsafe { small_weights_avx2(r, key) };
     }
-    let (at, area) = small_edges(r);
+    let (at, _) = small_edges(r);
     let (mut e, mut step_x, mut step_y) = ([0i32; 4], [0i32; 4], [0i32; 4]);
     for j in 0..3 {
         let k = corner_edge(key.front(), j);
@@ -261,7 +261,7 @@ pub(super) fn weights<const AVX2: bool>(r: &RasterTriangle, key: &ShadingKey, bi
             row[j] = f64::from(e[j]);
         }
     }
-    Planes::new(exact, inv_w, area as f64)
+    Planes::new(exact, inv_w)
 }
 
 /// [`weights`] of a small triangle in AVX2, with the same bits: the edge
@@ -296,11 +296,6 @@ unsafe fn small_weights_avx2(r: &RasterTriangle, key: &ShadingKey) -> Planes {
             _mm_and_si128(_mm_cmpeq_epi32(step_x, zero), _mm_cmpgt_epi32(step_y, zero)),
         );
         let at = _mm_add_epi32(_mm_add_epi32(e, _mm_set1_epi32(1)), top_left);
-        // Twice the area, the three values' sum: integers, so exact in f64
-        // in any order.
-        let atd = _mm256_cvtepi32_pd(at);
-        let (low, high) = (_mm256_castpd256_pd128(atd), _mm256_extractf128_pd::<1>(atd));
-        let area = _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(low, _mm_unpackhi_pd(low, low)), high));
         // Corners 1 and 2 take edges 2 and 1 for a front face (`corner_edge`).
         // (No closure for it: a closure would not inherit the target features.)
         let front = _mm_set1_epi32(-i32::from(key.front()));
@@ -310,7 +305,7 @@ unsafe fn small_weights_avx2(r: &RasterTriangle, key: &ShadingKey) -> Planes {
             _mm_blendv_epi8(step_y, _mm_shuffle_epi32::<0b11_01_10_00>(step_y), front),
         ];
         let inv_w = [key.inv_w[0], key.inv_w[1], key.inv_w[2], 0.0];
-        let w = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(inv_w.as_ptr())), _mm256_set1_pd(1.0 / area));
+        let w = _mm256_cvtps_pd(_mm_loadu_ps(inv_w.as_ptr()));
         let mut p = [[0f32; 4]; 3];
         for (plane, v) in p.iter_mut().zip(ordered) {
             let rounded: __m128 = _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtepi32_pd(v), w));
@@ -343,14 +338,13 @@ pub(super) struct Planes {
 
 impl Planes {
     /// The exact edge values `e` (value, column step, row step), each
-    /// corner's scaled by its `inv_w` over twice the area, rounded once.
+    /// corner's multiplied by its `inv_w` in f64 (exact for a small
+    /// triangle's values, below 2^29) and rounded to f32. Not divided by the
+    /// area, as the reference's weights are: the shading divides by the
+    /// weights' sum at each sample anyway, and the division per visible
+    /// triangle sat on the resolve's chain of dependent operations.
     #[inline(always)]
-    fn new(e: [[f64; 3]; 3], inv_w: [f64; 3], area: f64) -> Planes {
-        let inv_area = 1.0 / area;
-        let mut w = [0f64; 3];
-        for j in 0..3 {
-            w[j] = inv_w[j] * inv_area;
-        }
+    fn new(e: [[f64; 3]; 3], w: [f64; 3]) -> Planes {
         let mut p = [[0f32; 3]; 3];
         for (plane, e) in p.iter_mut().zip(&e) {
             for j in 0..3 {
