@@ -15,4 +15,6 @@ pub use color::Color;
 pub use equation::{Environment, Explain, Viewer, shade, shade_explained};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
 pub use material::{Material, MaterialPatch};
-pub use wide::{ColorS, ColorX8, MaterialS, MaterialX8, shade_both_sides, shade_lanes, shade_x8};
+pub use wide::{
+    ColorS, ColorX8, MaterialLanes, MaterialS, MaterialX8, OneMaterial, shade_both_sides, shade_lanes, shade_x8,
+};

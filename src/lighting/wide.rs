@@ -2,7 +2,7 @@
 //! [`super::shade`], a term per line, on [`F32x8`] lanes. The fast path
 //! shades with it; tests hold it to the scalar equation.
 
-use super::{Color, Environment, LightKind, Material, SpecularModel, Viewer};
+use super::{Color, Environment, Light, LightKind, Material, SpecularModel, Viewer};
 use crate::wide::{F32s, LANES, Vec3s};
 
 /// `N` colors.
@@ -102,6 +102,75 @@ impl<const N: usize> MaterialS<N> {
     }
 }
 
+/// What the lighting equation reads of the materials of `N` lanes: each
+/// lane's own ([`MaterialS`]), or one for all of them ([`OneMaterial`]),
+/// whose products with the lights' colors are then computed once, not lane
+/// by lane (for most batches of a frame: a mesh of one material).
+pub trait MaterialLanes<const N: usize> {
+    /// The emission plus the ambient reflectance times the global ambient.
+    fn unlit(&self, global_ambient: Color) -> ColorS<N>;
+    /// The ambient, diffuse and specular reflectances, each times the
+    /// light's color of the same term.
+    fn reflected(&self, light: &Light) -> [ColorS<N>; 3];
+    /// The specular cosine `cosine` to the power of the shininess.
+    fn highlight(&self, cosine: F32s<N>) -> F32s<N>;
+}
+
+impl<const N: usize> MaterialLanes<N> for MaterialS<N> {
+    #[inline(always)]
+    fn unlit(&self, global_ambient: Color) -> ColorS<N> {
+        self.emission.add(self.ambient.mul(ColorS::<N>::splat(global_ambient)))
+    }
+
+    #[inline(always)]
+    fn reflected(&self, light: &Light) -> [ColorS<N>; 3] {
+        [
+            self.ambient.mul(ColorS::<N>::splat(light.ambient)),
+            self.diffuse.mul(ColorS::<N>::splat(light.diffuse)),
+            self.specular.mul(ColorS::<N>::splat(light.specular)),
+        ]
+    }
+
+    #[inline(always)]
+    fn highlight(&self, cosine: F32s<N>) -> F32s<N> {
+        cosine.pow0(self.shininess)
+    }
+}
+
+/// One material for every lane: the same operations as [`MaterialS`] on
+/// its values, once, so the same bits.
+#[derive(Clone, Copy, Debug)]
+pub struct OneMaterial<'a>(pub &'a Material);
+
+/// `a` times `b`, channel by channel, as [`ColorS`] multiplies.
+#[inline(always)]
+fn times(a: Color, b: Color) -> Color {
+    Color::new(a.r * b.r, a.g * b.g, a.b * b.b)
+}
+
+impl<const N: usize> MaterialLanes<N> for OneMaterial<'_> {
+    #[inline(always)]
+    fn unlit(&self, global_ambient: Color) -> ColorS<N> {
+        let (e, a) = (self.0.emission, times(self.0.ambient, global_ambient));
+        ColorS::<N>::splat(Color::new(e.r + a.r, e.g + a.g, e.b + a.b))
+    }
+
+    #[inline(always)]
+    fn reflected(&self, light: &Light) -> [ColorS<N>; 3] {
+        let m = self.0;
+        [
+            ColorS::<N>::splat(times(m.ambient, light.ambient)),
+            ColorS::<N>::splat(times(m.diffuse, light.diffuse)),
+            ColorS::<N>::splat(times(m.specular, light.specular)),
+        ]
+    }
+
+    #[inline(always)]
+    fn highlight(&self, cosine: F32s<N>) -> F32s<N> {
+        cosine.pow0_uniform(self.0.shininess)
+    }
+}
+
 /// [`super::shade`] for eight points `p` with unit normals `n`:
 ///
 /// ```text
@@ -117,7 +186,12 @@ pub fn shade_x8(p: Vec3s<LANES>, n: Vec3s<LANES>, m: &MaterialX8, env: &Environm
 
 /// [`shade_x8`] on `N` lanes.
 #[inline(always)]
-pub fn shade_lanes<const N: usize>(p: Vec3s<N>, n: Vec3s<N>, m: &MaterialS<N>, env: &Environment) -> ColorS<N> {
+pub fn shade_lanes<const N: usize>(
+    p: Vec3s<N>,
+    n: Vec3s<N>,
+    m: &impl MaterialLanes<N>,
+    env: &Environment,
+) -> ColorS<N> {
     let [front, _] = shade_sides::<N, false>(p, n, m, env);
     front
 }
@@ -131,7 +205,7 @@ pub fn shade_lanes<const N: usize>(p: Vec3s<N>, n: Vec3s<N>, m: &MaterialS<N>, e
 pub fn shade_both_sides<const N: usize>(
     p: Vec3s<N>,
     n: Vec3s<N>,
-    m: &MaterialS<N>,
+    m: &impl MaterialLanes<N>,
     env: &Environment,
 ) -> [ColorS<N>; 2] {
     shade_sides::<N, true>(p, n, m, env)
@@ -143,7 +217,7 @@ pub fn shade_both_sides<const N: usize>(
 fn shade_sides<const N: usize, const BACK: bool>(
     p: Vec3s<N>,
     n: Vec3s<N>,
-    m: &MaterialS<N>,
+    m: &impl MaterialLanes<N>,
     env: &Environment,
 ) -> [ColorS<N>; 2] {
     let zero = F32s::<N>::ZERO;
@@ -151,7 +225,7 @@ fn shade_sides<const N: usize, const BACK: bool>(
         Viewer::Local { eye } => (Vec3s::<N>::splat(eye) - p).normalize_or_zero(),
         Viewer::Infinite { toward_viewer } => Vec3s::<N>::splat(toward_viewer),
     };
-    let mut color = m.emission.add(m.ambient.mul(ColorS::<N>::splat(env.model.global_ambient)));
+    let mut color = m.unlit(env.model.global_ambient);
     let mut back = color;
     for light in &env.lights {
         let (l, reach) = match light.kind {
@@ -169,7 +243,7 @@ fn shade_sides<const N: usize, const BACK: bool>(
                 }
                 if let LightKind::Spot { direction, cos_cutoff, exponent, .. } = light.kind {
                     let c = (-l).dot(Vec3s::<N>::splat(direction));
-                    let spot = c.lt(F32s::<N>::splat(cos_cutoff)).select(zero, c.pow0(F32s::<N>::splat(exponent)));
+                    let spot = c.lt(F32s::<N>::splat(cos_cutoff)).select(zero, c.pow0_uniform(exponent));
                     att = att * spot;
                 }
                 (l, att)
@@ -187,10 +261,8 @@ fn shade_sides<const N: usize, const BACK: bool>(
             }
             SpecularModel::Phong => (n * (n_dot_l * 2.0) - l).dot(v),
         };
-        let spec = cosine.max(zero).pow0(m.shininess);
-        let ambient = m.ambient.mul(ColorS::<N>::splat(light.ambient));
-        let (diffuse, specular) =
-            (m.diffuse.mul(ColorS::<N>::splat(light.diffuse)), m.specular.mul(ColorS::<N>::splat(light.specular)));
+        let spec = m.highlight(cosine.max(zero));
+        let [ambient, diffuse, specular] = m.reflected(light);
         let term = ambient.add(diffuse.scale(n_dot_l.max(zero))).add(specular.scale(facing.select(spec, zero)));
         color = color.add(term.scale(reach));
         if BACK {
@@ -268,6 +340,58 @@ mod tests {
                     let bits = |c: ColorX8| [c.r.0, c.g.0, c.b.0].map(|v| v.map(f32::to_bits));
                     assert_eq!(bits(front), bits(shade_lanes(p, n, &m, &env)));
                     assert_eq!(bits(back), bits(shade_lanes(p, -n, &m, &env)));
+                }
+            }
+        }
+    }
+
+    /// One material for all lanes gives the bits of that material in each
+    /// lane, for every specular model, viewer and side, integer and
+    /// fractional shininess, and a spot's fractional exponent.
+    #[test]
+    fn one_material_gives_the_lanes_bits() {
+        let mut rng = crate::test_rng::XorShift(0x5eed_0f0e_a7e1_1a1e);
+        let mut rnd = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
+        let bits = |c: ColorS<16>| [c.r.0, c.g.0, c.b.0].map(|v| v.map(f32::to_bits));
+        for specular in [SpecularModel::Blinn, SpecularModel::Phong] {
+            for local_viewer in [false, true] {
+                let mut env = test_env(LightingModel {
+                    specular,
+                    local_viewer,
+                    two_sided: true,
+                    global_ambient: Color::new(0.2, 0.1, 0.05),
+                    ..LightingModel::default()
+                });
+                if let LightKind::Spot { exponent, .. } = &mut env.lights[2].kind {
+                    *exponent = 10.5;
+                }
+                for (k, light) in env.lights.iter_mut().enumerate() {
+                    let k = k as f32;
+                    (light.ambient, light.diffuse, light.specular) = (
+                        Color::new(0.1 + k * 0.1, 0.05, 0.2),
+                        Color::new(0.9, 0.7 - k * 0.1, 0.5),
+                        Color::new(0.4, 0.6, 0.8 + k * 0.1),
+                    );
+                }
+                for shininess in [0.0, 1.0, 30.0, 77.7, 1000.0] {
+                    let m = Material {
+                        shininess,
+                        emission: Color::new(0.01, 0.02, 0.03),
+                        ambient: Color::new(0.3, 0.2, 0.1),
+                        diffuse: Color::new(0.7, 0.5, 0.3),
+                        specular: Color::new(0.25, 0.5, 0.75),
+                    };
+                    for _ in 0..50 {
+                        let p = Vec3s::<16>::from_lanes(&std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5)));
+                        let n = Vec3s::<16>::from_lanes(&std::array::from_fn(|i| {
+                            if i == 5 { Vec3::ZERO } else { Vec3::new(rnd(), rnd(), rnd()).normalize() }
+                        }));
+                        let (one, lanes) = (OneMaterial(&m), MaterialS::<16>::splat(&m));
+                        assert_eq!(bits(shade_lanes(p, n, &one, &env)), bits(shade_lanes(p, n, &lanes, &env)));
+                        let [front, back] = shade_both_sides(p, n, &one, &env);
+                        let [want_front, want_back] = shade_both_sides(p, n, &lanes, &env);
+                        assert_eq!((bits(front), bits(back)), (bits(want_front), bits(want_back)), "{shininess}");
+                    }
                 }
             }
         }

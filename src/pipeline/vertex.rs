@@ -5,7 +5,9 @@
 use super::clip::Plane;
 use super::geometry::ObjectGeometry;
 use super::setup::{ONE, WinVertex};
-use crate::lighting::{Color, Environment, MaterialS, shade, shade_both_sides, shade_lanes};
+use crate::lighting::{
+    Color, ColorS, Environment, Material, MaterialLanes, MaterialS, OneMaterial, shade, shade_both_sides, shade_lanes,
+};
 use crate::wide::{
     F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel, transpose_8x4, vec3_columns, write_color_pairs,
 };
@@ -254,25 +256,50 @@ pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<
     unsafe { out.set_len(n) };
 }
 
-/// The materials of vertices `base..` (the last one repeated past the
-/// end), splatted where they are all one: for an object of one material
-/// without looking each up (the dragon's Gouraud frame: 7 M instructions).
+/// The material of vertices `base..` (the last one repeated past the
+/// end), if they share one: for an object of one material without looking
+/// each up (the dragon's Gouraud frame: 7 M instructions).
 #[inline(always)]
-fn lane_materials(g: &ObjectGeometry, base: usize) -> MaterialS<VERTEX_BATCH> {
+fn shared_material(g: &ObjectGeometry, base: usize) -> Option<&Material> {
     if let [only] = &g.materials[..] {
-        return MaterialS::splat(only);
+        return Some(only);
     }
+    let material = vertex_materials(g, base);
+    let mut same = true;
+    for m in &material {
+        same &= std::ptr::eq(*m, material[0]);
+    }
+    same.then_some(material[0])
+}
+
+/// The materials of vertices `base..`, lane by lane (the last one repeated
+/// past the end).
+#[inline(always)]
+fn vertex_materials(g: &ObjectGeometry, base: usize) -> [&Material; VERTEX_BATCH] {
     // No closures here: they would not inherit the kernel's target features.
     let last = g.positions.len() - 1;
     let mut material = [&g.materials[0]; VERTEX_BATCH];
     for (i, m) in material.iter_mut().enumerate() {
         *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
     }
-    let mut same = true;
-    for m in &material {
-        same &= std::ptr::eq(*m, material[0]);
+    material
+}
+
+/// Both sides of a batch of vertices lit (the front twice for a one-sided
+/// lighting model).
+#[inline(always)]
+fn light_sides(
+    p: Vec3s<VERTEX_BATCH>,
+    normal: Vec3s<VERTEX_BATCH>,
+    m: &impl MaterialLanes<VERTEX_BATCH>,
+    env: &Environment,
+) -> [ColorS<VERTEX_BATCH>; 2] {
+    if env.model.two_sided {
+        shade_both_sides(p, normal, m, env)
+    } else {
+        let front = shade_lanes(p, normal, m, env);
+        [front, front]
     }
-    if same { MaterialS::splat(material[0]) } else { MaterialS::from_lanes(&material) }
 }
 
 /// Vertices lit at once: four vectors of eight, whose chains of operations
@@ -302,12 +329,11 @@ kernel! { avx512;
             }
             (Vec3s::from_lanes(&p), Vec3s::from_lanes(&normal))
         };
-        let m = lane_materials(g, base);
-        let [front, back] = if env.model.two_sided {
-            shade_both_sides(p, normal, &m, env)
-        } else {
-            let front = shade_lanes(p, normal, &m, env);
-            [front, front]
+        // One material for the batch: its products with the lights' colors
+        // once, not per lane.
+        let [front, back] = match shared_material(g, base) {
+            Some(m) => light_sides(p, normal, &OneMaterial(m), env),
+            None => light_sides(p, normal, &MaterialS::from_lanes(&vertex_materials(g, base)), env),
         };
         // Written as rows, eight vertices at a time (lanes past the end of
         // the last batch one at a time).

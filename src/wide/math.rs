@@ -70,19 +70,14 @@ const BY_SQUARING: u32 = 1024;
 /// result depends on its own `x` and `e` only, whatever its neighbours'.
 #[inline(always)]
 pub fn pow0<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
-    let tiny = F32s::<N>::splat(f32::MIN_POSITIVE);
-    let positive = x.ge(tiny);
-    let base = positive.select(x, F32s::<N>::ONE);
     let (mut k, mut integer) = ([0u32; N], [0u32; N]);
     for i in 0..N {
-        // SAFETY: clamped to 0..=BY_SQUARING (`max` and `min` return the
-        // other operand for NaN), so within u32. (`as u32` gives the same
-        // value, but its saturation and NaN checks keep a loop scalar.)
-        let whole: u32 = unsafe { e.0[i].max(0.0).min(BY_SQUARING as f32).to_int_unchecked() };
+        let (whole, is_whole) = whole_exponent(e.0[i]);
         k[i] = whole;
-        integer[i] = if whole as f32 == e.0[i] { u32::MAX } else { 0 };
+        integer[i] = if is_whole { u32::MAX } else { 0 };
     }
     let integer = M32s(integer);
+    let (positive, base) = bases(x);
     let r = if integer.all() {
         by_squaring(base, k)
     } else if !integer.any() {
@@ -90,8 +85,44 @@ pub fn pow0<const N: usize>(x: F32s<N>, e: F32s<N>) -> F32s<N> {
     } else {
         integer.select(by_squaring(base, k), by_logarithm(base, e))
     };
-    let at_zero = e.eq(F32s::<N>::ZERO).select(F32s::<N>::ONE, F32s::<N>::ZERO);
-    positive.select(r, at_zero)
+    at_zero_bases(positive, r, e.eq(F32s::<N>::ZERO))
+}
+
+/// [`pow0`] with one exponent `e` for every lane, the same bits: the
+/// exponent's checks made once, not lane by lane (a material's shininess,
+/// a spot's exponent).
+#[inline(always)]
+pub fn pow0_uniform<const N: usize>(x: F32s<N>, e: f32) -> F32s<N> {
+    let (whole, is_whole) = whole_exponent(e);
+    let (positive, base) = bases(x);
+    let r = if is_whole { raise_all(base, whole) } else { by_logarithm(base, F32s::<N>::splat(e)) };
+    at_zero_bases(positive, r, if e == 0.0 { M32s([u32::MAX; N]) } else { M32s([0; N]) })
+}
+
+/// An exponent's whole part, clamped to 0..=[`BY_SQUARING`], and whether
+/// the exponent is that whole number.
+#[inline(always)]
+fn whole_exponent(e: f32) -> (u32, bool) {
+    // SAFETY: clamped to 0..=BY_SQUARING (`max` and `min` return the other
+    // operand for NaN), so within u32. (`as u32` gives the same value, but
+    // its saturation and NaN checks keep a loop scalar.)
+    let whole: u32 = unsafe { e.max(0.0).min(BY_SQUARING as f32).to_int_unchecked() };
+    (whole, whole as f32 == e)
+}
+
+/// The lanes of [`pow0`]'s bases that count as positive (2^-126 or more),
+/// and the bases to raise: those, and 1 in the other lanes.
+#[inline(always)]
+fn bases<const N: usize>(x: F32s<N>) -> (M32s<N>, F32s<N>) {
+    let positive = x.ge(F32s::<N>::splat(f32::MIN_POSITIVE));
+    (positive, positive.select(x, F32s::<N>::ONE))
+}
+
+/// The raised bases `r`, and in the lanes whose base counts as 0: 1 where
+/// the exponent is 0 (`at_zero`), else 0.
+#[inline(always)]
+fn at_zero_bases<const N: usize>(positive: M32s<N>, r: F32s<N>, at_zero: M32s<N>) -> F32s<N> {
+    positive.select(r, at_zero.select(F32s::<N>::ONE, F32s::<N>::ZERO))
 }
 
 /// `x^k` for integers `k`, by squaring in f64, where the ten squarings and
@@ -108,32 +139,44 @@ fn by_squaring<const N: usize>(x: F32s<N>, k: [u32; N]) -> F32s<N> {
     for i in 0..N {
         uniform &= k[i] == k[0];
     }
-    let mut r = [0f32; N];
-    if uniform && N % 16 == 0 {
-        raise_runs::<16>(&x.0, k[0], &mut r);
-    } else if uniform && N % 8 == 0 {
-        raise_runs::<8>(&x.0, k[0], &mut r);
-    } else {
-        let (mut base, mut acc, mut bits) = ([0f64; N], [1f64; N], 0);
+    if uniform {
+        return raise_all(x, k[0]);
+    }
+    let (mut base, mut acc, mut bits) = ([0f64; N], [1f64; N], 0);
+    for i in 0..N {
+        base[i] = f64::from(x.0[i]);
+        bits |= k[i];
+    }
+    let mut bit = 0;
+    while bits >> bit != 0 {
         for i in 0..N {
-            base[i] = f64::from(x.0[i]);
-            bits |= k[i];
+            acc[i] = if k[i] >> bit & 1 != 0 { acc[i] * base[i] } else { acc[i] };
         }
-        let mut bit = 0;
-        while bits >> bit != 0 {
+        bit += 1;
+        if bits >> bit != 0 {
             for i in 0..N {
-                acc[i] = if k[i] >> bit & 1 != 0 { acc[i] * base[i] } else { acc[i] };
-            }
-            bit += 1;
-            if bits >> bit != 0 {
-                for i in 0..N {
-                    base[i] *= base[i];
-                }
+                base[i] *= base[i];
             }
         }
-        for i in 0..N {
-            r[i] = to_f32_flushed(acc[i]);
-        }
+    }
+    let mut r = [0f32; N];
+    for i in 0..N {
+        r[i] = to_f32_flushed(acc[i]);
+    }
+    F32s(r)
+}
+
+/// Every lane of `x` to the power `k`: sixteen lanes at a time where they
+/// divide evenly, so that their bases and products stay in registers.
+#[inline(always)]
+fn raise_all<const N: usize>(x: F32s<N>, k: u32) -> F32s<N> {
+    let mut r = [0f32; N];
+    if N % 16 == 0 {
+        raise_runs::<16>(&x.0, k, &mut r);
+    } else if N % 8 == 0 {
+        raise_runs::<8>(&x.0, k, &mut r);
+    } else {
+        raise_runs::<1>(&x.0, k, &mut r);
     }
     F32s(r)
 }
@@ -286,6 +329,26 @@ mod tests {
         assert_eq!(pow0_scalar(0.5, 1000.0), 0.0);
         assert!((pow0_scalar(0.5, 2.0) - 0.25).abs() < 1e-7);
         assert!((pow0_scalar(2.0, 3.0) - 8.0).abs() < 1e-5);
+    }
+
+    /// One exponent for every lane gives the bits of that exponent in each
+    /// lane: integers (by squaring), fractions and integers past
+    /// `BY_SQUARING` (by the logarithm), 0, and NaN.
+    #[test]
+    fn a_uniform_exponent_gives_the_lanes_bits() {
+        let mut rng = crate::test_rng::XorShift(0x0123_4567_89ab_cdef);
+        for e in [0.0f32, 1.0, 2.0, 7.0, 48.0, 128.0, 1000.0, 1024.0, 0.5, 77.7, 1025.0, 1500.0, f32::NAN] {
+            for _ in 0..200 {
+                let x: [f32; 64] = std::array::from_fn(|i| match i % 16 {
+                    0 => 0.0,
+                    1 => 1e-40,
+                    2 => 1.0,
+                    _ => rng.below(1_000_001) as f32 / 1_000_000.0,
+                });
+                let (uniform, lanes) = (pow0_uniform(F32s(x), e), pow0(F32s(x), F32s::<64>::splat(e)));
+                assert_eq!(uniform.0.map(f32::to_bits), lanes.0.map(f32::to_bits), "exponent {e}");
+            }
+        }
     }
 
     #[test]

@@ -148,6 +148,12 @@ impl<const N: usize> F32s<N> {
     pub fn pow0(self, e: Self) -> Self {
         math::pow0(self, e)
     }
+
+    /// [`F32s::pow0`] with the exponent `e` in every lane, the same bits.
+    #[inline(always)]
+    pub fn pow0_uniform(self, e: f32) -> Self {
+        math::pow0_uniform(self, e)
+    }
 }
 
 impl<const N: usize> M32s<N> {

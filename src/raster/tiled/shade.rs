@@ -17,7 +17,7 @@ use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
 use crate::framebuffer::{Encoder, encode_sample};
-use crate::lighting::{Color, Environment, Material, MaterialS, shade_lanes};
+use crate::lighting::{Color, Environment, Material, MaterialS, OneMaterial, shade_lanes};
 use crate::scene::Shading;
 #[cfg(target_arch = "x86_64")]
 use crate::wide::has_avx512;
@@ -392,9 +392,13 @@ impl<'a> Batch<'a> {
         // Phong's interpolated normals are renormalized here, eight at once.
         let n = n.normalize_or_zero();
         let material: &[&Material; BATCH] = self.material[..BATCH].try_into().expect("a batch");
-        let m =
-            if same { MaterialS::<BATCH>::splat(self.material[0]) } else { MaterialS::<BATCH>::from_lanes(material) };
-        let lit = shade_lanes(p, n, &m, env);
+        // One material for the batch (most batches): its products with the
+        // lights' colors once, not per lane.
+        let lit = if same {
+            shade_lanes(p, n, &OneMaterial(self.material[0]), env)
+        } else {
+            shade_lanes(p, n, &MaterialS::<BATCH>::from_lanes(material), env)
+        };
         for i in 0..count {
             color[self.target[i] as usize] = lit.lane(i);
         }
