@@ -14,7 +14,7 @@
 //!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
 //!    methods as the reference rasterizer, so the two agree exactly.
 //! 4. **Shading** (`shade`), per tile, once per visible sample, the
-//!    lighting equation on sixty-four samples at a time, into a tile buffer
+//!    lighting equation on 32 or 64 samples at a time, into a tile buffer
 //!    streamed out to the framebuffer.
 //!
 //! Why deferred: the workloads this is built for are setup-bound (a few

@@ -1,6 +1,6 @@
 //! Deferred shading of one tile: every visible sample once, the lighting
-//! equation on sixty-four samples at a time; every other sample gets the
-//! background, so the framebuffer needs no clearing pass.
+//! equation on thirty-two or sixty-four samples at a time; every other
+//! sample gets the background, so the framebuffer needs no clearing pass.
 //!
 //! First the drawn triangles that some sample of the tile still shows are
 //! found, and the covered samples grouped by the triangle they show. Then
@@ -19,9 +19,9 @@ use super::{ObjectVertices, TILE};
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, Environment, Material, MaterialS, OneMaterial, shade_lanes};
 use crate::scene::Shading;
-#[cfg(target_arch = "x86_64")]
-use crate::wide::has_avx512;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
+#[cfg(target_arch = "x86_64")]
+use crate::wide::{has_avx2, has_avx512};
 use glam::Vec3A;
 
 /// Everything shading a tile reads.
@@ -271,14 +271,16 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
 
 /// Samples waiting to be lit together, with normals not yet normalized,
 /// kept lane by lane in the layout the lighting reads, appended eight
-/// lanes at a time (one triangle's samples). Sixty-four are lit at a
-/// time: each operation of the lighting equation then covers eight vectors
-/// of eight, independent of each other, which the processor overlaps
-/// (measured on the dragon's shading, one thread, in the second session: 8
-/// lanes 48.4 ms, 16 lanes 43.9, 32 lanes 38.7, 64 lanes 37.9, when the
-/// bunny's frame, whose tiles end in more part-filled batches, was 2.12 ms
-/// at 16 lanes, 2.18 at 32, 2.24 at 64; in the eighth, 32 → 64 lanes:
-/// dragon shading 18.3 → 18.1 and 18.7 → 18.3 ms, the bunny unchanged).
+/// lanes at a time (one triangle's samples). Sixty-four are gathered, and
+/// lit in runs of thirty-two or sixty-four ([`Batch::light`]): each
+/// operation of the lighting equation then covers several vectors,
+/// independent of each other, which the processor overlaps (measured on
+/// the dragon's shading, one thread, in the second session, on the Intel
+/// machine in AVX2: 8 lanes 48.4 ms, 16 lanes 43.9, 32 lanes 38.7, 64 lanes
+/// 37.9, when the bunny's frame, whose tiles end in more part-filled
+/// batches, was 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64; in the eighth,
+/// 32 → 64 lanes: dragon shading 18.3 → 18.1 and 18.7 → 18.3 ms, the bunny
+/// unchanged).
 struct Batch<'a> {
     count: usize,
     /// Eight lanes more than a batch: a triangle's samples are appended
@@ -345,13 +347,17 @@ impl<'a> Batch<'a> {
         self.count = 0;
     }
 
-    /// Lights the batch's lanes and writes the first `count`: in AVX-512
-    /// where the CPU has it ([`has_avx512`]), the same IEEE operations, so
-    /// the same bits. With thirty-two registers of sixteen lanes a batch's
-    /// values mostly stay in registers, where AVX2's sixteen of eight spill
-    /// at every operation (the dragon's shading 22.6 → 20.9 ms on one
-    /// thread; whole kernels built for AVX-512 measured slower, see
-    /// docs/performance-history.md).
+    /// Lights the batch's lanes and writes the first `count`, in runs of
+    /// four registers' lanes a value: in AVX-512 where the CPU has it
+    /// ([`has_avx512`]), sixty-four lanes at a time, else thirty-two. The
+    /// same IEEE operations, so the same bits. With thirty-two registers of
+    /// sixteen lanes a run's values mostly stay in registers, where eight
+    /// vectors of AVX2's eight lanes spilled at every operation (the
+    /// dragon's shading 22.6 → 20.9 ms on one thread; whole kernels built
+    /// for AVX-512 measured slower, see docs/performance-history.md). In
+    /// AVX2, out of line in runs of thirty-two, the shading took 0.96 of its
+    /// time inlined in runs of sixty-four, on the AMD Zen 3 machine; runs
+    /// of sixteen took 1.2 times as long as runs of thirty-two.
     #[inline(always)]
     fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
         #[cfg(target_arch = "x86_64")]
@@ -359,11 +365,16 @@ impl<'a> Batch<'a> {
             // SAFETY: `has_avx512`: the CPU has the features it enables.
             return unsafe { self.light_avx512(count, env, color) };
         }
-        self.light_lanes(count, env, color)
+        #[cfg(target_arch = "x86_64")]
+        if has_avx2() {
+            // SAFETY: `has_avx2`: the CPU has the features it enables.
+            return unsafe { self.light_avx2(count, env, color) };
+        }
+        self.light_runs::<RUN>(count, env, color)
     }
 
-    /// [`Batch::light_lanes`] with AVX-512 enabled, out of line: only the
-    /// lighting runs with the wider registers.
+    /// [`Batch::light_runs`] of the whole batch with AVX-512 enabled, out of
+    /// line: only the lighting runs with the wider registers.
     ///
     /// # Safety
     /// The CPU must have AVX-512 F, VL, DQ and BW.
@@ -371,44 +382,74 @@ impl<'a> Batch<'a> {
     #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw")]
     #[inline(never)]
     unsafe fn light_avx512(&self, count: usize, env: &Environment, color: &mut [Color]) {
-        self.light_lanes(count, env, color)
+        self.light_runs::<BATCH>(count, env, color)
     }
 
-    /// [`Batch::light`] in whichever build calls it.
+    /// [`Batch::light_runs`] with AVX2 enabled, out of line (inlined into
+    /// the shading kernel, beside the resolve's code, it measured 1-2 %
+    /// slower).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    unsafe fn light_avx2(&self, count: usize, env: &Environment, color: &mut [Color]) {
+        self.light_runs::<RUN>(count, env, color)
+    }
+
+    /// The first `count` lanes lit, `L` at a time (as many runs as they
+    /// need), in whichever build calls it.
+    #[inline(always)]
+    fn light_runs<const L: usize>(&self, count: usize, env: &Environment, color: &mut [Color]) {
+        let mut start = 0;
+        while start < count {
+            self.light_lanes::<L>(start, (count - start).min(L), env, color);
+            start += L;
+        }
+    }
+
+    /// Lights lanes `start..start + L` and writes the first `count`.
     ///
     /// Not inlined in debug builds: there each inlined copy of the lighting
     /// keeps every temporary in a stack slot of its own, and the shading
     /// kernel's frame outgrew a thread's 2 MiB stack.
     #[cfg_attr(debug_assertions, inline(never))]
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn light_lanes(&self, count: usize, env: &Environment, color: &mut [Color]) {
+    fn light_lanes<const L: usize>(&self, start: usize, count: usize, env: &Environment, color: &mut [Color]) {
         // No closures here: they would not inherit the kernel's target features.
+        let material: &[&Material; L] = self.material[start..start + L].try_into().expect("a run");
         let mut same = true;
-        for i in 1..BATCH {
-            same &= std::ptr::eq(self.material[i], self.material[0]);
+        for m in material {
+            same &= std::ptr::eq(*m, material[0]);
         }
-        let p = Vec3s { x: batch_lanes(&self.p[0]), y: batch_lanes(&self.p[1]), z: batch_lanes(&self.p[2]) };
-        let n = Vec3s { x: batch_lanes(&self.n[0]), y: batch_lanes(&self.n[1]), z: batch_lanes(&self.n[2]) };
+        let p =
+            Vec3s { x: run_lanes(&self.p[0], start), y: run_lanes(&self.p[1], start), z: run_lanes(&self.p[2], start) };
+        let n =
+            Vec3s { x: run_lanes(&self.n[0], start), y: run_lanes(&self.n[1], start), z: run_lanes(&self.n[2], start) };
         // Phong's interpolated normals are renormalized here, eight at once.
         let n = n.normalize_or_zero();
-        let material: &[&Material; BATCH] = self.material[..BATCH].try_into().expect("a batch");
-        // One material for the batch (most batches): its products with the
+        // One material for the run (most runs): its products with the
         // lights' colors once, not per lane.
         let lit = if same {
-            shade_lanes(p, n, &OneMaterial(self.material[0]), env)
+            shade_lanes(p, n, &OneMaterial(material[0]), env)
         } else {
-            shade_lanes(p, n, &MaterialS::<BATCH>::from_lanes(material), env)
+            shade_lanes(p, n, &MaterialS::<L>::from_lanes(material), env)
         };
-        for i in 0..count {
-            color[self.target[i] as usize] = lit.lane(i);
+        for (i, &target) in self.target[start..start + count].iter().enumerate() {
+            color[target as usize] = lit.lane(i);
         }
     }
 }
 
-/// A batch's first lanes of one coordinate.
+/// Lanes lit at once where the CPU has no AVX-512 ([`Batch::light`]).
+const RUN: usize = 4 * LANES;
+const _: () = assert!(BATCH % RUN == 0, "a batch is whole runs");
+
+/// `L` lanes of one coordinate of a batch, from lane `start`.
 #[inline(always)]
-fn batch_lanes(v: &[f32; BATCH + LANES]) -> F32s<BATCH> {
-    F32s(v[..BATCH].try_into().expect("a batch"))
+fn run_lanes<const L: usize>(v: &[f32; BATCH + LANES], start: usize) -> F32s<L> {
+    F32s(v[start..start + L].try_into().expect("a run"))
 }
 
 /// A sample's index in its tile, as the batches keep it.
