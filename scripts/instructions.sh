@@ -22,12 +22,13 @@ for line in sys.stdin:
     m = re.match(r"\s*([\d,]+)\s+\S.*?:(.*)$", line)
     if m:
         per_fn[m.group(2).split(" [")[0]] += int(m.group(1).replace(",", ""))
-stages = [("shading", "shade_tile"), ("finding the visible", "find_visible"),
-          ("grouping samples", "group_samples"), ("rasterization", "tile::rasterize"),
-          ("setup and binning", "set_up_chunk"), ("vertex stage", "vertex::")]
+# The shading includes its batch lighting, out of line in the AVX2 build.
+stages = [("shading", ("shade_tile", "Batch::light")), ("finding the visible", ("find_visible",)),
+          ("grouping samples", ("group_samples",)), ("rasterization", ("tile::rasterize",)),
+          ("setup and binning", ("set_up_chunk",)), ("vertex stage", ("vertex::",))]
 frames = int(os.environ["FRAMES"])
-for name, key in stages:
-    total = sum(v for f, v in per_fn.items() if key in f)
+for name, keys in stages:
+    total = sum(v for f, v in per_fn.items() if any(k in f for k in keys))
     print(f"{name:30s} {total / frames / 1e6:8.1f} M per frame")
 encode = sum(v for f, v in per_fn.items() if "encode_sample" in f)
 label = "8-bit encoding, image only"
