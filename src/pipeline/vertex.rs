@@ -256,33 +256,35 @@ pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<
     unsafe { out.set_len(n) };
 }
 
-/// The material of vertices `base..` (the last one repeated past the
-/// end), if they share one: for an object of one material without looking
-/// each up (the dragon's Gouraud frame: 7 M instructions).
-#[inline(always)]
-fn shared_material(g: &ObjectGeometry, base: usize) -> Option<&Material> {
-    if let [only] = &g.materials[..] {
-        return Some(only);
-    }
-    let material = vertex_materials(g, base);
-    let mut same = true;
-    for m in &material {
-        same &= std::ptr::eq(*m, material[0]);
-    }
-    same.then_some(material[0])
+/// The materials of a batch of vertices. (Returned by value into the
+/// kernel, never stored: boxing the large variant would allocate per batch.)
+#[allow(clippy::large_enum_variant)]
+enum BatchMaterials<'a> {
+    /// One for all of them.
+    Shared(&'a Material),
+    /// Each vertex's own.
+    Each([&'a Material; VERTEX_BATCH]),
 }
 
-/// The materials of vertices `base..`, lane by lane (the last one repeated
-/// past the end).
+/// The material of vertices `base..` (the last one repeated past the
+/// end) if they share one, else each one's: for an object of one material
+/// without looking each up (the dragon's Gouraud frame: 7 M instructions).
 #[inline(always)]
-fn vertex_materials(g: &ObjectGeometry, base: usize) -> [&Material; VERTEX_BATCH] {
+fn vertex_materials(g: &ObjectGeometry, base: usize) -> BatchMaterials<'_> {
+    if let [only] = &g.materials[..] {
+        return BatchMaterials::Shared(only);
+    }
     // No closures here: they would not inherit the kernel's target features.
     let last = g.positions.len() - 1;
     let mut material = [&g.materials[0]; VERTEX_BATCH];
     for (i, m) in material.iter_mut().enumerate() {
         *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
     }
-    material
+    let mut same = true;
+    for m in &material {
+        same &= std::ptr::eq(*m, material[0]);
+    }
+    if same { BatchMaterials::Shared(material[0]) } else { BatchMaterials::Each(material) }
 }
 
 /// Both sides of a batch of vertices lit (the front twice for a one-sided
@@ -331,9 +333,9 @@ kernel! { avx512;
         };
         // One material for the batch: its products with the lights' colors
         // once, not per lane.
-        let [front, back] = match shared_material(g, base) {
-            Some(m) => light_sides(p, normal, &OneMaterial(m), env),
-            None => light_sides(p, normal, &MaterialS::from_lanes(&vertex_materials(g, base)), env),
+        let [front, back] = match vertex_materials(g, base) {
+            BatchMaterials::Shared(m) => light_sides(p, normal, &OneMaterial(m), env),
+            BatchMaterials::Each(each) => light_sides(p, normal, &MaterialS::from_lanes(&each), env),
         };
         // Written as rows, eight vertices at a time (lanes past the end of
         // the last batch one at a time).

@@ -339,9 +339,9 @@ pub(super) struct Planes {
 impl Planes {
     /// The exact edge values `e` (value, column step, row step), each
     /// corner's multiplied by its `inv_w` in f64 (exact for a small
-    /// triangle's values, below 2^29) and rounded to f32. Not divided by the
-    /// area, as the reference's weights are: the shading divides by the
-    /// weights' sum at each sample anyway, and the division per visible
+    /// triangle's values, below 2^29) and rounded to f32. Unlike the
+    /// reference's weights, not divided by the area: the shading divides by
+    /// the weights' sum at each sample anyway, and the division per visible
     /// triangle sat on the resolve's chain of dependent operations.
     #[inline(always)]
     fn new(e: [[f64; 3]; 3], w: [f64; 3]) -> Planes {
