@@ -89,7 +89,8 @@ pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> 
     if format == MeshFormat::Ply && gz {
         // Parsed while it is inflated (see ply_lines).
         let file = std::io::BufReader::new(read::open(path)?);
-        let mesh = ply_lines::read_gz_streaming(path, file, read::MAX_FILE_BYTES, |bytes| ply::parse(path, bytes))?;
+        let whole = || ply::parse(path, &read::read_file(path, true)?);
+        let mesh = ply_lines::read_gz_streaming(path, file, read::MAX_FILE_BYTES, whole)?;
         mesh.check(path)?;
         return Ok(mesh);
     }

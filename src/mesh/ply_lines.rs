@@ -26,7 +26,6 @@ use glam::DVec3;
 use rayon::prelude::*;
 use std::io::Read;
 use std::path::Path;
-use std::sync::Arc;
 
 /// Bytes per piece of parallel work (about 10,000 lines of the dragon).
 const PIECE_BYTES: usize = 256 * 1024;
@@ -121,6 +120,55 @@ fn join(parts: Vec<Option<Body>>) -> Option<Body> {
 /// The newlines in `bytes`, counted by `memchr`'s vector loop: on the
 /// inflating thread's path, where a byte-by-byte count took 14 ms of the
 /// dragon's ~80 ms of inflating, and `memchr` 2.6 ms.
+/// The streamed pieces' bodies, appended in file order as they are parsed
+/// (a piece parsed before one ahead of it waits for it), so that no join is
+/// left for after the inflating: joined at the end, the dragon's 21 MB of
+/// positions and triangles took ~20 ms on one thread, in fresh pages.
+struct Assembly {
+    body: Body,
+    /// Index of the next piece to append.
+    next: usize,
+    /// Pieces parsed ahead of `next`.
+    waiting: Vec<(usize, Option<Body>)>,
+    failed: bool,
+}
+
+impl Assembly {
+    /// Room for the header's counts, where the system gives it: a hint, as
+    /// a streamed file's counts are not yet checked against its size.
+    fn new(layouts: &[Layout]) -> Self {
+        let count = |kind: Kind| layouts.iter().filter(|l| l.kind == kind).map(|l| l.element.count).sum::<u64>();
+        let (vertices, faces) = (count(Kind::Vertex) as usize, count(Kind::Face) as usize);
+        let mut body = Body::default();
+        let _ = body.positions.try_reserve_exact(vertices);
+        if layouts.iter().any(|l| l.normal.is_some()) {
+            let _ = body.normals.try_reserve_exact(vertices);
+        }
+        let _ = body.triangles.try_reserve_exact(faces);
+        Assembly { body, next: 0, waiting: Vec::new(), failed: false }
+    }
+
+    fn add(&mut self, index: usize, part: Option<Body>) {
+        self.waiting.push((index, part));
+        while let Some(k) = self.waiting.iter().position(|(i, _)| *i == self.next) {
+            match self.waiting.swap_remove(k).1 {
+                Some(part) => {
+                    self.body.positions.extend_from_slice(&part.positions);
+                    self.body.normals.extend_from_slice(&part.normals);
+                    self.body.triangles.extend_from_slice(&part.triangles);
+                }
+                None => self.failed = true,
+            }
+            self.next += 1;
+        }
+    }
+
+    /// The body, if every one of `pieces` was parsed.
+    fn finish(self, pieces: usize) -> Option<Body> {
+        (!self.failed && self.next == pieces).then_some(self.body)
+    }
+}
+
 fn newlines(bytes: &[u8]) -> u64 {
     memchr::memchr_iter(b'\n', bytes).count() as u64
 }
@@ -166,21 +214,24 @@ pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
 
 /// A gzipped PLY file, read while it is inflated: this thread inflates
 /// pieces of whole lines, and the other workers parse each piece of an
-/// ASCII body as soon as it is whole (the dragon's inflate alone takes as
-/// long as parsing on one core). Anything the fast reader does not take —
-/// a binary body, a record not on one line, any error — is read again from
-/// the whole inflated file by `fallback`, as without streaming.
+/// ASCII body as soon as it is whole. Anything the fast reader does not
+/// take — a binary body, a record not on one line, any error — is left to
+/// `fallback`, which reads the file again, whole, as without streaming.
+///
+/// A parsed piece's buffer is inflated into again: the inflating thread,
+/// the one that sets the pace, took fresh pages for each piece before
+/// (8,000 page faults for the dragon), to keep the text for the fallback.
 pub(super) fn read_gz_streaming(
     path: &Path,
     input: impl Read + Send,
     limit: u64,
-    fallback: impl FnOnce(&[u8]) -> Result<Mesh, MeshError>,
+    fallback: impl FnOnce() -> Result<Mesh, MeshError>,
 ) -> Result<Mesh, MeshError> {
     let mut gz = MultiGzDecoder::new(input).take(limit + 1);
     let inflate_error = |e: std::io::Error| MeshError::at(path, format!("cannot inflate gzip data: {}", io_reason(&e)));
     let too_large = || MeshError::at(path, format!("larger than the {} GiB lumina reads", limit >> 30));
-    // Whole-line pieces of the inflated data, in order.
-    let mut pieces: Vec<Arc<Vec<u8>>> = Vec::new();
+    // Buffers of parsed pieces, to inflate into again.
+    let spare = std::sync::Mutex::new(Vec::<Vec<u8>>::new());
     let mut carry = Vec::new();
     let mut total = 0u64;
     let mut eof = false;
@@ -189,7 +240,9 @@ pub(super) fn read_gz_streaming(
         if eof {
             return Ok(None);
         }
-        let mut buf = std::mem::take(carry);
+        let mut buf = spare.lock().expect("no panics while held").pop().unwrap_or_default();
+        buf.clear();
+        buf.append(carry);
         let start = buf.len();
         buf.resize(start + PIECE_BYTES, 0);
         let mut filled = start;
@@ -231,30 +284,27 @@ pub(super) fn read_gz_streaming(
     };
     let fast = header.as_ref().filter(|h| h.is_ascii()).and_then(layouts);
     let Some((layouts, records, vertex_count)) = fast else {
-        // Not streamed: inflate the rest and read it whole.
-        while let Some(piece) = next_piece(&mut carry)? {
-            head.extend_from_slice(&piece);
-        }
-        return fallback(&head);
+        return fallback();
     };
     let body_start = header.as_ref().map_or(0, |h| h.body);
-    let mut parts: Vec<Option<Body>> = Vec::new();
     let mut lines = 0u64;
-    let results = std::sync::Mutex::new(Vec::new());
+    let mut parsed = 0;
+    let mut ends_line = true;
+    let assembly = std::sync::Mutex::new(Assembly::new(&layouts));
     rayon::scope(|scope| -> Result<(), MeshError> {
         let mut piece = head.split_off(body_start);
         loop {
             if !piece.is_empty() {
                 let first = lines;
                 lines += newlines(&piece);
-                let piece = Arc::new(piece);
-                pieces.push(Arc::clone(&piece));
-                let index = pieces.len() - 1;
+                ends_line = piece.last() == Some(&b'\n');
                 if first < records {
-                    let (layouts, results) = (&layouts, &results);
+                    let (index, layouts, assembly, spare) = (parsed, &layouts, &assembly, &spare);
+                    parsed += 1;
                     scope.spawn(move |_| {
                         let part = read_piece(&piece, first, records, layouts, vertex_count);
-                        results.lock().expect("no panics while held").push((index, part));
+                        assembly.lock().expect("no panics while held").add(index, part);
+                        spare.lock().expect("no panics while held").push(piece);
                     });
                 }
             }
@@ -264,19 +314,12 @@ pub(super) fn read_gz_streaming(
             }
         }
     })?;
-    let last_ends_line = pieces.last().and_then(|p| p.last()).is_none_or(|&b| b == b'\n');
-    lines += u64::from(!last_ends_line);
-    let mut results = results.into_inner().expect("no panics while held");
-    results.sort_by_key(|(index, _)| *index);
-    parts.extend(results.into_iter().map(|(_, part)| part));
-    match join(parts).filter(|_| lines >= records) {
+    // The last line may end the data without a newline.
+    lines += u64::from(!ends_line);
+    let body = assembly.into_inner().expect("no panics while held").finish(parsed);
+    match body.filter(|_| lines >= records) {
         Some(body) => Ok(mesh_of(body.positions, body.normals, body.triangles)),
-        None => {
-            for piece in &pieces {
-                head.extend_from_slice(piece);
-            }
-            fallback(&head)
-        }
+        None => fallback(),
     }
 }
 
@@ -478,9 +521,16 @@ mod tests {
         s
     }
 
+    /// The fallback: the file inflated whole, then read.
+    fn whole(path: &Path, gz: &[u8], limit: u64) -> Result<Mesh, MeshError> {
+        let bytes = crate::mesh::inflate(gz, limit).map_err(|e| MeshError::at(path, e))?;
+        super::super::ply::parse(path, &bytes)
+    }
+
     fn streamed(bytes: &[u8]) -> Result<Mesh, MeshError> {
         let path = Path::new("s.ply.gz");
-        read_gz_streaming(path, &gzip(bytes)[..], 1 << 30, |all| super::super::ply::parse(path, all))
+        let gz = gzip(bytes);
+        read_gz_streaming(path, &gz[..], 1 << 30, || whole(path, &gz, 1 << 30))
     }
 
     #[test]
@@ -577,6 +627,32 @@ mod tests {
         assert!(read(&header, &out_of_range.as_bytes()[header.body..]).is_none());
     }
 
+    /// Pieces parsed in any order are appended in file order; a failed or
+    /// a missing piece leaves no body.
+    #[test]
+    fn assembly_appends_in_file_order() {
+        let text = grid(3);
+        let header = parse_header(Path::new("a.ply"), text.as_bytes()).unwrap();
+        let (layouts, _, _) = layouts(&header).unwrap();
+        let part = |i: u32| {
+            Some(Body { positions: vec![DVec3::splat(f64::from(i))], normals: vec![], triangles: vec![[i; 3]] })
+        };
+        let mut a = Assembly::new(&layouts);
+        for i in [2, 0, 3, 1] {
+            a.add(i as usize, part(i));
+        }
+        let body = a.finish(4).unwrap();
+        assert_eq!(body.triangles, vec![[0; 3], [1; 3], [2; 3], [3; 3]]);
+        assert_eq!(body.positions[3], DVec3::splat(3.0));
+        let mut failed = Assembly::new(&layouts);
+        failed.add(1, part(1));
+        failed.add(0, None);
+        assert!(failed.finish(2).is_none());
+        let mut missing = Assembly::new(&layouts);
+        missing.add(1, part(1));
+        assert!(missing.finish(2).is_none());
+    }
+
     #[test]
     fn streaming_errors_are_the_whole_files_errors() {
         let text = grid(40);
@@ -586,9 +662,9 @@ mod tests {
         let gz = gzip(text.as_bytes());
         let path = Path::new("s.ply.gz");
         let truncated =
-            read_gz_streaming(path, &gz[..gz.len() / 2], 1 << 30, |all| super::super::ply::parse(path, all));
+            read_gz_streaming(path, &gz[..gz.len() / 2], 1 << 30, || whole(path, &gz[..gz.len() / 2], 1 << 30));
         assert!(truncated.unwrap_err().reason.starts_with("cannot inflate gzip data"));
-        let small_limit = read_gz_streaming(path, &gz[..], 1000, |all| super::super::ply::parse(path, all));
+        let small_limit = read_gz_streaming(path, &gz[..], 1000, || whole(path, &gz, 1000));
         assert!(small_limit.unwrap_err().reason.starts_with("larger than"));
     }
 }
