@@ -53,9 +53,8 @@ pub struct Frame {
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
     pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
-        // The vertex normals (one pass in triangle order, for the same bits
-        // on any machine: ~12 ms for the dragon) on one core while the
-        // bounds are found on the other.
+        // The vertex normals (on all the workers, each sum added up in
+        // triangle order) and the bounds, side by side.
         let (normals, bounds): (Vec<_>, Vec<_>) = rayon::join(
             || scene.objects.iter().map(|o| geometry::face_normals(&meshes[&o.mesh], scene)).collect(),
             || scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect(),
