@@ -97,13 +97,14 @@ impl ObjectGeometry {
 
         // A vertex is a unique (position, normal source, material): shared
         // by the triangles that agree on all three, so each is transformed
-        // and lit once.
+        // and lit once. With one material and no normals in the file, that
+        // is a position: the vertex table is the file's (and no keys are
+        // built for it, nor the triangles copied on one thread).
+        let per_position = file.is_none() && materials.len() == 1;
         let mut keys: Vec<(u32, NormalSource, u32)> = Vec::new();
         let mut index: HashMap<(u32, NormalSource, u32), u32> = HashMap::new();
-        let per_position = file.is_none() && materials.len() == 1;
         let triangles: Vec<[u32; 3]> = if per_position {
-            keys = (0..mesh.positions.len() as u32).map(|p| (p, NormalSource::Computed(p), 0)).collect();
-            mesh.triangles.clone()
+            mesh.triangles.par_iter().copied().collect()
         } else {
             (0..mesh.triangles.len())
                 .map(|t| {
@@ -122,17 +123,19 @@ impl ObjectGeometry {
                 })
                 .collect()
         };
+        let vertices = if per_position { mesh.positions.len() } else { keys.len() };
+        let key = |v: usize| if per_position { (v as u32, NormalSource::Computed(v as u32), 0) } else { keys[v] };
 
         let m = object.world_from_object;
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
         let normal = |n: DVec3| (normal_matrix * n.normalize_or_zero()).normalize_or_zero().as_vec3();
-        let positions = keys
-            .par_iter()
-            .map(|&(p, _, _)| (m.transform_point3(mesh.positions[p as usize]) - origin).as_vec3())
+        let positions = (0..vertices)
+            .into_par_iter()
+            .map(|v| (m.transform_point3(mesh.positions[key(v).0 as usize]) - origin).as_vec3())
             .collect();
-        let normals = keys
-            .par_iter()
-            .map(|&(_, n, _)| match n {
+        let normals = (0..vertices)
+            .into_par_iter()
+            .map(|v| match key(v).1 {
                 NormalSource::Computed(p) => normal(computed[p as usize]),
                 NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
             })
@@ -140,7 +143,7 @@ impl ObjectGeometry {
         ObjectGeometry {
             positions,
             normals,
-            vertex_materials: keys.par_iter().map(|k| k.2).collect(),
+            vertex_materials: (0..vertices).into_par_iter().map(|v| key(v).2).collect(),
             triangles,
             triangle_materials: (0..mesh.triangles.len()).into_par_iter().map(material_of).collect(),
             materials,
