@@ -13,6 +13,7 @@ use lumina::framebuffer::Framebuffer;
 use lumina::lighting::{
     Color, Environment, Light, LightKind, LightingModel, Material, MaterialX8, Viewer, shade, shade_x8,
 };
+use lumina::mesh::{MeshFormat, NormalWeighting, computed_normals};
 use lumina::pipeline::Frame;
 use lumina::pipeline::clip::ClipVertex;
 use lumina::pipeline::setup::setup;
@@ -80,6 +81,18 @@ fn kernels(c: &mut Criterion) {
     let mx8 = MaterialX8::splat(&m);
     c.bench_function("shade_x8, 8 points at once", |b| {
         b.iter(|| shade_x8(black_box(Vec3x8::from_lanes(&ps)), Vec3x8::from_lanes(&ns), &mx8, &e).r.0[0])
+    });
+
+    // The loader's kernels: the shipped dragon's text, inflated once, then
+    // parsed (pieces in parallel), and its normals.
+    let ply = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dragon_vrip_res4.ply.gz");
+    let text = lumina::mesh::inflate(&std::fs::read(&ply).unwrap(), 1 << 30).unwrap();
+    c.bench_function("parse the res4 dragon's PLY text (11k triangles)", |b| {
+        b.iter(|| lumina::mesh::parse(MeshFormat::Ply, &ply, black_box(&text), &mut vec![]).unwrap())
+    });
+    let mesh = lumina::mesh::parse(MeshFormat::Ply, &ply, &text, &mut vec![]).unwrap();
+    c.bench_function("vertex normals of the res4 dragon", |b| {
+        b.iter(|| computed_normals(black_box(&mesh.positions), &mesh.triangles, NormalWeighting::Area))
     });
 
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/dragon.toml");
