@@ -5,7 +5,7 @@
 use crate::lighting::{Material, MaterialPatch};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
 use crate::scene::{Cull, Interpolation, NormalsMode, Object, Scene, Shading};
-use glam::{DMat3, DVec3, Vec3};
+use glam::{DMat3, DVec3, Vec3, Vec3A};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -26,6 +26,19 @@ pub struct ObjectGeometry {
     pub cull: Cull,
     /// World bounding box of every vertex of the file, referenced or not.
     pub bounds: (DVec3, DVec3),
+    /// Per vertex, its position and normal side by side, for a Phong
+    /// object's shading (empty for the others): what the shading gathers
+    /// for each visible triangle's corners is then three 32-byte records,
+    /// one cache line each to ask for ahead, not six 12-byte ones.
+    pub surface: Vec<SurfaceVertex>,
+}
+
+/// A vertex's position and unit normal, in one 32-byte record.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct SurfaceVertex {
+    pub position: Vec3A,
+    pub normal: Vec3A,
 }
 
 /// Where a triangle corner's normal comes from.
@@ -140,9 +153,21 @@ impl ObjectGeometry {
                 NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
             })
             .collect();
+        let positions: Vec<Vec3> = positions;
+        let normals: Vec<Vec3> = normals;
+        let surface = if object.shading == Shading::Phong {
+            positions
+                .par_iter()
+                .zip(&normals)
+                .map(|(&p, &n)| SurfaceVertex { position: p.into(), normal: n.into() })
+                .collect()
+        } else {
+            Vec::new()
+        };
         ObjectGeometry {
             positions,
             normals,
+            surface,
             vertex_materials: (0..vertices).into_par_iter().map(|v| key(v).2).collect(),
             triangles,
             triangle_materials: (0..mesh.triangles.len()).into_par_iter().map(material_of).collect(),

@@ -421,6 +421,7 @@ mod tests {
             interpolation: crate::scene::Interpolation::Perspective,
             cull: crate::scene::Cull::None,
             bounds: (glam::DVec3::ZERO, glam::DVec3::ZERO),
+            surface: Vec::new(),
         };
         let mut point = Light::headlight(Vec3::Z);
         point.kind = crate::lighting::LightKind::Point { position: Vec3::new(0.5, 1.0, 2.0) };

@@ -204,11 +204,10 @@ fn prefetch_ahead(visible: &[Visible], i: usize) {
         // By address, unchecked: a prefetch never faults (checked, they
         // were ~40 instructions per visible triangle).
         for v in v.key.vertices {
-            if obj.geometry.shading == Shading::Gouraud {
-                prefetch_at(&obj.colors, v as usize);
-            } else {
-                prefetch_at(&obj.geometry.positions, v as usize);
-                prefetch_at(&obj.geometry.normals, v as usize);
+            match obj.geometry.shading {
+                Shading::Gouraud => prefetch_at(&obj.colors, v as usize),
+                Shading::Phong => prefetch_at(&obj.geometry.surface, v as usize),
+                Shading::Flat => prefetch_at(&obj.geometry.positions, v as usize),
             }
         }
     }
@@ -244,8 +243,9 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
             // triangle's side varies at every silhouette).
             let side = if back { -1.0 } else { 1.0 };
             for k in 0..3 {
-                a[k] = g.positions[v[k]].into();
-                b[k] = Vec3A::from(g.normals[v[k]]) * side;
+                let s = &g.surface[v[k]];
+                a[k] = s.position;
+                b[k] = s.normal * side;
             }
         }
     }
