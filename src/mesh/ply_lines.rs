@@ -39,6 +39,15 @@ pub(super) struct Body {
     pub triangles: Vec<[u32; 3]>,
 }
 
+impl Body {
+    /// `part`'s lists after this body's: the next piece of the file.
+    fn append(&mut self, part: &Body) {
+        self.positions.extend_from_slice(&part.positions);
+        self.normals.extend_from_slice(&part.normals);
+        self.triangles.extend_from_slice(&part.triangles);
+    }
+}
+
 /// How to read one element's records.
 struct Layout<'a> {
     element: &'a Element,
@@ -109,17 +118,12 @@ fn join(parts: Vec<Option<Body>>) -> Option<Body> {
         normals: Vec::with_capacity(parts.iter().map(|p| p.normals.len()).sum()),
         triangles: Vec::with_capacity(parts.iter().map(|p| p.triangles.len()).sum()),
     };
-    for part in parts {
-        out.positions.extend_from_slice(&part.positions);
-        out.normals.extend_from_slice(&part.normals);
-        out.triangles.extend_from_slice(&part.triangles);
+    for part in &parts {
+        out.append(part);
     }
     Some(out)
 }
 
-/// The newlines in `bytes`, counted by `memchr`'s vector loop: on the
-/// inflating thread's path, where a byte-by-byte count took 14 ms of the
-/// dragon's ~80 ms of inflating, and `memchr` 2.6 ms.
 /// The streamed pieces' bodies, appended in file order as they are parsed
 /// (a piece parsed before one ahead of it waits for it), so that no join is
 /// left for after the inflating: joined at the end, the dragon's 21 MB of
@@ -152,11 +156,7 @@ impl Assembly {
         self.waiting.push((index, part));
         while let Some(k) = self.waiting.iter().position(|(i, _)| *i == self.next) {
             match self.waiting.swap_remove(k).1 {
-                Some(part) => {
-                    self.body.positions.extend_from_slice(&part.positions);
-                    self.body.normals.extend_from_slice(&part.normals);
-                    self.body.triangles.extend_from_slice(&part.triangles);
-                }
+                Some(part) => self.body.append(&part),
                 None => self.failed = true,
             }
             self.next += 1;
@@ -169,6 +169,9 @@ impl Assembly {
     }
 }
 
+/// The newlines in `bytes`, counted by `memchr`'s vector loop: on the
+/// inflating thread's path, where a byte-by-byte count took 14 ms of the
+/// dragon's ~80 ms of inflating, and `memchr` 2.6 ms.
 fn newlines(bytes: &[u8]) -> u64 {
     memchr::memchr_iter(b'\n', bytes).count() as u64
 }

@@ -142,19 +142,17 @@ impl ObjectGeometry {
         let m = object.world_from_object;
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
         let normal = |n: DVec3| (normal_matrix * n.normalize_or_zero()).normalize_or_zero().as_vec3();
-        let positions = (0..vertices)
+        let positions: Vec<Vec3> = (0..vertices)
             .into_par_iter()
             .map(|v| (m.transform_point3(mesh.positions[key(v).0 as usize]) - origin).as_vec3())
             .collect();
-        let normals = (0..vertices)
+        let normals: Vec<Vec3> = (0..vertices)
             .into_par_iter()
             .map(|v| match key(v).1 {
                 NormalSource::Computed(p) => normal(computed[p as usize]),
                 NormalSource::File(i) => normal(file.expect("file normals").normals[i as usize]),
             })
             .collect();
-        let positions: Vec<Vec3> = positions;
-        let normals: Vec<Vec3> = normals;
         let surface = if object.shading == Shading::Phong {
             positions
                 .par_iter()
