@@ -1,9 +1,9 @@
-//! Eight f64 lanes: the setup's exact products (twice a triangle's area
-//! from fixed-point corners) and the planes derived from them, computed as
-//! the scalar setup computes them, so that both give the same bits.
+//! Eight f64 lanes: the setup's depth planes, computed from the exact edge
+//! functions as the scalar setup computes them, so that both give the same
+//! bits.
 #![allow(clippy::needless_range_loop)]
 
-use super::{F32s, F32x8, I32x8, LANES, M32s, M32x8};
+use super::{F32s, F32x8, I32x8, LANES};
 use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,26 +82,6 @@ impl F64x8 {
         }
         I32x8(r)
     }
-
-    /// Set where the lane is `< 0`.
-    #[inline(always)]
-    pub fn negative(self) -> M32x8 {
-        let mut m = [0u32; LANES];
-        for i in 0..LANES {
-            m[i] = if self.0[i] < 0.0 { u32::MAX } else { 0 };
-        }
-        M32s(m)
-    }
-
-    /// Set where the lane is not zero.
-    #[inline(always)]
-    pub fn non_zero(self) -> M32x8 {
-        let mut m = [0u32; LANES];
-        for i in 0..LANES {
-            m[i] = if self.0[i] != 0.0 { u32::MAX } else { 0 };
-        }
-        M32s(m)
-    }
 }
 
 macro_rules! binary {
@@ -137,11 +117,6 @@ mod tests {
             let want = ((a.0[i] * b.0[i] - b.0[i]) / (a.0[i] + 0.5)) as f32;
             assert_eq!(got.0[i].to_bits(), want.to_bits(), "lane {i}");
         }
-        assert_eq!(
-            (a - a * F64x8::splat(2.0)).negative(),
-            M32s([u32::MAX, 0, u32::MAX, 0, 0, u32::MAX, u32::MAX, u32::MAX])
-        );
-        assert_eq!(b.non_zero().0.map(|m| m != 0), [true, true, true, true, false, false, true, true]);
         assert_eq!(F64x8::splat(-2.0).abs(), F64x8::splat(2.0));
         assert_eq!(
             F64x8([0.5, 1.0, -3.0, -0.0, 0.0, 7.0, 8.0, 9.0]).copysign(b).0,

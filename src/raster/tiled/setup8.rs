@@ -6,11 +6,11 @@
 //! compiler turns into vector instructions (the covered centres of tiny
 //! triangles are written in AVX2 beside their portable twin: the
 //! compiler's version of those spilled). The arithmetic is that of the
-//! scalar setup, operation for operation: twice the area in f64 (exact:
-//! corners are below 2^25 in fixed point, so the products are below 2^52),
-//! the depth plane in f64 from the exact edge functions, so that the depth
-//! plane has the same bits as [`setup_footprint`] gives the reference
-//! rasterizer (a test checks it).
+//! scalar setup's, with the same values: twice the area exact (in i32
+//! here, as the triangles it takes are small; in f64 there), the depth
+//! plane in f64 from the exact edge functions, so that the depth plane has
+//! the same bits as [`setup_footprint`] gives the reference rasterizer (a
+//! test checks it).
 //!
 //! [`setup_footprint`]: crate::pipeline::setup::setup_footprint
 #![allow(clippy::needless_range_loop)]
@@ -159,9 +159,13 @@ fn first_lanes(count: usize) -> M32x8 {
 pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cull: Cull) -> Setup {
     let (ax, ay, bx, by, cx, cy) =
         (I32x8(c.x[0]), I32x8(c.y[0]), I32x8(c.x[1]), I32x8(c.y[1]), I32x8(c.x[2]), I32x8(c.y[2]));
-    let area =
-        F64x8::from_i32(bx - ax) * F64x8::from_i32(cy - ay) - F64x8::from_i32(by - ay) * F64x8::from_i32(cx - ax);
-    let front = area.negative();
+    // Twice the area, exact in i32 for the lanes this setup takes: their
+    // corners' differences are at most 2^14 (`small`, below), so each
+    // product is at most 2^28. The other lanes go to the scalar setup,
+    // whatever theirs wrapped to.
+    let area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    let (half, zero) = (I32x8::splat(HALF), I32x8::splat(0));
+    let front = area.lt(zero);
     // Corners 1 and 2 swapped for a front face, so the area is positive.
     let x = [ax, front.select_i32(cx, bx), front.select_i32(bx, cx)];
     let y = [ay, front.select_i32(cy, by), front.select_i32(by, cy)];
@@ -172,7 +176,6 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
     let (min_y, max_y) = (ay.min(by).min(cy), ay.max(by).max(cy));
     // First and last pixel whose centre lies within the bounds
     // (arithmetic shifts are floor divisions by ONE).
-    let (half, zero) = (I32x8::splat(HALF), I32x8::splat(0));
     let x0 = ((min_x + I32x8::splat(HALF - 1)) >> 8).max(zero);
     let y0 = ((min_y + I32x8::splat(HALF - 1)) >> 8).max(zero);
     let x1 = ((max_x - half) >> 8).min(I32x8::splat(width as i32 - 1));
@@ -180,7 +183,7 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
     let culled = front.select_mask(M32x8::splat(cull.culls(true)), M32x8::splat(cull.culls(false)));
     let none = I32x8::splat(NO_POSITION.x);
     let valid = first_lanes(c.count) & !ax.eq(none) & !bx.eq(none) & !cx.eq(none);
-    let mut keep = valid & area.non_zero() & !culled & !x1.lt(x0) & !y1.lt(y0);
+    let mut keep = valid & !area.eq(zero) & !culled & !x1.lt(x0) & !y1.lt(y0);
     let extent = I32x8::splat(SMALL_EXTENT as i32 + 1);
     let small = (max_x - min_x).lt(extent) & (max_y - min_y).lt(extent);
     // Edge k runs between the corners other than k; E at the centre of
@@ -224,7 +227,7 @@ pub(super) fn set_up<const AVX2: bool>(c: &Corners, width: u32, height: u32, cul
     let tiles_x = (width as usize).div_ceil(TILE) as i32;
     let tile = one_tile.select_i32((y0 >> shift) * tiles_x + (x0 >> shift), I32x8::splat(-1));
     // The depth plane, as setup_footprint computes it.
-    let inv_area = F64x8::splat(1.0) / area.abs();
+    let inv_area = F64x8::splat(1.0) / F64x8::from_i32(area).abs();
     let dz = [(z[1] - z[0]) * inv_area, (z[2] - z[0]) * inv_area];
     let depth = [
         (z[0] + (F64x8::from_i32(at[1]) * dz[0] + F64x8::from_i32(at[2]) * dz[1])).to_f32(),
