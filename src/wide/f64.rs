@@ -1,6 +1,6 @@
-//! Eight f64 lanes: the setup's depth planes, computed from the exact edge
-//! functions as the scalar setup computes them, so that both give the same
-//! bits.
+//! Eight f64 lanes: the setup's depth planes, from the exact edge
+//! functions, and the vertex stage's snap to fixed point, each computed as
+//! its scalar twin computes it, so that both give the same bits.
 #![allow(clippy::needless_range_loop)]
 
 use super::{F32s, F32x8, I32x8, LANES};
