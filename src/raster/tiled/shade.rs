@@ -86,6 +86,13 @@ fn blend(v: &[Vec3A; 3], w: [f32; 3]) -> Vec3A {
     v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
 }
 
+/// A tile's colors, rows `TILE` apart, and one spare slot past them, which
+/// the lanes of a batch that hold no sample are written to.
+type TileColors = [Color; TILE * TILE + 1];
+
+/// The spare slot's index.
+const SPARE: usize = TILE * TILE;
+
 /// A worker's shading scratch space, reused from tile to tile.
 #[derive(Default)]
 pub(super) struct ShadeScratch {
@@ -99,7 +106,7 @@ pub(super) struct ShadeScratch {
     /// are `samples[first[r]..first[r + 1]]`, in scan order.
     samples: Vec<u16>,
     first: Vec<u32>,
-    /// The tile's colors, rows `TILE` apart, written out once shaded.
+    /// The tile's colors, written out once shaded.
     color: Vec<Color>,
 }
 
@@ -306,7 +313,7 @@ impl<'a> Batch<'a> {
         n: Vec3x8,
         material: &'a Material,
         env: &Environment,
-        color: &mut [Color],
+        color: &mut TileColors,
     ) {
         let k = self.count;
         self.target[k..k + LANES].copy_from_slice(target);
@@ -332,22 +339,25 @@ impl<'a> Batch<'a> {
 
     /// Lights what is left.
     #[inline(always)]
-    fn flush(&mut self, env: &Environment, color: &mut [Color]) {
+    fn flush(&mut self, env: &Environment, color: &mut TileColors) {
         if self.count == 0 {
             return;
         }
-        // Unused lanes repeat the first sample and are not written.
+        // Unused lanes repeat the first sample and are written to the spare
+        // slot.
         for i in self.count..BATCH {
             for c in 0..3 {
                 (self.p[c][i], self.n[c][i]) = (self.p[c][0], self.n[c][0]);
             }
             self.material[i] = self.material[0];
+            self.target[i] = SPARE as u16;
         }
         self.light(self.count, env, color);
         self.count = 0;
     }
 
-    /// Lights the batch's lanes and writes the first `count`, in runs of
+    /// Lights the batch's first `count` lanes and writes them (the last run's
+    /// lanes past them into the spare slot), in runs of
     /// four registers' lanes a value: in AVX-512 where the CPU has it
     /// ([`has_avx512`]), sixty-four lanes at a time, else thirty-two. The
     /// same IEEE operations, so the same bits. With thirty-two registers of
@@ -359,7 +369,7 @@ impl<'a> Batch<'a> {
     /// time inlined in runs of sixty-four, on the AMD Zen 3 machine; runs
     /// of sixteen took 1.2 times as long as runs of thirty-two.
     #[inline(always)]
-    fn light(&self, count: usize, env: &Environment, color: &mut [Color]) {
+    fn light(&self, count: usize, env: &Environment, color: &mut TileColors) {
         #[cfg(target_arch = "x86_64")]
         if has_avx512() {
             // SAFETY: `has_avx512`: the CPU has the features it enables.
@@ -370,7 +380,7 @@ impl<'a> Batch<'a> {
             // SAFETY: `has_avx2`: the CPU has the features it enables.
             return unsafe { self.light_avx2(count, env, color) };
         }
-        self.light_runs::<RUN>(count, env, color)
+        self.light_runs::<RUN, false>(count, env, color)
     }
 
     /// [`Batch::light_runs`] of the whole batch with AVX-512 enabled, out of
@@ -381,8 +391,8 @@ impl<'a> Batch<'a> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw")]
     #[inline(never)]
-    unsafe fn light_avx512(&self, count: usize, env: &Environment, color: &mut [Color]) {
-        self.light_runs::<BATCH>(count, env, color)
+    unsafe fn light_avx512(&self, count: usize, env: &Environment, color: &mut TileColors) {
+        self.light_runs::<BATCH, true>(count, env, color)
     }
 
     /// [`Batch::light_runs`] with AVX2 enabled, out of line (inlined into
@@ -394,29 +404,29 @@ impl<'a> Batch<'a> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    unsafe fn light_avx2(&self, count: usize, env: &Environment, color: &mut [Color]) {
-        self.light_runs::<RUN>(count, env, color)
+    unsafe fn light_avx2(&self, count: usize, env: &Environment, color: &mut TileColors) {
+        self.light_runs::<RUN, true>(count, env, color)
     }
 
     /// The first `count` lanes lit, `L` at a time (as many runs as they
-    /// need), in whichever build calls it.
+    /// need), in whichever build calls it (`AVX2`: one with AVX2 enabled).
     #[inline(always)]
-    fn light_runs<const L: usize>(&self, count: usize, env: &Environment, color: &mut [Color]) {
+    fn light_runs<const L: usize, const AVX2: bool>(&self, count: usize, env: &Environment, color: &mut TileColors) {
         let mut start = 0;
         while start < count {
-            self.light_lanes::<L>(start, (count - start).min(L), env, color);
+            self.light_lanes::<L, AVX2>(start, env, color);
             start += L;
         }
     }
 
-    /// Lights lanes `start..start + L` and writes the first `count`.
+    /// Lights lanes `start..start + L` and writes them.
     ///
     /// Not inlined in debug builds: there each inlined copy of the lighting
     /// keeps every temporary in a stack slot of its own, and the shading
     /// kernel's frame outgrew a thread's 2 MiB stack.
     #[cfg_attr(debug_assertions, inline(never))]
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn light_lanes<const L: usize>(&self, start: usize, count: usize, env: &Environment, color: &mut [Color]) {
+    fn light_lanes<const L: usize, const AVX2: bool>(&self, start: usize, env: &Environment, color: &mut TileColors) {
         // No closures here: they would not inherit the kernel's target features.
         let material: &[&Material; L] = self.material[start..start + L].try_into().expect("a run");
         let mut same = true;
@@ -436,8 +446,75 @@ impl<'a> Batch<'a> {
         } else {
             shade_lanes(p, n, &MaterialS::<L>::from_lanes(material), env)
         };
-        for (i, &target) in self.target[start..start + count].iter().enumerate() {
-            color[target as usize] = lit.lane(i);
+        // All `L` lanes are written, those past the batch's count into the
+        // spare slot ([`Batch::flush`]), eight at a time: written lane by
+        // lane up to the count, this was 15 instructions a sample, a fifth
+        // of the lighting's.
+        for k in (0..L).step_by(LANES) {
+            let targets = eight_lanes(&self.target, start + k);
+            scatter::<AVX2>(
+                color,
+                targets,
+                [eight_lanes(&lit.r.0, k), eight_lanes(&lit.g.0, k), eight_lanes(&lit.b.0, k)],
+            );
+        }
+    }
+}
+
+/// Lanes `start..start + 8` of `v`.
+#[inline(always)]
+fn eight_lanes<T>(v: &[T], start: usize) -> &[T; LANES] {
+    v[start..start + LANES].try_into().expect("eight lanes")
+}
+
+/// Eight colors, given as their channels' lanes, written to their slots
+/// `targets` of a tile's colors. `AVX2`: called where AVX2 is enabled.
+#[inline(always)]
+fn scatter<const AVX2: bool>(colors: &mut TileColors, targets: &[u16; LANES], [r, g, b]: [&[f32; LANES]; 3]) {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: `AVX2` is true only where AVX2 is enabled.
+        return unsafe { scatter_avx2(colors, targets, [r, g, b]) };
+    }
+    for i in 0..LANES {
+        colors[usize::from(targets[i]).min(SPARE)] = Color::new(r[i], g[i], b[i]);
+    }
+}
+
+/// [`scatter`] in AVX2: the eight colors transposed in registers, each
+/// written as two stores (its red and green, then its blue). Lane by lane,
+/// each took three loads of a channel's lane and three stores.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn scatter_avx2(colors: &mut TileColors, targets: &[u16; LANES], [r, g, b]: [&[f32; LANES]; 3]) {
+    use std::arch::x86_64::*;
+    // SAFETY (all below): AVX2 is enabled (the caller's promise); each load
+    // reads a whole array of eight f32; each slot index is at most SPARE,
+    // within `colors`, and `Color` is `repr(C)` of three f32, of which the
+    // stores write the first two, then the third.
+    unsafe {
+        let (r, g, b) = (_mm256_loadu_ps(r.as_ptr()), _mm256_loadu_ps(g.as_ptr()), _mm256_loadu_ps(b.as_ptr()));
+        // Per 128-bit half: (r0 g0 r1 g1), (r2 g2 r3 g3), (b0 b0 b1 b1), ...
+        let (rg01, rg23) = (_mm256_unpacklo_ps(r, g), _mm256_unpackhi_ps(r, g));
+        let (bb01, bb23) = (_mm256_unpacklo_ps(b, b), _mm256_unpackhi_ps(b, b));
+        // (r g b b) of lanes 0, 1, 2, 3 in the low halves, 4, 5, 6, 7 in the high.
+        let quads = [
+            _mm256_shuffle_ps::<0b01_00_01_00>(rg01, bb01),
+            _mm256_shuffle_ps::<0b11_10_11_10>(rg01, bb01),
+            _mm256_shuffle_ps::<0b01_00_01_00>(rg23, bb23),
+            _mm256_shuffle_ps::<0b11_10_11_10>(rg23, bb23),
+        ];
+        let base = colors.as_mut_ptr();
+        for (i, quad) in quads.iter().enumerate() {
+            for (lane, q) in [(i, _mm256_castps256_ps128(*quad)), (i + 4, _mm256_extractf128_ps::<1>(*quad))] {
+                let at = base.add(usize::from(targets[lane]).min(SPARE)).cast::<f32>();
+                _mm_storel_epi64(at.cast(), _mm_castps_si128(q));
+                at.add(2).cast::<i32>().write_unaligned(_mm_extract_ps::<2>(q));
+            }
         }
     }
 }
@@ -497,7 +574,7 @@ struct Group<'r, 'a> {
 impl<'a> Group<'_, 'a> {
     /// Shades the eight samples from `start` (those before `end`).
     #[inline(always)]
-    fn shade(&self, start: usize, batch: &mut Batch<'a>, env: &Environment, local: &mut [Color]) {
+    fn shade(&self, start: usize, batch: &mut Batch<'a>, env: &Environment, local: &mut TileColors) {
         let Group { resolved, material, grouped, end, column, row } = *self;
         // Eight samples' positions; lanes past the triangle's samples take
         // the next ones' (`grouped` has eight more) and are not written.
@@ -613,8 +690,8 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     // Shaded into the tile-local buffer, then streamed out (see
     // `stream_copy`): on the dragon at 1080p, normal stores into the
     // framebuffer were a third of the shading stage.
-    let local = &mut shade.color;
-    local.resize(TILE * TILE, background);
+    shade.color.resize(TILE * TILE + 1, background);
+    let local: &mut TileColors = (&mut shade.color[..]).try_into().expect("a tile's colors");
     let samples = (t.x1 - t.x0) as usize;
     // The background first, in one pass; then each resolved triangle's
     // samples, eight at a time. No closures here: they would not inherit
@@ -686,6 +763,36 @@ mod tests {
                 let mut twin = vec![Color::BLACK; n];
                 fill::<true>(&mut twin, c);
                 assert_eq!(twin, vec![c; n], "{n} colors, AVX2");
+            }
+        }
+    }
+
+    /// `scatter` writes each lane's color to its slot, in AVX2 as in the
+    /// portable build; lanes aimed at the spare slot leave the tile alone.
+    #[test]
+    fn scatter_writes_each_lane_to_its_slot() {
+        let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..200 {
+            let mut targets = [0u16; LANES];
+            for (i, t) in targets.iter_mut().enumerate() {
+                // Distinct slots, some of them the spare one.
+                *t = if rng.below(4) == 0 { SPARE as u16 } else { (rng.below(500) * 8 + i as i32) as u16 };
+            }
+            let lanes: [[f32; LANES]; 3] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.below(1000) as f32 / 7.0));
+            let mut want: Box<TileColors> = Box::new([Color::BLACK; TILE * TILE + 1]);
+            scatter::<false>(&mut want, &targets, [&lanes[0], &lanes[1], &lanes[2]]);
+            for (i, &t) in targets.iter().enumerate().filter(|(_, t)| usize::from(**t) != SPARE) {
+                assert_eq!(want[usize::from(t)], Color::new(lanes[0][i], lanes[1][i], lanes[2][i]), "lane {i}");
+            }
+            let written = targets.iter().filter(|t| usize::from(**t) != SPARE).count();
+            let changed = want[..SPARE].iter().filter(|c| **c != Color::BLACK).count();
+            assert!(changed <= written, "only the targets' slots change");
+            #[cfg(target_arch = "x86_64")]
+            if crate::wide::has_avx2() {
+                let mut twin: Box<TileColors> = Box::new([Color::BLACK; TILE * TILE + 1]);
+                scatter::<true>(&mut twin, &targets, [&lanes[0], &lanes[1], &lanes[2]]);
+                assert!(twin[..SPARE] == want[..SPARE], "AVX2 as the portable build");
             }
         }
     }
