@@ -493,9 +493,7 @@ fn scatter<const AVX2: bool>(colors: &mut TileColors, targets: &[u16; LANES], [r
 unsafe fn scatter_avx2(colors: &mut TileColors, targets: &[u16; LANES], [r, g, b]: [&[f32; LANES]; 3]) {
     use std::arch::x86_64::*;
     // SAFETY (all below): AVX2 is enabled (the caller's promise); each load
-    // reads a whole array of eight f32; each slot index is at most SPARE,
-    // within `colors`, and `Color` is `repr(C)` of three f32, of which the
-    // stores write the first two, then the third.
+    // reads a whole array of eight f32.
     unsafe {
         let (r, g, b) = (_mm256_loadu_ps(r.as_ptr()), _mm256_loadu_ps(g.as_ptr()), _mm256_loadu_ps(b.as_ptr()));
         // Per 128-bit half: (r0 g0 r1 g1), (r2 g2 r3 g3), (b0 b0 b1 b1), ...
@@ -508,14 +506,30 @@ unsafe fn scatter_avx2(colors: &mut TileColors, targets: &[u16; LANES], [r, g, b
             _mm256_shuffle_ps::<0b01_00_01_00>(rg23, bb23),
             _mm256_shuffle_ps::<0b11_10_11_10>(rg23, bb23),
         ];
-        let base = colors.as_mut_ptr();
-        for (i, quad) in quads.iter().enumerate() {
-            for (lane, q) in [(i, _mm256_castps256_ps128(*quad)), (i + 4, _mm256_extractf128_ps::<1>(*quad))] {
-                let at = base.add(usize::from(targets[lane]).min(SPARE)).cast::<f32>();
-                _mm_storel_epi64(at.cast(), _mm_castps_si128(q));
-                at.add(2).cast::<i32>().write_unaligned(_mm_extract_ps::<2>(q));
-            }
+        for (i, quad) in quads.into_iter().enumerate() {
+            put_color(colors, targets[i], _mm256_castps256_ps128(quad));
+            put_color(colors, targets[i + 4], _mm256_extractf128_ps::<1>(quad));
         }
+    }
+}
+
+/// The first three lanes of `q` written as the color at slot `target`
+/// (the spare slot for any past it), as two stores.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn put_color(colors: &mut TileColors, target: u16, q: std::arch::x86_64::__m128) {
+    use std::arch::x86_64::*;
+    // SAFETY: AVX2 is enabled (the caller's promise); the slot is within
+    // `colors`, and `Color` is `repr(C)` of three f32: eight bytes for the
+    // first two, four for the third.
+    unsafe {
+        let at = colors.as_mut_ptr().add(usize::from(target).min(SPARE)).cast::<f32>();
+        _mm_storel_epi64(at.cast(), _mm_castps_si128(q));
+        at.add(2).cast::<i32>().write_unaligned(_mm_extract_ps::<2>(q));
     }
 }
 
