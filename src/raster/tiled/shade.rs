@@ -108,6 +108,9 @@ pub(super) struct ShadeScratch {
     first: Vec<u32>,
     /// The tile's colors, written out once shaded.
     color: Vec<Color>,
+    /// The color every one of them holds, if they hold only a background
+    /// (a tile that showed no triangle leaves them so).
+    background: Option<Color>,
 }
 
 /// Finds the drawn triangles that some sample still shows, and how many
@@ -688,8 +691,16 @@ kernel! {
 /// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
 fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, out: &mut Out) {
-    find_visible(job.scratch, shade);
-    group_samples(job.scratch, shade);
+    if job.scratch.drawn.is_empty() {
+        // No triangle won a sample (half the dragon's tiles at 1080p): no
+        // sample to look at.
+        shade.order.clear();
+        shade.first.clear();
+        shade.first.push(0);
+    } else {
+        find_visible(job.scratch, shade);
+        group_samples(job.scratch, shade);
+    }
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
     let TileJob { scratch, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
@@ -707,10 +718,14 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     shade.color.resize(TILE * TILE + 1, background);
     let local: &mut TileColors = (&mut shade.color[..]).try_into().expect("a tile's colors");
     let samples = (t.x1 - t.x0) as usize;
-    // The background first, in one pass; then each resolved triangle's
-    // samples, eight at a time. No closures here: they would not inherit
-    // the kernel's target features.
-    fill::<AVX2>(local, background);
+    // The background first, in one pass (unless the last tile left only
+    // the background there); then each resolved triangle's samples, eight
+    // at a time. No closures here: they would not inherit the kernel's
+    // target features.
+    if shade.background != Some(background) {
+        fill::<AVX2>(local, background);
+    }
+    shade.background = if order.is_empty() { Some(background) } else { None };
     let visible = visible_records(job, order);
     for (r, v) in visible.iter().enumerate() {
         prefetch_ahead(&visible, r);
@@ -817,8 +832,8 @@ mod tests {
     fn samples_are_grouped_by_triangle_in_scan_order() {
         let mut rng = crate::test_rng::XorShift(0x1234_5678_9abc_def1);
         // 40 drawn triangles, of which some show no sample; runs of NONE.
-        let mut scratch =
-            Scratch { drawn: (0..40).map(|i| Drawn { chunk: 0, triangle: i }).collect(), ..Default::default() };
+        let mut scratch = Scratch::default();
+        scratch.drawn = (0..40).map(|i| Drawn { chunk: 0, triangle: i }).collect();
         for (s, v) in scratch.visible[..TILE * TILE].iter_mut().enumerate() {
             *v = if (s / 8) % 3 == 0 { NONE } else { rng.below(60) as u32 };
             if *v >= 40 || *v % 7 == 3 {

@@ -50,6 +50,11 @@ pub(super) struct Scratch {
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
     pub visible: Box<[u32; SCRATCH_SAMPLES]>,
     pub drawn: Vec<Drawn>,
+    /// Whether `depth` and `visible` hold their cleared values: after a
+    /// tile in which no triangle won a sample (every depth test writes back
+    /// the old values where it fails), so the next tile need not clear them.
+    /// Half the dragon's tiles at 1080p are empty.
+    clean: bool,
 }
 
 /// Samples in a tile buffer: the tile, and below it the padding (see
@@ -59,7 +64,7 @@ const SCRATCH_SAMPLES: usize = TILE * TILE + 3 * TILE + LANES;
 impl Default for Scratch {
     fn default() -> Self {
         let (depth, visible) = (Box::new([1.0; SCRATCH_SAMPLES]), Box::new([NONE; SCRATCH_SAMPLES]));
-        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new() }
+        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new(), clean: true }
     }
 }
 
@@ -76,8 +81,10 @@ kernel! { avx512;
 /// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
 fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
-    scratch.depth.fill(1.0);
-    scratch.visible.fill(NONE);
+    if !scratch.clean {
+        scratch.depth.fill(1.0);
+        scratch.visible.fill(NONE);
+    }
     scratch.drawn.clear();
     let mut runs = std::mem::take(&mut scratch.runs);
     runs.clear();
@@ -123,6 +130,7 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
         this = following;
     }
     drawn.truncate(count);
+    scratch.clean = count == 0;
     scratch.drawn = drawn;
     scratch.runs = runs;
 }
@@ -672,11 +680,16 @@ mod tests {
     /// A tile's buffers holding earlier triangles' random depths and
     /// winners, and a copy of them.
     fn random_tiles(rng: &mut XorShift) -> (Scratch, Scratch) {
-        let mut scratch = Scratch::default();
+        let mut scratch = Scratch { clean: false, ..Default::default() };
         for (d, v) in scratch.depth.iter_mut().zip(scratch.visible.iter_mut()) {
             (*d, *v) = (rng.below(1000) as f32 / 1000.0, rng.below(50) as u32);
         }
-        let twin = Scratch { depth: scratch.depth.clone(), visible: scratch.visible.clone(), ..Default::default() };
+        let twin = Scratch {
+            depth: scratch.depth.clone(),
+            visible: scratch.visible.clone(),
+            clean: false,
+            ..Default::default()
+        };
         (scratch, twin)
     }
 
@@ -725,8 +738,12 @@ mod tests {
             let (x0, y0) = (tx * TILE as i32, ty * TILE as i32);
             let t = TileRect { index: 0, x0, y0, x1: x0 + TILE as i32, y1: y0 + TILE as i32 };
             let (mut narrow, mut portable) = random_tiles(&mut rng);
-            let mut twin =
-                Scratch { depth: narrow.depth.clone(), visible: narrow.visible.clone(), ..Default::default() };
+            let mut twin = Scratch {
+                depth: narrow.depth.clone(),
+                visible: narrow.visible.clone(),
+                clean: false,
+                ..Default::default()
+            };
             let won = rasterize_narrow::<false>(&mut narrow, &s, t, round, &lanes);
             let tiny_won = rasterize_tiny::<false>(&mut portable, &s, t, round, &lanes);
             assert_same_tiles(&narrow, &portable, [won, tiny_won], &s);
