@@ -125,11 +125,15 @@ fn find_visible(scratch: &Scratch, shade: &mut ShadeScratch) {
     let remap = &mut shade.remap;
     remap.clear();
     remap.resize(drawn + 1, 0);
-    for run in scratch.visible[..TILE * TILE].chunks_exact(LANES).filter(|run| covered(run)) {
-        // Within a run, NONE lands in the spare last slot: no branch per
-        // sample.
-        for &v in run {
-            remap[(v as usize).min(drawn)] += 1;
+    // A tile where no triangle won a sample (half the dragon's at 1080p)
+    // has no sample to count.
+    if drawn != 0 {
+        for run in scratch.visible[..TILE * TILE].chunks_exact(LANES).filter(|run| covered(run)) {
+            // Within a run, NONE lands in the spare last slot: no branch per
+            // sample.
+            for &v in run {
+                remap[(v as usize).min(drawn)] += 1;
+            }
         }
     }
     // Written at a count kept in a register, into lists sized for every
@@ -556,18 +560,22 @@ const _: () = assert!(TILE * TILE <= 1 << 16, "tile samples fit in u16");
 /// triangles show three samples each, −1.5 to −2 ms on one thread).
 fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
     let (first, samples, remap) = (&mut shade.first, &mut shade.samples, &shade.remap);
+    let shown = first[first.len() - 1] as usize;
     samples.clear();
     // Eight more, so that eight lanes can be read from any triangle's start.
-    samples.resize(first[first.len() - 1] as usize + LANES, 0);
+    samples.resize(shown + LANES, 0);
     // `first[r]` runs to the end of triangle r's samples as they are placed;
     // afterwards the ends move up a slot, and become the next one's starts.
+    // (Where no sample shows a triangle, there is nothing to place.)
     let runs = (0..).step_by(LANES).zip(scratch.visible[..TILE * TILE].chunks_exact(LANES));
-    for (run_start, run) in runs.filter(|(_, run)| covered(run)) {
-        for (i, &v) in run.iter().enumerate() {
-            if v != NONE {
-                let slot = &mut first[remap[v as usize] as usize];
-                samples[*slot as usize] = (run_start + i) as u16;
-                *slot += 1;
+    if shown != 0 {
+        for (run_start, run) in runs.filter(|(_, run)| covered(run)) {
+            for (i, &v) in run.iter().enumerate() {
+                if v != NONE {
+                    let slot = &mut first[remap[v as usize] as usize];
+                    samples[*slot as usize] = (run_start + i) as u16;
+                    *slot += 1;
+                }
             }
         }
     }
@@ -691,16 +699,8 @@ kernel! {
 /// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
 fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, out: &mut Out) {
-    if job.scratch.drawn.is_empty() {
-        // No triangle won a sample (half the dragon's tiles at 1080p): no
-        // sample to look at.
-        shade.order.clear();
-        shade.first.clear();
-        shade.first.push(0);
-    } else {
-        find_visible(job.scratch, shade);
-        group_samples(job.scratch, shade);
-    }
+    find_visible(job.scratch, shade);
+    group_samples(job.scratch, shade);
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
     let TileJob { scratch, env, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
