@@ -12,7 +12,7 @@ mod mtl;
 mod normals;
 mod obj;
 pub(crate) mod ply;
-mod ply_lines;
+
 mod read;
 mod stl;
 mod text;
@@ -87,10 +87,10 @@ pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> 
         return Err(MeshError::at(path, "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)"));
     };
     if format == MeshFormat::Ply && gz {
-        // Parsed while it is inflated (see ply_lines).
+        // Parsed while it is inflated (see ply::lines).
         let file = std::io::BufReader::new(read::open(path)?);
         let whole = || ply::parse(path, &read::read_file(path, true)?);
-        let mesh = ply_lines::read_gz_streaming(path, file, read::MAX_FILE_BYTES, whole)?;
+        let mesh = ply::read_gz_streaming(path, file, read::MAX_FILE_BYTES, whole)?;
         mesh.check(path)?;
         return Ok(mesh);
     }

@@ -12,15 +12,15 @@
 //! Only the well-formed case is taken here: any line that is not exactly
 //! one record as the header describes (a record split over lines, a blank
 //! line, a bad number, an index out of range, too few lines) makes [`read`]
-//! return `None`, and the token-by-token reader in [`super::ply`] reads the
+//! return `None`, and the token-by-token reader in [`super::tokens`] reads the
 //! file again and reports the problem with its line. Values are parsed as
 //! there (each plain decimal in one pass by [`number_at`], which gives what
 //! the token reader's `text::index` gives, and anything else by those very
 //! functions), so both readers give the same mesh.
 
-use super::ply::{Element, Header, mesh_of, parse_header};
-use super::read::io_reason;
-use super::{Mesh, MeshError, fan, text};
+use super::header::{Element, Header, mesh_of, parse_header};
+use crate::mesh::read::io_reason;
+use crate::mesh::{Mesh, MeshError, fan, text};
 use flate2::read::MultiGzDecoder;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -224,7 +224,7 @@ pub(super) fn read(header: &Header, body: &[u8]) -> Option<Body> {
 /// A parsed piece's buffer is inflated into again: the inflating thread,
 /// the one that sets the pace, took fresh pages for each piece before
 /// (8,000 page faults for the dragon), to keep the text for the fallback.
-pub(super) fn read_gz_streaming(
+pub(crate) fn read_gz_streaming(
     path: &Path,
     input: impl Read + Send,
     limit: u64,
@@ -527,7 +527,7 @@ mod tests {
     /// The fallback: the file inflated whole, then read.
     fn whole(path: &Path, gz: &[u8], limit: u64) -> Result<Mesh, MeshError> {
         let bytes = crate::mesh::inflate(gz, limit).map_err(|e| MeshError::at(path, e))?;
-        super::super::ply::parse(path, &bytes)
+        super::super::parse(path, &bytes)
     }
 
     fn streamed(bytes: &[u8]) -> Result<Mesh, MeshError> {
@@ -540,7 +540,7 @@ mod tests {
     fn streaming_equals_reading_whole() {
         let text = grid(200);
         assert!(text.len() > 3 * PIECE_BYTES, "several pieces");
-        let whole = super::super::ply::parse(Path::new("s.ply"), text.as_bytes()).unwrap();
+        let whole = super::super::parse(Path::new("s.ply"), text.as_bytes()).unwrap();
         let m = streamed(text.as_bytes()).unwrap();
         assert_eq!(m.positions, whole.positions);
         assert_eq!(m.triangles, whole.triangles);
@@ -618,7 +618,7 @@ mod tests {
             text += &format!("3 {} {} {}\n3\t{} {} {}  \n", v, v + 1, v + n + 1, v, v + n + 1, v + n);
         }
         assert!(text.len() > 3 * PIECE_BYTES, "several pieces");
-        let whole = super::super::ply::parse(Path::new("t.ply"), text.as_bytes()).unwrap();
+        let whole = super::super::parse(Path::new("t.ply"), text.as_bytes()).unwrap();
         let header = parse_header(Path::new("t.ply"), text.as_bytes()).unwrap();
         let fast = read(&header, &text.as_bytes()[header.body..]).expect("the fast reader takes it");
         assert_eq!(fast.positions, whole.positions);
@@ -660,7 +660,7 @@ mod tests {
     fn streaming_errors_are_the_whole_files_errors() {
         let text = grid(40);
         let bad = text.replacen("\n4 0 1 41 40\n", "\n4 0 1 41 4000\n", 1);
-        let want = super::super::ply::parse(Path::new("s.ply.gz"), bad.as_bytes()).unwrap_err();
+        let want = super::super::parse(Path::new("s.ply.gz"), bad.as_bytes()).unwrap_err();
         assert_eq!(streamed(bad.as_bytes()).unwrap_err(), want);
         let gz = gzip(text.as_bytes());
         let path = Path::new("s.ply.gz");
