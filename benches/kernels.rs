@@ -9,12 +9,12 @@
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use glam::{Vec3, Vec4};
+use lumina::frame::Frame;
 use lumina::framebuffer::Framebuffer;
 use lumina::lighting::{
     Color, Environment, Light, LightKind, LightingModel, Material, MaterialX8, Viewer, shade, shade_x8,
 };
 use lumina::mesh::{MeshFormat, NormalWeighting, computed_normals};
-use lumina::pipeline::Frame;
 use lumina::pipeline::clip::ClipVertex;
 use lumina::pipeline::setup::setup;
 use lumina::raster::{Rasterizer, reference};
@@ -105,9 +105,9 @@ fn kernels(c: &mut Criterion) {
     let frame = Frame::new(&scene, &meshes).unwrap();
     let mut group = c.benchmark_group("dragon (11k triangles) at 1280x720");
     group.sample_size(20);
-    let mut fb = frame.draw_with(Rasterizer::Tiled).unwrap();
-    group.bench_function("tiled", |b| b.iter(|| frame.draw_into(Rasterizer::Tiled, &mut fb)));
-    group.bench_function("reference", |b| b.iter(|| frame.draw_into(Rasterizer::Reference, &mut fb)));
+    let mut target = frame.target().unwrap();
+    group.bench_function("tiled", |b| b.iter(|| frame.draw_into(Rasterizer::Tiled, &mut target)));
+    group.bench_function("reference", |b| b.iter(|| frame.draw_into(Rasterizer::Reference, &mut target)));
     group.finish();
 }
 

@@ -29,32 +29,6 @@ pub struct Framebuffer {
     /// Window depth, cleared to 1 (the far plane); a fragment is kept when
     /// its depth is less than what is stored.
     pub depth: Samples<f32>,
-    /// The fast rasterizer's bins, kept for the next frame drawn here.
-    pub(crate) workspace: Workspace,
-}
-
-/// [`crate::raster::tiled::Workspace`], which is not part of a
-/// framebuffer's value: a clone starts without one, and comparisons and
-/// debug output ignore it.
-#[derive(Default)]
-pub(crate) struct Workspace(pub crate::raster::tiled::Workspace);
-
-impl Clone for Workspace {
-    fn clone(&self) -> Self {
-        Workspace::default()
-    }
-}
-
-impl PartialEq for Workspace {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
-impl std::fmt::Debug for Workspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("Workspace")
-    }
 }
 
 /// An 8-bit RGB image, rows top to bottom.
@@ -77,13 +51,7 @@ impl Framebuffer {
             .map_err(|_| format!("cannot allocate a {width}×{height} framebuffer"))?;
         color.resize(n, background);
         depth.resize(n, 1.0);
-        Ok(Framebuffer { width, height, color, depth, workspace: Workspace::default() })
-    }
-
-    /// How long the stages of the fast rasterizer's last frame into this
-    /// framebuffer took (zero if it has drawn none).
-    pub fn fast_path_stages(&self) -> crate::raster::tiled::Stages {
-        self.workspace.0.stages
+        Ok(Framebuffer { width, height, color, depth })
     }
 
     /// Every sample back to `background` and the far plane.

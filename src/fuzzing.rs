@@ -5,9 +5,9 @@
 #![doc(hidden)]
 
 use crate::color::{HueMethod, Model, mix, parse_components, parse_literal};
+use crate::frame::Frame;
 use crate::lighting::{Color, Light, LightKind};
 use crate::mesh::{self, Mesh, MeshFormat, NO_MATERIAL, NormalWeighting, computed_normals};
-use crate::pipeline::Frame;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::raster::Rasterizer;
 use crate::scene::{Cull, Interpolation, Scene, SceneLight, Shading, parse_scene};

@@ -4,11 +4,12 @@
 //!
 //! The color library ([`color`]) stands on its own. The renderer follows
 //! the data flow of [`pipeline`]: a [`scene`] and its [`mesh`]es become a
-//! [`pipeline::Frame`], which is drawn by a [`raster`]izer into a
+//! [`frame::Frame`], which is drawn by a [`raster`]izer into a
 //! [`framebuffer`], resolved to an image and written by [`output`].
 
 pub mod cli;
 pub mod color;
+pub mod frame;
 pub mod framebuffer;
 pub mod fuzzing;
 pub mod lighting;

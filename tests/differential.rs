@@ -10,8 +10,8 @@
 
 mod common;
 use common::{folder, sphere_obj, square_obj};
+use lumina::frame::Frame;
 use lumina::framebuffer::Framebuffer;
-use lumina::pipeline::Frame;
 use lumina::raster::Rasterizer;
 use lumina::scene::{Gamma, Scene, Shading, parse_scene};
 use std::collections::HashMap;

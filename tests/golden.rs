@@ -10,8 +10,8 @@
 //! Regenerate deliberately, then review the pictures:
 //! `LUMINA_BLESS=1 cargo test --test golden`.
 
+use lumina::frame::Frame;
 use lumina::framebuffer::Image;
-use lumina::pipeline::Frame;
 use lumina::scene::{Scene, Shading, parse_scene};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

@@ -1,9 +1,9 @@
 //! `lumina render --debug-pixel X,Y`: every term of the lighting equation
 //! at one pixel, as the lecture writes it.
 
+use crate::frame::Frame;
 use crate::framebuffer::quantize;
 use crate::lighting::{Color, Explain, LightKind, shade_explained};
-use crate::pipeline::Frame;
 use crate::scene::{Scene, Shading};
 use glam::Vec3;
 use std::fmt::Write;

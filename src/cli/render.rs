@@ -1,7 +1,7 @@
 //! `lumina render SCENE.toml|MESH -o OUT.png`.
 
 use super::{CliError, warn};
-use crate::pipeline::Frame;
+use crate::frame::Frame;
 use crate::raster::Rasterizer;
 use crate::scene::{Gamma, MAX_SAMPLES, MAX_SIZE, Scene, Shading, parse_scene};
 use crate::{Error, mesh, output};
@@ -262,15 +262,16 @@ fn median_stages(frames: &[crate::raster::tiled::Stages]) -> crate::raster::tile
 /// With `--timings`: the median of each of the fast path's stages.
 fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result<(), CliError> {
     // As a GL context keeps its framebuffer, frames after the first reuse it.
-    let mut fb = frame.draw_with(rasterizer)?;
+    let mut target = frame.target()?;
+    frame.draw_into(rasterizer, &mut target);
     let mut ms = Vec::with_capacity(n as usize);
     let mut stages = Vec::with_capacity(n as usize);
     for _ in 0..n {
         let t0 = Instant::now();
-        frame.draw_into(rasterizer, &mut fb);
-        std::hint::black_box(&fb);
+        frame.draw_into(rasterizer, &mut target);
+        std::hint::black_box(&target.framebuffer);
         ms.push(t0.elapsed().as_secs_f64() * 1000.0);
-        stages.push(fb.fast_path_stages());
+        stages.extend(target.stages());
     }
     ms.sort_by(f64::total_cmp);
     let median = if ms.len() % 2 == 1 { ms[ms.len() / 2] } else { (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0 };
@@ -283,7 +284,7 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result
         frame.triangles(),
         u64::from(w) * u64::from(h)
     );
-    if timings && rasterizer == Rasterizer::Tiled {
+    if timings && !stages.is_empty() {
         print_stages(median_stages(&stages));
     }
     Ok(())

@@ -46,6 +46,9 @@ impl Color {
     }
 }
 
+// SAFETY: `Color` is `repr(C)`: three f32 without padding.
+unsafe impl crate::wide::Plain for Color {}
+
 impl Add for Color {
     type Output = Color;
     fn add(self, o: Color) -> Color {

@@ -10,9 +10,9 @@ pub mod ramp;
 pub mod turntable;
 
 use crate::Error;
+use crate::frame::Frame;
 use crate::framebuffer::Image;
 use crate::mesh::Mesh;
-use crate::pipeline::Frame;
 use crate::scene::{Interpolation, Scene, Shading};
 use std::collections::HashMap;
 use std::path::PathBuf;

@@ -11,8 +11,30 @@
 
 use crate::framebuffer::Framebuffer;
 use crate::lighting::Color;
-use crate::pipeline::setup::SetupTriangle;
-use glam::Vec3;
+use crate::pipeline::geometry::ObjectGeometry;
+use crate::pipeline::setup::{self, SetupTriangle};
+use crate::pipeline::{clip, shader::FragmentShader};
+use crate::scene::Interpolation;
+use glam::{Vec3, Vec4};
+
+/// Clips, sets up, culls and rasterizes each triangle of one object, in
+/// order; `clip` holds its vertices' clip coordinates.
+pub fn draw_object(g: &ObjectGeometry, clip: &[Vec4], fb: &mut Framebuffer, mut shader: impl FragmentShader) {
+    let perspective = g.interpolation == Interpolation::Perspective;
+    let (w, h) = (fb.width, fb.height);
+    for (t, tri) in g.triangles.iter().enumerate() {
+        let v = tri.map(|i| clip[i as usize]);
+        clip::clip_triangle(v, !perspective, (w, h), |piece| {
+            let Some(s) = setup::setup(piece, w, h, perspective) else {
+                return;
+            };
+            if !g.cull.culls(s.front) {
+                shader.begin(t, s.front);
+                draw(&s, fb, |bary| shader.fragment(bary));
+            }
+        });
+    }
+}
 
 /// Rasterizes `tri` into `fb`: every covered sample that passes the depth
 /// test (less than what is stored) gets `shade(bary)`, with `bary` the

@@ -97,8 +97,8 @@ pub unsafe trait Plain: Copy {}
 unsafe impl Plain for f32 {}
 // SAFETY: an integer has no padding.
 unsafe impl Plain for u32 {}
-// SAFETY: `Color` is `repr(C)`: three f32 without padding.
-unsafe impl Plain for crate::lighting::Color {}
+// SAFETY: an array of plain values has no padding between them.
+unsafe impl<T: Plain, const N: usize> Plain for [T; N] {}
 
 /// Writes eight lanes, `new`, over `dst` with one whole store, never a
 /// masked one. A depth test stores the blend of its new lanes with the ones
@@ -238,14 +238,16 @@ pub fn vec3_columns(v: &[glam::Vec3]) -> [[f32; 8]; 3] {
     }
 }
 
-/// Writes eight pairs of colors from their six channels' columns (front
-/// red, green, blue, back red, green, blue): lane `i` of column `j` is
-/// word `j` of `out[i]`. Transposed in registers and stored as a 16-byte
+/// Writes eight pairs of colors (any 24-byte plain type of six f32, such
+/// as two RGB colors) from their six channels' columns (front red, green,
+/// blue, back red, green, blue): lane `i` of column `j` is word `j` of
+/// `out[i]`. Transposed in registers and stored as a 16-byte
 /// and an 8-byte row per pair, straight into `out`: built lane by lane,
 /// each color was put together from three vectors, and rows put together
 /// on the stack were read back before their pieces had landed.
 #[inline(always)]
-pub fn write_color_pairs(columns: [[f32; 8]; 6], out: &mut [std::mem::MaybeUninit<[crate::lighting::Color; 2]>]) {
+pub fn write_color_pairs<T: Plain>(columns: [[f32; 8]; 6], out: &mut [std::mem::MaybeUninit<T>]) {
+    const { assert!(size_of::<T>() == 24, "six 32-bit words") };
     assert!(out.len() >= 8, "eight pairs");
     let mut words = [[0u32; 8]; 6];
     for j in 0..6 {
@@ -271,8 +273,9 @@ pub fn write_color_pairs(columns: [[f32; 8]; 6], out: &mut [std::mem::MaybeUnini
     }
     #[cfg(not(target_arch = "x86_64"))]
     for i in 0..8 {
-        let w = |k: usize| f32::from_bits(if k < 4 { four[i][k] } else { two[i][k - 4] });
-        out[i].write([crate::lighting::Color::new(w(0), w(1), w(2)), crate::lighting::Color::new(w(3), w(4), w(5))]);
+        let words: [u32; 6] = std::array::from_fn(|k| if k < 4 { four[i][k] } else { two[i][k - 4] });
+        // SAFETY: `T` is 24 bytes of plain data, which six words fill.
+        out[i].write(unsafe { std::mem::transmute_copy::<[u32; 6], T>(&words) });
     }
 }
 
@@ -391,19 +394,18 @@ mod tests {
 
     #[test]
     fn color_pairs_are_written_from_their_columns() {
-        use crate::lighting::Color;
         let mut columns = [[0f32; 8]; 6];
         for (j, column) in columns.iter_mut().enumerate() {
             *column = std::array::from_fn(|i| (10 * i + j) as f32);
         }
         // One pair more than written, which must stay as it was.
-        let mut out = [std::mem::MaybeUninit::new([Color::new(-1.0, -1.0, -1.0); 2]); 9];
+        let mut out = [std::mem::MaybeUninit::new([[-1f32; 3]; 2]); 9];
         write_color_pairs(columns, &mut out[..8]);
         for (i, pair) in out.iter().enumerate() {
             // SAFETY: every pair was initialized above.
             let [front, back] = unsafe { pair.assume_init() };
             let want = if i < 8 { std::array::from_fn(|j| (10 * i + j) as f32) } else { [-1.0; 6] };
-            assert_eq!([front.r, front.g, front.b, back.r, back.g, back.b], want, "pair {i}");
+            assert_eq!([front, back].concat(), want, "pair {i}");
         }
     }
 

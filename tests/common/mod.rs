@@ -93,7 +93,7 @@ pub fn draw(dir: &std::path::Path) -> lumina::framebuffer::Framebuffer {
     for o in &scene.objects {
         meshes.insert(o.mesh.clone(), lumina::mesh::load(&o.mesh, &mut vec![]).unwrap());
     }
-    lumina::pipeline::Frame::new(&scene, &meshes).unwrap().draw().unwrap()
+    lumina::frame::Frame::new(&scene, &meshes).unwrap().draw().unwrap()
 }
 
 /// A PNG's width, height and RGB bytes (it must be 8-bit RGB, as lumina

@@ -8,7 +8,7 @@
 //!
 //! An ASCII body with one record per line (as writers lay it out) is read
 //! in parallel by [`lines`]; anything else, and every error, is
-//! read token by token here.
+//! read token by token by [`tokens`].
 //!
 //! Hand-written: the PLY crates either build a generic property map per
 //! element (several times slower on the 871k-triangle dragon) or do not

@@ -52,7 +52,6 @@ pub struct Workspace {
     slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
     vertices: Vec<VertexBuffers>,
-    pub stages: Stages,
 }
 
 /// The last frame's stages. Rasterization and shading run per tile on all
@@ -81,21 +80,15 @@ pub(crate) struct ObjectVertices<'a> {
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
-/// triangle covers get `background` and depth 1), so `fb` need not be
-/// cleared.
-pub fn draw(
-    objects: &[ObjectGeometry],
-    env: &Environment,
-    clip_from_world: Mat4,
-    background: Color,
-    fb: &mut Framebuffer,
-) {
+/// triangle covers get the background and depth 1), so `fb` need not be
+/// cleared. `workspace` keeps the bins and vertex buffers for the next
+/// frame. Returns the stages' times.
+pub fn draw(scene: &SceneRef, workspace: &mut Workspace, fb: &mut Framebuffer) -> Stages {
     let (w, h) = (fb.width, fb.height);
     let band_samples = TILE * w as usize;
     let bands = fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples));
     let out = bands.map(|(color, depth)| shade::Out::Planes { color, depth });
-    let scene = SceneRef { objects, env, clip_from_world, background };
-    fb.workspace.0.stages = draw_bands(&scene, (w, h), &mut fb.workspace.0, out);
+    draw_bands(scene, (w, h), workspace, out)
 }
 
 /// Draws every object straight into `image` (one sample per pixel, every
@@ -103,27 +96,21 @@ pub fn draw(
 /// resolve would ([`Framebuffer::resolve`] with one sample, byte for byte),
 /// so a one-frame render needs no f32 framebuffer, no depth plane written
 /// out, and no resolve pass. Returns the stages' times.
-pub fn draw_image(
-    objects: &[ObjectGeometry],
-    env: &Environment,
-    clip_from_world: Mat4,
-    background: Color,
-    image: &mut Image,
-    encoder: Encoder,
-) -> Stages {
+pub fn draw_image(scene: &SceneRef, image: &mut Image, encoder: Encoder) -> Stages {
     let (w, h) = (image.width, image.height);
     let mut workspace = Workspace::default();
     let out = image.rgb.par_chunks_mut(TILE * w as usize * 3).map(|rgb| shade::Out::Bytes { rgb, encoder });
-    let scene = SceneRef { objects, env, clip_from_world, background };
-    draw_bands(&scene, (w, h), &mut workspace, out)
+    draw_bands(scene, (w, h), &mut workspace, out)
 }
 
-/// What a frame draws.
-struct SceneRef<'a> {
-    objects: &'a [ObjectGeometry],
-    env: &'a Environment,
-    clip_from_world: Mat4,
-    background: Color,
+/// What a frame draws: the objects in world space, the lights, the camera's
+/// clip transform, and the background of the samples no triangle covers.
+#[derive(Clone, Copy)]
+pub struct SceneRef<'a> {
+    pub objects: &'a [ObjectGeometry],
+    pub env: &'a Environment,
+    pub clip_from_world: Mat4,
+    pub background: Color,
 }
 
 /// The stages of a frame into `out`, one band of tile rows per item.

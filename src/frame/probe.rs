@@ -3,9 +3,9 @@
 //! the same coverage rule and depth test, at one sample only.
 
 use super::Frame;
-use super::clip::clip_triangle;
-use super::setup::setup;
-use super::vertex;
+use crate::pipeline::clip::clip_triangle;
+use crate::pipeline::setup::setup;
+use crate::pipeline::vertex;
 use crate::scene::Interpolation;
 use glam::Vec3;
 

@@ -1,0 +1,291 @@
+//! A frame: the scene placed and the camera resolved, drawn through the
+//! pipeline's stages ([`crate::pipeline`]) by a rasterizer
+//! ([`crate::raster`]) into a framebuffer, and resolved to an image.
+//!
+//! This is the top of the renderer: it knows every stage, and no stage
+//! knows it. Objects and their triangles are drawn in file order, so depth
+//! ties go to the first drawn.
+
+mod probe;
+
+pub use probe::Probe;
+
+use crate::Error;
+use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
+use crate::lighting::{Color, Environment, Light, Viewer};
+use crate::mesh::Mesh;
+use crate::pipeline::geometry::ObjectGeometry;
+use crate::pipeline::shader::{Flat, Gouraud, Phong};
+use crate::pipeline::{geometry, vertex};
+use crate::raster::tiled::{self, Stages};
+use crate::raster::{Rasterizer, reference};
+use crate::scene::{Camera, ImageSettings, Scene, Shading};
+use glam::{DMat4, DVec3, Mat4};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// A scene ready to draw: geometry in world space, the camera resolved, the
+/// lights and light model gathered. Drawing it again draws the same frame.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub objects: Vec<ObjectGeometry>,
+    pub camera: Camera,
+    pub env: Environment,
+    pub image: ImageSettings,
+    /// Where the f32 positions of `objects` and `env` are measured from.
+    pub origin: DVec3,
+    /// Clip coordinates from positions relative to `origin`.
+    clip_from_world: Mat4,
+}
+
+impl Frame {
+    /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
+    pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
+        // The vertex normals (on all the workers, each sum added up in
+        // triangle order) and the bounds, side by side.
+        let (normals, bounds): (Vec<_>, Vec<_>) = rayon::join(
+            || scene.objects.iter().map(|o| geometry::face_normals(&meshes[&o.mesh], scene)).collect(),
+            || scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect(),
+        );
+        let lo = bounds.iter().fold(DVec3::INFINITY, |a, b| a.min(b.0));
+        let hi = bounds.iter().fold(DVec3::NEG_INFINITY, |a, b| a.max(b.1));
+        let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
+        let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
+        // Everything the f32 stages see is relative to the scene's centre.
+        let origin = if ((lo + hi) / 2.0).is_finite() { (lo + hi) / 2.0 } else { DVec3::ZERO };
+        let objects: Vec<ObjectGeometry> = scene
+            .objects
+            .iter()
+            .zip(bounds.into_iter().zip(normals))
+            .map(|(o, (bounds, computed_normals))| {
+                let early = geometry::Early { bounds, computed_normals };
+                ObjectGeometry::placed(o, &meshes[&o.mesh], scene, origin, early)
+            })
+            .collect();
+        let lights = if scene.lights.is_empty() {
+            vec![Light::headlight(camera.forward.as_vec3())]
+        } else {
+            scene.lights.iter().map(|l| l.placed(origin)).collect()
+        };
+        let viewer = if scene.lighting.local_viewer {
+            Viewer::Local { eye: (camera.eye - origin).as_vec3() }
+        } else {
+            Viewer::Infinite { toward_viewer: (-camera.forward).as_vec3() }
+        };
+        Ok(Frame {
+            objects,
+            clip_from_world: (camera.clip_from_world() * DMat4::from_translation(origin)).as_mat4(),
+            origin,
+            camera,
+            env: Environment { model: scene.lighting, lights, viewer },
+            image: scene.image,
+        })
+    }
+
+    pub fn triangles(&self) -> usize {
+        self.objects.iter().map(|o| o.triangles.len()).sum()
+    }
+
+    /// The size of the sample grid: the image times the supersampling.
+    pub fn sample_grid(&self) -> (u32, u32) {
+        (self.image.width * self.image.samples, self.image.height * self.image.samples)
+    }
+
+    /// Bytes of a framebuffer of the frame's sample grid
+    /// ([`Frame::draw_with`]; what `lumina render --bench` draws into).
+    pub fn framebuffer_bytes(&self) -> u64 {
+        let (w, h) = self.sample_grid();
+        u64::from(w) * u64::from(h) * BYTES_PER_SAMPLE
+    }
+
+    /// Bytes of the buffers [`Frame::render_timed`] allocates with
+    /// `rasterizer`: the 8-bit image, and a framebuffer unless the fast
+    /// rasterizer writes a one-sample image itself (a 16384×16384 image
+    /// needs 0.75 GiB then, not 4.75).
+    pub fn render_bytes(&self, rasterizer: Rasterizer) -> u64 {
+        let image = u64::from(self.image.width) * u64::from(self.image.height) * 3;
+        let writes_image = rasterizer == Rasterizer::Tiled && self.image.samples == 1;
+        image + if writes_image { 0 } else { self.framebuffer_bytes() }
+    }
+
+    /// Checks that `need` bytes of buffers ([`Frame::render_bytes`],
+    /// [`Frame::framebuffer_bytes`]) fit in `available` bytes.
+    pub fn check_memory(&self, need: u64, available: u64) -> Result<(), Error> {
+        if need > available {
+            return Err(Error::Memory(format!(
+                "a {}×{} image with samples = {} needs {:.1} GiB of buffers, more than the {:.1} GiB available",
+                self.image.width,
+                self.image.height,
+                self.image.samples,
+                need as f64 / f64::from(1 << 30),
+                available as f64 / f64::from(1 << 30)
+            )));
+        }
+        Ok(())
+    }
+
+    /// Draws every object into a new framebuffer with the fast rasterizer.
+    pub fn draw(&self) -> Result<Framebuffer, Error> {
+        self.draw_with(Rasterizer::Tiled)
+    }
+
+    /// Draws every object into a new framebuffer with the given rasterizer.
+    pub fn draw_with(&self, rasterizer: Rasterizer) -> Result<Framebuffer, Error> {
+        let mut target = self.target()?;
+        self.draw_into(rasterizer, &mut target);
+        Ok(target.framebuffer)
+    }
+
+    /// A target of the frame's sample grid, to draw into again and again.
+    pub fn target(&self) -> Result<Target, Error> {
+        let (w, h) = self.sample_grid();
+        Target::new(w, h, self.image.background)
+    }
+
+    /// Draws the frame into `target` (of the frame's sample grid), whatever
+    /// it held: a renderer that draws many frames keeps one target.
+    pub fn draw_into(&self, rasterizer: Rasterizer, target: &mut Target) {
+        let fb = &mut target.framebuffer;
+        assert_eq!((fb.width, fb.height), self.sample_grid(), "framebuffer of another size");
+        match rasterizer {
+            Rasterizer::Reference => {
+                fb.clear(self.image.background);
+                self.draw_reference(fb);
+                target.stages = None;
+            }
+            // The tiled rasterizer writes every sample, so it needs no clear.
+            Rasterizer::Tiled => {
+                let scene = self.tiled_scene();
+                target.stages = Some(tiled::draw(&scene, &mut target.workspace, fb));
+            }
+        }
+    }
+
+    /// What the fast rasterizer reads of the frame.
+    fn tiled_scene(&self) -> tiled::SceneRef<'_> {
+        tiled::SceneRef {
+            objects: &self.objects,
+            env: &self.env,
+            clip_from_world: self.clip_from_world,
+            background: self.image.background,
+        }
+    }
+
+    /// The reference path: each object, each triangle, in order.
+    fn draw_reference(&self, fb: &mut Framebuffer) {
+        for g in &self.objects {
+            let clip = vertex::clip_positions(g, self.clip_from_world);
+            match g.shading {
+                Shading::Flat => reference::draw_object(
+                    g,
+                    &clip,
+                    fb,
+                    Flat { geometry: g, env: &self.env, color: Default::default() },
+                ),
+                Shading::Gouraud => {
+                    let colors = vertex::gouraud_colors(g, &self.env);
+                    let shader = Gouraud { geometry: g, colors: &colors, corners: Default::default(), side: 0 };
+                    reference::draw_object(g, &clip, fb, shader);
+                }
+                Shading::Phong => {
+                    let shader = Phong { geometry: g, env: &self.env, corners: [0; 3], material: 0, front: true };
+                    reference::draw_object(g, &clip, fb, shader);
+                }
+            }
+        }
+    }
+
+    /// Draws (with the fast rasterizer) and resolves the frame to an 8-bit
+    /// image.
+    pub fn render(&self) -> Result<Image, Error> {
+        self.render_with(Rasterizer::Tiled)
+    }
+
+    /// Draws with `rasterizer` and resolves the frame to an 8-bit image.
+    pub fn render_with(&self, rasterizer: Rasterizer) -> Result<Image, Error> {
+        Ok(self.render_timed(rasterizer)?.0)
+    }
+
+    /// The 8-bit image, and for the fast rasterizer how long its stages
+    /// took. Without supersampling the fast rasterizer writes the image
+    /// itself (the same bytes as drawing into a framebuffer and resolving
+    /// it; a test checks it); otherwise, and with the reference rasterizer,
+    /// the frame is drawn into a framebuffer and resolved.
+    pub fn render_timed(&self, rasterizer: Rasterizer) -> Result<(Image, Option<Stages>), Error> {
+        let ImageSettings { width, height, samples, gamma, .. } = self.image;
+        if rasterizer == Rasterizer::Tiled && samples == 1 {
+            let n = width as usize * height as usize * 3;
+            let mut rgb = Vec::new();
+            rgb.try_reserve_exact(n).map_err(|_| Error::Memory(format!("cannot allocate a {width}×{height} image")))?;
+            rgb.resize(n, 0);
+            let mut image = Image { width, height, rgb };
+            let stages = tiled::draw_image(&self.tiled_scene(), &mut image, Encoder::new(gamma));
+            return Ok((image, Some(stages)));
+        }
+        let mut target = self.target()?;
+        self.draw_into(rasterizer, &mut target);
+        Ok((target.framebuffer.resolve(samples, gamma), target.stages))
+    }
+}
+
+/// A framebuffer that frames are drawn into one after another, with the
+/// memory the fast rasterizer keeps between them (its bins and the vertex
+/// stage's output: fresh pages cost more than the work written into them,
+/// as a GL context keeps its scene bins).
+pub struct Target {
+    /// The samples the last frame drew.
+    pub framebuffer: Framebuffer,
+    workspace: tiled::Workspace,
+    stages: Option<Stages>,
+}
+
+impl Target {
+    /// A cleared target of `width × height` samples, or an error if its
+    /// memory cannot be had.
+    pub fn new(width: u32, height: u32, background: Color) -> Result<Target, Error> {
+        let framebuffer = Framebuffer::new(width, height, background).map_err(Error::Memory)?;
+        Ok(Target { framebuffer, workspace: tiled::Workspace::default(), stages: None })
+    }
+
+    /// How long the fast rasterizer's stages took in the last frame drawn
+    /// here (`None` before the first, or after the reference rasterizer).
+    pub fn stages(&self) -> Option<Stages> {
+        self.stages
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::NO_MATERIAL;
+    use std::path::Path;
+
+    fn frame(width: u32, height: u32, samples: u32) -> Frame {
+        let path = Path::new("t.obj");
+        let mut scene = Scene::for_mesh(path);
+        (scene.image.width, scene.image.height, scene.image.samples) = (width, height, samples);
+        let mesh = Mesh {
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+            triangles: vec![[0, 1, 2]],
+            triangle_materials: vec![NO_MATERIAL],
+            ..Mesh::default()
+        };
+        Frame::new(&scene, &HashMap::from([(path.to_path_buf(), mesh)])).unwrap()
+    }
+
+    /// A one-sample image from the fast rasterizer needs no framebuffer;
+    /// the reference rasterizer, supersampling and `--bench` do.
+    #[test]
+    fn render_bytes_count_the_framebuffer_only_where_one_is_drawn() {
+        let one = frame(16384, 16384, 1);
+        let (image, fb) = (16384 * 16384 * 3, 16384 * 16384 * BYTES_PER_SAMPLE);
+        assert_eq!(one.framebuffer_bytes(), fb);
+        assert_eq!(one.render_bytes(Rasterizer::Tiled), image);
+        assert_eq!(one.render_bytes(Rasterizer::Reference), image + fb);
+        let four = frame(100, 50, 2);
+        assert_eq!(four.render_bytes(Rasterizer::Tiled), 100 * 50 * 3 + 200 * 100 * BYTES_PER_SAMPLE);
+        let e = one.check_memory(image + fb, image + fb - 1).unwrap_err();
+        assert!(e.to_string().contains("a 16384×16384 image with samples = 1 needs 4.8 GiB of buffers"), "{e}");
+        assert!(one.check_memory(image, image).is_ok());
+    }
+}
