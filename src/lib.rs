@@ -2,25 +2,74 @@
 //! equation, and flat, Gouraud and Phong shading of triangle meshes, on the
 //! CPU, exactly to the equations.
 //!
-//! The color library ([`color`]) stands on its own. The renderer follows
-//! the data flow of [`pipeline`]: a [`scene`] and its [`mesh`]es become a
-//! [`frame::Frame`], which is drawn by a [`raster`]izer into a
-//! [`framebuffer`], resolved to an image and written by [`output`].
+//! A [`Scene`] says what to draw (objects naming their [`Mesh`]es, lights,
+//! a camera, the image); a [`Frame`] is that scene placed in the world,
+//! ready to draw any number of times; drawing it gives a [`Framebuffer`] of
+//! linear samples, resolved to an 8-bit [`Image`]:
+//!
+//! ```
+//! use lumina::glam::DVec3;
+//! use lumina::scene::{Scene, SceneLight};
+//!
+//! let mut scene = Scene::for_mesh("examples/bunny.obj");
+//! scene.camera.position = Some(DVec3::new(-0.1, 0.2, 0.35));
+//! scene.lights.push(SceneLight::directional(DVec3::new(-1.0, -1.0, -1.0)).unwrap());
+//! let meshes = scene.load_meshes(&mut Vec::new())?;
+//! let image = lumina::Frame::new(&scene, &meshes)?.render()?;
+//! assert_eq!((image.width, image.height), (640, 480));
+//! let path = std::env::temp_dir().join("lumina-doc-bunny.png");
+//! lumina::output::write_png(&path, &image)?;
+//! # Ok::<(), lumina::Error>(())
+//! ```
+//!
+//! The parts, in the order data flows through them:
+//!
+//! - [`scene`]: the scene file (TOML), validated, with every error naming
+//!   the file, line and key; [`mesh`]: OBJ/MTL, PLY and STL files.
+//! - [`lighting`]: the lighting equation ([`lighting::shade`]), its lights
+//!   and materials.
+//! - [`frame`]: the scene placed and drawn by a [`Rasterizer`]: the
+//!   lecture's scanline algorithm ([`Rasterizer::Reference`]), or the fast
+//!   tiled path, which gives the same coverage and depth, bit for bit.
+//! - [`framebuffer`]: samples, resolved to an image; [`output`]: PNG files.
+//! - [`pictures`]: the images that explain: shading models side by side,
+//!   profiles, ramps, turntables.
+//! - [`color`] stands apart: the color models (RGB, CMY, YIQ, HSV, HLS and
+//!   the CIE-based ones) and interpolation in each.
 
-pub mod cli;
+#![warn(missing_docs)]
+
 pub mod color;
 pub mod frame;
 pub mod framebuffer;
-pub mod fuzzing;
 pub mod lighting;
 pub mod mesh;
 pub mod output;
-mod pages;
 pub mod pictures;
-pub mod pipeline;
 pub mod raster;
 pub mod scene;
+
+// The stages, the SIMD lanes, the command line and the fuzz targets'
+// bodies: public for the binary, the benches, the integration tests and
+// the fuzz crate, not part of the library's API.
+#[doc(hidden)]
+pub mod cli;
+#[doc(hidden)]
+pub mod fuzzing;
+#[doc(hidden)]
+pub mod pipeline;
+#[doc(hidden)]
 pub mod wide;
+
+mod pages;
+
+pub use glam;
+
+pub use frame::{Frame, Target};
+pub use framebuffer::{Framebuffer, Image};
+pub use mesh::Mesh;
+pub use raster::Rasterizer;
+pub use scene::Scene;
 
 #[cfg(test)]
 mod test_rng;

@@ -3,11 +3,12 @@
 use super::render::{available_memory, load_meshes, load_scene, parse_size};
 use super::{CliError, warn};
 use crate::frame::Frame;
+use crate::mesh::Meshes;
 use crate::output;
+use crate::pictures::Variant;
 use crate::pictures::compare::{Region, comparison_sheet};
 use crate::pictures::profile::profile;
 use crate::pictures::turntable::{Axis, orbit};
-use crate::pictures::{Meshes, Variant};
 use crate::raster::Rasterizer;
 use crate::scene::{Interpolation, Scene, Shading};
 use clap::{Args, ValueEnum};

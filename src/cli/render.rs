@@ -2,11 +2,11 @@
 
 use super::{CliError, warn};
 use crate::frame::Frame;
+use crate::mesh::{self, Meshes};
 use crate::raster::Rasterizer;
 use crate::scene::{Gamma, MAX_SAMPLES, MAX_SIZE, Scene, Shading, parse_scene};
-use crate::{Error, mesh, output};
+use crate::{Error, output};
 use clap::{Args, ValueEnum};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -212,18 +212,11 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
     }
 }
 
-/// Each mesh file once, however many objects use it.
-pub(super) fn load_meshes(scene: &Scene) -> Result<HashMap<PathBuf, mesh::Mesh>, CliError> {
-    let mut meshes = HashMap::new();
-    for object in &scene.objects {
-        if meshes.contains_key(&object.mesh) {
-            continue;
-        }
-        let mut warnings = Vec::new();
-        let m = mesh::load(&object.mesh, &mut warnings).map_err(Error::from)?;
-        warnings.iter().for_each(warn);
-        meshes.insert(object.mesh.clone(), m);
-    }
+/// Each mesh file once, however many objects use it; warnings printed.
+pub(super) fn load_meshes(scene: &Scene) -> Result<Meshes, CliError> {
+    let mut warnings = Vec::new();
+    let meshes = scene.load_meshes(&mut warnings).map_err(Error::from)?;
+    warnings.iter().for_each(warn);
     Ok(meshes)
 }
 

@@ -13,7 +13,7 @@ pub use probe::Probe;
 use crate::Error;
 use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
 use crate::lighting::{Color, Environment, Light, Viewer};
-use crate::mesh::Mesh;
+use crate::mesh::Meshes;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::shader::{Flat, Gouraud, Phong};
 use crate::pipeline::{geometry, vertex};
@@ -21,14 +21,13 @@ use crate::raster::tiled::{self, Stages};
 use crate::raster::{Rasterizer, reference};
 use crate::scene::{Camera, ImageSettings, Scene, Shading};
 use glam::{DMat4, DVec3, Mat4};
-use std::collections::HashMap;
-use std::path::PathBuf;
 
 /// A scene ready to draw: geometry in world space, the camera resolved, the
 /// lights and light model gathered. Drawing it again draws the same frame.
 #[derive(Clone, Debug)]
 pub struct Frame {
-    pub objects: Vec<ObjectGeometry>,
+    /// The objects' geometry in world space (relative to `origin`).
+    pub(crate) objects: Vec<ObjectGeometry>,
     pub camera: Camera,
     pub env: Environment,
     pub image: ImageSettings,
@@ -40,7 +39,7 @@ pub struct Frame {
 
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
-    pub fn new(scene: &Scene, meshes: &HashMap<PathBuf, Mesh>) -> Result<Frame, Error> {
+    pub fn new(scene: &Scene, meshes: &Meshes) -> Result<Frame, Error> {
         // The vertex normals (on all the workers, each sum added up in
         // triangle order) and the bounds, side by side.
         let (normals, bounds): (Vec<_>, Vec<_>) = rayon::join(
@@ -257,7 +256,8 @@ impl Target {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::NO_MATERIAL;
+    use crate::mesh::{Mesh, NO_MATERIAL};
+    use std::collections::HashMap;
     use std::path::Path;
 
     fn frame(width: u32, height: u32, samples: u32) -> Frame {

@@ -15,6 +15,7 @@ pub use color::Color;
 pub use equation::{Environment, Explain, Viewer, shade, shade_explained};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
 pub use material::{Material, MaterialPatch};
+#[doc(hidden)]
 pub use wide::{
     ColorS, ColorX8, MaterialLanes, MaterialS, MaterialX8, OneMaterial, shade_both_sides, shade_lanes, shade_x8,
 };

@@ -30,6 +30,10 @@ pub const NO_NORMAL: u32 = u32::MAX;
 /// Marks a triangle that uses the default material.
 pub const NO_MATERIAL: u32 = u32::MAX;
 
+/// The meshes a scene's objects name, by the name (a file's path, or any
+/// name given to a mesh built in memory).
+pub type Meshes = std::collections::HashMap<std::path::PathBuf, Mesh>;
+
 /// A triangle mesh as read from a file.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {

@@ -2,8 +2,9 @@
 //! interpolation), with an optional magnified inset of one region.
 
 use super::canvas::{BLACK, Canvas, Rgb8, WHITE, magnify, text_width};
-use super::{Meshes, Variant, render_variant};
+use super::{Variant, render_variant};
 use crate::Error;
+use crate::mesh::Meshes;
 use crate::scene::Scene;
 
 const GAP: i64 = 8;

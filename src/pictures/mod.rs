@@ -12,13 +12,8 @@ pub mod turntable;
 use crate::Error;
 use crate::frame::Frame;
 use crate::framebuffer::Image;
-use crate::mesh::Mesh;
+use crate::mesh::Meshes;
 use crate::scene::{Interpolation, Scene, Shading};
-use std::collections::HashMap;
-use std::path::PathBuf;
-
-/// The meshes of a scene, by path.
-pub type Meshes = HashMap<PathBuf, Mesh>;
 
 /// One way of shading a scene: every object with this model (and, if
 /// given, this interpolation).

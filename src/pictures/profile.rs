@@ -4,9 +4,10 @@
 //! Phong's smooth curve.
 
 use super::canvas::{Canvas, GREY, Rgb8, WHITE, text_width};
-use super::{Meshes, Variant, luminance, render_variant};
+use super::{Variant, luminance, render_variant};
 use crate::Error;
 use crate::framebuffer::Image;
+use crate::mesh::Meshes;
 use crate::scene::Scene;
 use base64::Engine;
 use std::fmt::Write;

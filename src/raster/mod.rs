@@ -1,8 +1,12 @@
 //! Rasterization: which pixel centres a set-up triangle covers, the depth
 //! test, and the interpolation of what the fragment shader reads.
 
+#[doc(hidden)]
 pub mod reference;
+#[doc(hidden)]
 pub mod tiled;
+
+pub use tiled::Stages;
 
 /// Which rasterizer draws a frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -13,7 +13,7 @@ pub use error::SceneError;
 pub use validate::parse_scene;
 
 use crate::lighting::{Color, Light, LightingModel, MaterialPatch};
-use crate::mesh::NormalWeighting;
+use crate::mesh::{MeshError, Meshes, NormalWeighting};
 use glam::{DMat4, DVec3};
 use std::path::{Path, PathBuf};
 
@@ -173,6 +173,22 @@ pub struct SceneLight {
 }
 
 impl SceneLight {
+    /// A directional light travelling along `direction` (normalized here),
+    /// with a `[[light]]`'s default colors: diffuse and specular white, no
+    /// ambient. `None` if `direction` is zero or not finite.
+    pub fn directional(direction: DVec3) -> Option<SceneLight> {
+        let d = direction.try_normalize()?;
+        Some(SceneLight { light: Light::headlight(d.as_vec3()), position: None })
+    }
+
+    /// A point light at `position`, with a `[[light]]`'s defaults: no
+    /// attenuation, diffuse and specular white, no ambient.
+    pub fn point(position: DVec3) -> SceneLight {
+        let mut light = Light::headlight(glam::Vec3::Z);
+        light.kind = crate::lighting::LightKind::Point { position: position.as_vec3() };
+        SceneLight { light, position: Some(position) }
+    }
+
     /// The light with its position measured from `origin`.
     pub fn placed(&self, origin: DVec3) -> Light {
         let mut light = self.light;
@@ -204,7 +220,8 @@ pub struct Object {
 impl Scene {
     /// The scene of a bare mesh file: every default, the auto camera and
     /// the headlight.
-    pub fn for_mesh(mesh: &Path) -> Scene {
+    pub fn for_mesh(mesh: impl AsRef<Path>) -> Scene {
+        let mesh = mesh.as_ref();
         Scene {
             path: mesh.to_path_buf(),
             image: ImageSettings::default(),
@@ -223,5 +240,18 @@ impl Scene {
             }],
             warnings: vec![],
         }
+    }
+
+    /// Loads each mesh file the objects name, once however many objects
+    /// use it. Problems that do not stop the load (an undefined `usemtl`)
+    /// are pushed onto `warnings`.
+    pub fn load_meshes(&self, warnings: &mut Vec<String>) -> Result<Meshes, MeshError> {
+        let mut meshes = Meshes::new();
+        for object in &self.objects {
+            if !meshes.contains_key(&object.mesh) {
+                meshes.insert(object.mesh.clone(), crate::mesh::load(&object.mesh, warnings)?);
+            }
+        }
+        Ok(meshes)
     }
 }
