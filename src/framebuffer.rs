@@ -23,8 +23,12 @@ pub type Samples<T> = AVec<T, ConstAlign<64>>;
 /// Color and depth per sample, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Framebuffer {
+    /// Samples per row; for a frame, the image's width times `samples`.
     pub width: u32,
+    /// Rows of samples; for a frame, the image's height times `samples`.
     pub height: u32,
+    /// Linear color per sample, row-major, `width × height` of them; not
+    /// clamped (the resolve clamps).
     pub color: Samples<Color>,
     /// Window depth, cleared to 1 (the far plane); a fragment is kept when
     /// its depth is less than what is stored.
@@ -34,8 +38,12 @@ pub struct Framebuffer {
 /// An 8-bit RGB image, rows top to bottom.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Image {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows of pixels.
     pub height: u32,
+    /// `width × height × 3` bytes: R, G, B per pixel, row-major, encoded as
+    /// the scene's gamma says.
     pub rgb: Vec<u8>,
 }
 

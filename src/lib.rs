@@ -77,8 +77,10 @@ mod test_rng;
 /// Everything that can stop a render, with a message that says where and why.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
+    /// The scene file is invalid.
     #[error(transparent)]
     Scene(#[from] scene::SceneError),
+    /// A mesh file cannot be read or used.
     #[error(transparent)]
     Mesh(#[from] mesh::MeshError),
     /// The image's buffers do not fit.

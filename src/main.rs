@@ -14,7 +14,7 @@ fn main() -> ExitCode {
 /// the heap, where freed blocks are reused: the dragon's 62k page faults
 /// become 44–50k and its first frame is drawn ~8 ms sooner, for the same peak
 /// memory. (Also keeping the heap's freed top, `M_TRIM_THRESHOLD`: 41k,
-/// but 188 MB at the peak against 158; see docs/performance-history.md.)
+/// but 188 MB at the peak against 158.)
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn reuse_freed_memory() {
     // SAFETY: `mallopt` only sets a threshold of glibc's allocator; called

@@ -25,8 +25,11 @@ pub fn srgb_encode(c: f64) -> f64 {
 /// Linear-light sRGB (CSS `srgb-linear`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearRgb {
+    /// Red, linear light; 0..1 inside the gamut.
     pub r: f64,
+    /// Green, linear light; 0..1 inside the gamut.
     pub g: f64,
+    /// Blue, linear light; 0..1 inside the gamut.
     pub b: f64,
 }
 
@@ -46,8 +49,11 @@ impl From<LinearRgb> for Rgb {
 /// CIE 1931 XYZ relative to the D65 white (CSS `xyz-d65`), Y = 1 for white.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Xyz {
+    /// X tristimulus value (0.9505 for white).
     pub x: f64,
+    /// Luminance: 0 for black, 1 for white.
     pub y: f64,
+    /// Z tristimulus value (1.0891 for white).
     pub z: f64,
 }
 
@@ -79,8 +85,11 @@ impl From<Xyz> for LinearRgb {
 /// unbounded.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lab {
+    /// Lightness: 0 for black, 100 for white.
     pub l: f64,
+    /// Green (negative) to red (positive).
     pub a: f64,
+    /// Blue (negative) to yellow (positive).
     pub b: f64,
 }
 

@@ -5,8 +5,11 @@ use super::Rgb;
 /// Cyan, magenta, yellow: `[C M Y] = [1 1 1] - [R G B]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cmy {
+    /// Cyan, `1 - r`; 0..1 inside the gamut.
     pub c: f64,
+    /// Magenta, `1 - g`; 0..1 inside the gamut.
     pub m: f64,
+    /// Yellow, `1 - b`; 0..1 inside the gamut.
     pub y: f64,
 }
 

@@ -9,8 +9,12 @@ use super::hue::{hexcone_hue, wrap_degrees};
 /// Achromatic colors get H = 0 and S = 0, as in CPython's `colorsys`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hls {
+    /// Hue in degrees: `0..360` when converted from [`Rgb`]; any other value
+    /// is wrapped on the way back.
     pub h: f64,
+    /// Lightness in `0..1`: black at 0, white at 1, the pure colors at 0.5.
     pub l: f64,
+    /// Saturation in `0..1`; 0 for greys.
     pub s: f64,
 }
 

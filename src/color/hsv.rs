@@ -9,8 +9,12 @@ use super::hue::{hexcone_hue, wrap_degrees};
 /// Achromatic colors (r = g = b) get H = 0, as in CPython's `colorsys`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hsv {
+    /// Hue in degrees: `0..360` when converted from [`Rgb`]; any other value
+    /// is wrapped on the way back.
     pub h: f64,
+    /// Saturation in `0..1`, `(max - min) / max`; 0 for greys.
     pub s: f64,
+    /// Value in `0..1`: the largest RGB component.
     pub v: f64,
 }
 

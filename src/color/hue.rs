@@ -50,9 +50,12 @@ pub enum HueMethod {
 }
 
 impl HueMethod {
+    /// Every method, in the order CSS Color 4 lists them.
     pub const ALL: [HueMethod; 4] =
         [HueMethod::Shorter, HueMethod::Longer, HueMethod::Increasing, HueMethod::Decreasing];
 
+    /// The method's keyword in CSS and on the command line: `shorter`,
+    /// `longer`, `increasing` or `decreasing`. [`str::parse`] reads it back.
     pub fn name(self) -> &'static str {
         match self {
             HueMethod::Shorter => "shorter",

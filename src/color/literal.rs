@@ -5,31 +5,58 @@ use super::{Model, RangeError, Rgb};
 /// A parsed, range-checked color literal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ColorLiteral {
+    /// The model the coordinates are in; [`Model::Rgb`] for a hex literal.
     pub model: Model,
+    /// The three components in the model's order ([`Model::components`]),
+    /// within its ranges ([`Model::check`]).
     pub coords: [f64; 3],
 }
 
 impl ColorLiteral {
+    /// The color as a device color ([`Model::to_rgb`]), not clamped.
     #[must_use]
     pub fn to_rgb(self) -> Rgb {
         self.model.to_rgb(self.coords)
     }
 }
 
+/// Why [`parse_literal`] rejected a literal.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LiteralError {
+    /// Neither `#…` nor `MODEL:…` (no `:` in it); holds the literal as given.
     #[error("malformed color literal '{0}' (expected MODEL:a,b,c or #rrggbb)")]
     Malformed(String),
+    /// A `#` not followed by exactly 3 or 6 hex digits; holds the literal as
+    /// given.
     #[error("malformed hex color '{0}' (expected #rgb or #rrggbb)")]
     Hex(String),
+    /// An unknown model name; holds the message, which lists the known ones.
     #[error("{0}")]
     Model(String),
+    /// A component that does not parse as a number.
     #[error("color literal '{text}': '{word}' is not a number")]
-    NotANumber { text: String, word: String },
+    NotANumber {
+        /// The literal as given.
+        text: String,
+        /// The component that is not a number, trimmed.
+        word: String,
+    },
+    /// Not exactly three comma-separated components.
     #[error("color literal '{text}' has {count} components, expected 3")]
-    Count { text: String, count: usize },
+    Count {
+        /// The literal as given.
+        text: String,
+        /// How many components there were.
+        count: usize,
+    },
+    /// A component outside its model's range, or not finite.
     #[error("color literal '{text}': {source}")]
-    Range { text: String, source: RangeError },
+    Range {
+        /// The literal as given.
+        text: String,
+        /// Which component is out of range, and why.
+        source: RangeError,
+    },
 }
 
 /// Parses one color of `lumina color convert`'s input: three numbers

@@ -13,15 +13,25 @@ pub const ACHROMATIC_THRESHOLD: f64 = 1e-6;
 /// A color model, as named on the command line and in color literals.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Model {
+    /// sRGB-encoded device values ([`Rgb`]), `rgb`.
     Rgb,
+    /// Subtractive primaries ([`Cmy`]), `cmy`.
     Cmy,
+    /// NTSC luminance and chroma ([`Yiq`]), `yiq`.
     Yiq,
+    /// The hexcone ([`Hsv`]), `hsv`.
     Hsv,
+    /// The double hexcone ([`Hls`]), `hls`.
     Hls,
+    /// Linear-light sRGB ([`LinearRgb`]), `linear`.
     Linear,
+    /// CIE XYZ relative to D65 ([`Xyz`]), `xyz`.
     Xyz,
+    /// CIELAB relative to D65 ([`Lab`]), `lab`.
     Lab,
+    /// Ottosson's perceptual space ([`Oklab`]), `oklab`.
     Oklab,
+    /// OKLab in polar form ([`Oklch`]), `oklch`.
     Oklch,
 }
 
@@ -29,13 +39,18 @@ pub enum Model {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{model} component {component} = {value} is {reason}")]
 pub struct RangeError {
+    /// The model whose range was checked.
     pub model: Model,
+    /// The component's name, as [`Model::components`] gives it.
     pub component: &'static str,
+    /// The value rejected.
     pub value: f64,
+    /// Why: `not a finite number` or `outside 0..1`.
     pub reason: &'static str,
 }
 
 impl Model {
+    /// Every model, in the order messages list them.
     pub const ALL: [Model; 10] = [
         Model::Rgb,
         Model::Cmy,
@@ -49,6 +64,8 @@ impl Model {
         Model::Oklch,
     ];
 
+    /// The lowercase name used on the command line and in color literals;
+    /// [`str::parse`] reads it back.
     pub fn name(self) -> &'static str {
         match self {
             Model::Rgb => "rgb",

@@ -9,16 +9,23 @@ use std::sync::LazyLock;
 /// Lightness L (0..1) and the opponent axes a (green–red), b (blue–yellow).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Oklab {
+    /// Lightness: 0 for black, 1 for white.
     pub l: f64,
+    /// Green (negative) to red (positive).
     pub a: f64,
+    /// Blue (negative) to yellow (positive).
     pub b: f64,
 }
 
 /// OKLab in polar form: lightness, chroma C = |(a, b)|, hue in degrees.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Oklch {
+    /// Lightness, as [`Oklab::l`].
     pub l: f64,
+    /// Chroma, `hypot(a, b)` ≥ 0; 0 for greys.
     pub c: f64,
+    /// Hue in degrees, the angle of (a, b) from the +a axis: `0..360` when
+    /// converted from [`Oklab`]; any value converts back.
     pub h: f64,
 }
 

@@ -17,8 +17,11 @@ use super::Rgb;
 /// which clamps silently, the inverse returns what it computes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Yiq {
+    /// Luminance: 0 for black, 1 for white.
     pub y: f64,
+    /// Orange (positive) to blue (negative); within ±0.599 inside the gamut.
     pub i: f64,
+    /// Purple (positive) to green (negative); within ±0.5251 inside the gamut.
     pub q: f64,
 }
 

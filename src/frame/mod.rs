@@ -28,8 +28,12 @@ use glam::{DMat4, DVec3, Mat4};
 pub struct Frame {
     /// The objects' geometry in world space (relative to `origin`).
     pub(crate) objects: Vec<ObjectGeometry>,
+    /// The resolved camera, in world space (not measured from `origin`).
     pub camera: Camera,
+    /// The lights (positions measured from `origin`), the light model and
+    /// the viewer: what [`crate::lighting::shade`] reads besides the surface.
     pub env: Environment,
+    /// The scene's `[image]`: size, background, gamma and supersampling.
     pub image: ImageSettings,
     /// Where the f32 positions of `objects` and `env` are measured from.
     pub origin: DVec3,
@@ -81,6 +85,8 @@ impl Frame {
         })
     }
 
+    /// The number of triangles over all objects, after the fan split and
+    /// before clipping and culling.
     pub fn triangles(&self) -> usize {
         self.objects.iter().map(|o| o.triangles.len()).sum()
     }

@@ -12,11 +12,15 @@ use glam::Vec3;
 /// The front-most fragment at a sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Probe {
+    /// Index of the object among the scene's objects, in file order.
     pub object: usize,
+    /// Index of the triangle in its object's mesh ([`crate::Mesh::triangles`]).
     pub triangle: usize,
     /// Barycentric coordinates in the original triangle.
     pub bary: Vec3,
+    /// Whether the triangle winds counter-clockwise on screen.
     pub front: bool,
+    /// Window depth in 0..1: 0 at the near plane, 1 at the far; less is nearer.
     pub depth: f32,
 }
 

@@ -39,6 +39,8 @@ pub struct Encoder {
 const GUARD: f64 = 1.0 / (1u64 << 30) as f64;
 
 impl Encoder {
+    /// The encoder of `gamma`. The sRGB step table is built once, on first
+    /// use, and shared.
     pub fn new(gamma: Gamma) -> Encoder {
         static SRGB: OnceLock<[f64; 256]> = OnceLock::new();
         let steps = match gamma {

@@ -9,30 +9,39 @@ use std::ops::{Add, AddAssign, Mul};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Color {
+    /// Red, linear light.
     pub r: f32,
+    /// Green, linear light.
     pub g: f32,
+    /// Blue, linear light.
     pub b: f32,
 }
 
 impl Color {
+    /// Every channel 0.
     pub const BLACK: Color = Color::new(0.0, 0.0, 0.0);
+    /// Every channel 1.
     pub const WHITE: Color = Color::new(1.0, 1.0, 1.0);
 
+    /// A color of these channels, neither checked nor clamped.
     #[must_use]
     pub const fn new(r: f32, g: f32, b: f32) -> Self {
         Color { r, g, b }
     }
 
+    /// All three channels `v`.
     #[must_use]
     pub const fn splat(v: f32) -> Self {
         Color::new(v, v, v)
     }
 
+    /// A color from f64 `[r, g, b]`, each rounded to the nearest f32.
     #[must_use]
     pub fn from_f64(c: [f64; 3]) -> Self {
         Color::new(c[0] as f32, c[1] as f32, c[2] as f32)
     }
 
+    /// The channels as `[r, g, b]`.
     #[must_use]
     pub fn to_array(self) -> [f32; 3] {
         [self.r, self.g, self.b]

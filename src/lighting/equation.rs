@@ -7,10 +7,16 @@ use glam::Vec3;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Viewer {
     /// `local_viewer = true`: v = normalize(eye − p).
-    Local { eye: Vec3 },
+    Local {
+        /// The eye, in the space of the shaded points.
+        eye: Vec3,
+    },
     /// `local_viewer = false`: v is one constant unit vector toward the
     /// viewer (minus the camera's forward axis).
-    Infinite { toward_viewer: Vec3 },
+    Infinite {
+        /// Unit vector toward the viewer.
+        toward_viewer: Vec3,
+    },
 }
 
 impl Viewer {
@@ -25,8 +31,12 @@ impl Viewer {
 /// Everything the equation reads besides the surface point and material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Environment {
+    /// The scene-wide light model.
     pub model: LightingModel,
+    /// The lights, in order. Empty means none: the default headlight is
+    /// added by the frame, not here.
     pub lights: Vec<Light>,
+    /// Where the specular term's `v` points.
     pub viewer: Viewer,
 }
 

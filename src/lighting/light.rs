@@ -8,17 +8,26 @@ use glam::Vec3;
 pub enum LightKind {
     /// At infinity; `direction` is the unit vector the light travels along.
     Directional {
+        /// Unit vector the light travels along, from the light into the scene.
         direction: Vec3,
     },
+    /// At a position, shining every way.
     Point {
+        /// Where the light is, in the space of the shaded points.
         position: Vec3,
     },
     /// A point light limited to a cone around `direction` (unit), with
     /// `cos_cutoff` the cosine of the cone's half-angle.
     Spot {
+        /// Where the light is, in the space of the shaded points.
         position: Vec3,
+        /// Unit vector along the cone's axis, away from the light.
         direction: Vec3,
+        /// Cosine of the cone's half-angle (the scene's `cutoff`, 0..=90°): a
+        /// point with `c = (-l)·direction` below it gets no light.
         cos_cutoff: f32,
+        /// The spot exponent, 0..=128: inside the cone the light is scaled by
+        /// `c^exponent`.
         exponent: f32,
     },
 }
@@ -26,9 +35,13 @@ pub enum LightKind {
 /// One light (GL_LIGHTi), world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
+    /// What kind of light, with its position and direction.
     pub kind: LightKind,
+    /// GL_AMBIENT: the light's ambient color (may exceed 1).
     pub ambient: Color,
+    /// GL_DIFFUSE: the light's diffuse color (may exceed 1).
     pub diffuse: Color,
+    /// GL_SPECULAR: the light's specular color (may exceed 1).
     pub specular: Color,
     /// `[kc, kl, kq]`: att = 1 / (kc + kl d + kq d²), point and spot only.
     pub attenuation: [f32; 3],
@@ -62,10 +75,19 @@ pub enum SpecularModel {
 /// The scene-wide light model (glLightModel and the spec's extras).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightingModel {
+    /// GL_LIGHT_MODEL_AMBIENT: ambient light everywhere, reflected by each
+    /// material's ambient color.
     pub global_ambient: Color,
+    /// How the specular term is computed.
     pub specular: SpecularModel,
+    /// GL_LIGHT_MODEL_LOCAL_VIEWER: true, v = normalize(eye − p) at each
+    /// point; false, v is the constant direction toward the viewer. The
+    /// frame picks its [`Viewer`](crate::lighting::Viewer) by it.
     pub local_viewer: bool,
+    /// GL_LIGHT_MODEL_TWO_SIDE: back-facing fragments are lit with the
+    /// negated normal.
     pub two_sided: bool,
+    /// Whether attenuation is clamped to at most 1 (OpenGL does not clamp).
     pub clamp_attenuation: bool,
 }
 

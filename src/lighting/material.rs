@@ -6,10 +6,15 @@ use super::Color;
 /// GL_SPECULAR, GL_SHININESS).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
+    /// GL_EMISSION: color given off, whatever the lights.
     pub emission: Color,
+    /// GL_AMBIENT: reflectance of ambient light, global and per light.
     pub ambient: Color,
+    /// GL_DIFFUSE: reflectance of diffuse light, scaled by max(n·l, 0).
     pub diffuse: Color,
+    /// GL_SPECULAR: reflectance of the specular highlight.
     pub specular: Color,
+    /// GL_SHININESS: the specular exponent, 0..=1000 (beyond OpenGL's 128).
     pub shininess: f32,
 }
 
@@ -30,10 +35,15 @@ impl Default for Material {
 /// `[object.material]` sets, laid over another material.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MaterialPatch {
+    /// Replaces [`Material::emission`] (`.mtl` `Ke`); `None` keeps the base's.
     pub emission: Option<Color>,
+    /// Replaces [`Material::ambient`] (`.mtl` `Ka`); `None` keeps the base's.
     pub ambient: Option<Color>,
+    /// Replaces [`Material::diffuse`] (`.mtl` `Kd`); `None` keeps the base's.
     pub diffuse: Option<Color>,
+    /// Replaces [`Material::specular`] (`.mtl` `Ks`); `None` keeps the base's.
     pub specular: Option<Color>,
+    /// Replaces [`Material::shininess`] (`.mtl` `Ns`); `None` keeps the base's.
     pub shininess: Option<f32>,
 }
 

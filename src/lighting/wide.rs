@@ -8,8 +8,11 @@ use crate::wide::{F32s, LANES, Vec3s};
 /// `N` colors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ColorS<const N: usize> {
+    /// Red, one per lane.
     pub r: F32s<N>,
+    /// Green, one per lane.
     pub g: F32s<N>,
+    /// Blue, one per lane.
     pub b: F32s<N>,
 }
 
@@ -17,11 +20,13 @@ pub struct ColorS<const N: usize> {
 pub type ColorX8 = ColorS<LANES>;
 
 impl<const N: usize> ColorS<N> {
+    /// `c` in every lane.
     #[inline(always)]
     pub fn splat(c: Color) -> Self {
         ColorS { r: F32s::<N>::splat(c.r), g: F32s::<N>::splat(c.g), b: F32s::<N>::splat(c.b) }
     }
 
+    /// Lane `i` holds `c[i]`.
     #[inline(always)]
     pub fn from_lanes(c: &[Color; N]) -> Self {
         let (mut r, mut g, mut b) = ([0f32; N], [0f32; N], [0f32; N]);
@@ -33,6 +38,7 @@ impl<const N: usize> ColorS<N> {
         ColorS { r: F32s(r), g: F32s(g), b: F32s(b) }
     }
 
+    /// The color in lane `i`; panics if `i >= N`.
     #[inline(always)]
     pub fn lane(&self, i: usize) -> Color {
         Color::new(self.r.0[i], self.g.0[i], self.b.0[i])
@@ -57,10 +63,15 @@ impl<const N: usize> ColorS<N> {
 /// `N` materials, one per lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialS<const N: usize> {
+    /// Emission, one per lane.
     pub emission: ColorS<N>,
+    /// Ambient reflectance, one per lane.
     pub ambient: ColorS<N>,
+    /// Diffuse reflectance, one per lane.
     pub diffuse: ColorS<N>,
+    /// Specular reflectance, one per lane.
     pub specular: ColorS<N>,
+    /// Shininess, one per lane.
     pub shininess: F32s<N>,
 }
 
@@ -68,6 +79,7 @@ pub struct MaterialS<const N: usize> {
 pub type MaterialX8 = MaterialS<LANES>;
 
 impl<const N: usize> MaterialS<N> {
+    /// `m` in every lane.
     #[inline(always)]
     pub fn splat(m: &Material) -> Self {
         MaterialS {
@@ -79,6 +91,7 @@ impl<const N: usize> MaterialS<N> {
         }
     }
 
+    /// Lane `i` holds `*m[i]`.
     #[inline(always)]
     pub fn from_lanes(m: &[&Material; N]) -> Self {
         // No closures here: they would not inherit a kernel's target features.

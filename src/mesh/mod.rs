@@ -52,6 +52,7 @@ pub struct Mesh {
 /// Normals given by the file, indexed per triangle corner.
 #[derive(Clone, Debug, Default)]
 pub struct FileNormals {
+    /// The file's normal vectors, object space, as read (not renormalized).
     pub normals: Vec<DVec3>,
     /// Per triangle corner, an index into `normals` or [`NO_NORMAL`].
     pub corners: Vec<[u32; 3]>,
@@ -60,8 +61,11 @@ pub struct FileNormals {
 /// The mesh formats lumina reads, chosen by file name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshFormat {
+    /// Wavefront OBJ (`.obj`, never compressed), with its `.mtl` materials.
     Obj,
+    /// PLY (`.ply`, `.ply.gz`): ASCII, or binary of either byte order.
     Ply,
+    /// STL (`.stl`, `.stl.gz`): ASCII or binary.
     Stl,
 }
 

@@ -5,35 +5,46 @@
 use crate::framebuffer::Image;
 use font8x8::{BASIC_FONTS, UnicodeFonts};
 
+/// An 8-bit color `[r, g, b]`, already encoded, as the image stores it.
 pub type Rgb8 = [u8; 3];
 
+/// Every channel 255.
 pub const WHITE: Rgb8 = [255, 255, 255];
+/// Every channel 0.
 pub const BLACK: Rgb8 = [0, 0, 0];
+/// Every channel 128.
 pub const GREY: Rgb8 = [128, 128, 128];
 
 /// An RGB image being drawn on; everything outside it is clipped.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Canvas {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows of pixels.
     pub height: u32,
+    /// `width × height × 3` bytes: R, G, B per pixel, rows top to bottom.
     pub rgb: Vec<u8>,
 }
 
 impl Canvas {
+    /// A `width × height` canvas filled with `fill`.
     pub fn new(width: u32, height: u32, fill: Rgb8) -> Canvas {
         let rgb = fill.iter().copied().cycle().take(width as usize * height as usize * 3).collect();
         Canvas { width, height, rgb }
     }
 
+    /// The canvas as an [`Image`], without copying.
     pub fn into_image(self) -> Image {
         Image { width: self.width, height: self.height, rgb: self.rgb }
     }
 
+    /// The color of pixel (x, y); panics outside the canvas.
     pub fn pixel(&self, x: u32, y: u32) -> Rgb8 {
         let i = (y as usize * self.width as usize + x as usize) * 3;
         [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
     }
 
+    /// Paints pixel (x, y) `c`; does nothing outside the canvas.
     pub fn set(&mut self, x: i64, y: i64, c: Rgb8) {
         if x >= 0 && y >= 0 && x < i64::from(self.width) && y < i64::from(self.height) {
             let i = (y as usize * self.width as usize + x as usize) * 3;
@@ -41,6 +52,8 @@ impl Canvas {
         }
     }
 
+    /// Fills the `w × h` rectangle whose top-left pixel is (x, y), clipped to
+    /// the canvas.
     pub fn fill_rect(&mut self, x: i64, y: i64, w: i64, h: i64, c: Rgb8) {
         for yy in y..y + h {
             for xx in x..x + w {

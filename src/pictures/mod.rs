@@ -19,11 +19,15 @@ use crate::scene::{Interpolation, Scene, Shading};
 /// given, this interpolation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Variant {
+    /// The shading model every object gets.
     pub shading: Shading,
+    /// The interpolation every object gets; `None` keeps each object's own.
     pub interpolation: Option<Interpolation>,
 }
 
 impl Variant {
+    /// A caption: the shading model's name, with ` / perspective` or
+    /// ` / screen` after it when the interpolation is set.
     pub fn label(&self) -> String {
         match self.interpolation {
             None => self.shading.name().to_string(),

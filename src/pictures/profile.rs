@@ -17,8 +17,11 @@ pub const COLORS: [Rgb8; 4] = [[230, 90, 60], [90, 170, 240], [120, 220, 110], [
 
 /// The pixels of one row of each variant's render.
 pub struct Profile {
+    /// The row, 0 at the top.
     pub row: u32,
+    /// The variants, in the order rendered.
     pub variants: Vec<Variant>,
+    /// Per variant, in order, the row's pixels left to right.
     pub pixels: Vec<Vec<[u8; 3]>>,
     /// The first variant's render, for the thumbnail.
     pub image: Image,

@@ -15,7 +15,9 @@ const GAP: i64 = 6;
 /// One strip of the ramp.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Strip {
+    /// The model the colors are interpolated in.
     pub model: Model,
+    /// The hue method of a polar model's strip; `None` for the others.
     pub hue: Option<HueMethod>,
     /// The displayed colors, left to right (clamped into the cube: a screen
     /// cannot show more).
@@ -25,6 +27,8 @@ pub struct Strip {
 }
 
 impl Strip {
+    /// A caption: the model's name, then the hue method if any, then `*` if
+    /// the strip was clamped (e.g. `hsv longer*`).
     pub fn label(&self) -> String {
         let mut s = match self.hue {
             Some(h) => format!("{} {}", self.model, h),

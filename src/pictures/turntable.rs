@@ -6,13 +6,17 @@ use glam::{DQuat, DVec3};
 /// The axis of the orbit, through the camera's target.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Axis {
+    /// The world x axis.
     X,
+    /// The world y axis, the default.
     #[default]
     Y,
+    /// The world z axis.
     Z,
 }
 
 impl Axis {
+    /// The axis as a unit vector.
     pub fn vector(self) -> DVec3 {
         match self {
             Axis::X => DVec3::X,

@@ -1,6 +1,6 @@
 //! Meshes placed in the world: one vertex table per object, in world
 //! space, with the object's materials resolved. This is what a GPU driver
-//! would upload once; the frame ([`super::Frame`]) reads it.
+//! would upload once; the frame ([`crate::Frame`]) reads it.
 
 use crate::lighting::{Material, MaterialPatch};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};

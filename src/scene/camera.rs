@@ -5,25 +5,35 @@ use super::{CameraSettings, SceneError};
 use glam::{DMat4, DVec3};
 use std::path::Path;
 
+/// How the view volume is projected onto the image.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Projection {
+    /// gluPerspective, with [`CameraSettings::fov_y`].
     #[default]
     Perspective,
+    /// glOrtho: a box [`CameraSettings::ortho_height`] high, as wide as the
+    /// image's aspect makes it.
     Orthographic,
 }
 
 /// A resolved camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// The view matrix: gluLookAt of eye, target and up.
     pub view_from_world: DMat4,
+    /// The projection matrix: gluPerspective or glOrtho, into OpenGL's clip
+    /// space (depth −1..1 after the divide).
     pub clip_from_view: DMat4,
+    /// The camera's position, world space.
     pub eye: DVec3,
+    /// The point looked at, world space.
     pub target: DVec3,
     /// Unit vector along the view direction.
     pub forward: DVec3,
 }
 
 impl Camera {
+    /// World space to clip space: the projection times the view.
     pub fn clip_from_world(&self) -> DMat4 {
         self.clip_from_view * self.view_from_world
     }

@@ -27,23 +27,35 @@ pub const MAX_SAMPLES: u32 = 8;
 pub struct Scene {
     /// The scene file, for messages; meshes are resolved against its folder.
     pub path: PathBuf,
+    /// The `[image]` table.
     pub image: ImageSettings,
+    /// The `[camera]` table, before the auto camera fills it in.
     pub camera: CameraSettings,
+    /// `[render] normals`: where vertex normals come from.
     pub normals: NormalsMode,
+    /// `[render] normal_weighting`: how computed vertex normals average the
+    /// faces around a vertex.
     pub normal_weighting: NormalWeighting,
+    /// The `[lighting]` table.
     pub lighting: LightingModel,
     /// The scene's lights; empty means the default headlight.
     pub lights: Vec<SceneLight>,
+    /// The `[[object]]`s, in file order; a parsed scene has at least one.
     pub objects: Vec<Object>,
     /// Things worth telling the user that do not stop the render.
     pub warnings: Vec<String>,
 }
 
+/// The `[image]` table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImageSettings {
+    /// Image width in pixels, 1..=[`MAX_SIZE`].
     pub width: u32,
+    /// Image height in pixels, 1..=[`MAX_SIZE`].
     pub height: u32,
+    /// Linear color of the samples no triangle covers.
     pub background: Color,
+    /// How lit values are encoded in the output.
     pub gamma: Gamma,
     /// Supersampling per axis: `samples²` samples per pixel.
     pub samples: u32,
@@ -69,13 +81,23 @@ pub enum Gamma {
 /// when the scene's bounds are known ([`Camera::resolve`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraSettings {
+    /// Perspective (the default) or orthographic.
     pub projection: Projection,
+    /// The eye, world space; `None`: the auto camera's.
     pub position: Option<DVec3>,
+    /// The point looked at, world space; `None`: the bounding box's centre.
     pub target: Option<DVec3>,
+    /// The up vector, non-zero; `None`: +y.
     pub up: Option<DVec3>,
+    /// Vertical field of view in degrees (perspective), as gluPerspective's;
+    /// in (0, 180), 45 by default.
     pub fov_y: f64,
+    /// Height of the view volume (orthographic), > 0; `None`: the auto
+    /// camera's.
     pub ortho_height: Option<f64>,
+    /// Distance to the near clip plane, > 0; `None`: the auto camera's.
     pub near: Option<f64>,
+    /// Distance to the far clip plane, > `near`; `None`: the auto camera's.
     pub far: Option<f64>,
     /// Line of `[camera]` in the scene file (1 if absent), for errors found
     /// when the camera is resolved.
@@ -111,8 +133,10 @@ pub enum Shading {
 }
 
 impl Shading {
+    /// Every model, in the order flat, Gouraud, Phong.
     pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
 
+    /// The name as the scene file writes it: `flat`, `gouraud` or `phong`.
     pub fn name(self) -> &'static str {
         match self {
             Shading::Flat => "flat",
@@ -135,9 +159,12 @@ pub enum Interpolation {
 /// Which faces are not drawn. Front faces wind counter-clockwise on screen.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Cull {
+    /// Every triangle is drawn.
     #[default]
     None,
+    /// Clockwise (back-facing) triangles are not drawn.
     Back,
+    /// Counter-clockwise (front-facing) triangles are not drawn.
     Front,
 }
 
@@ -168,7 +195,11 @@ pub enum NormalsMode {
 /// kept in f64 until the frame places it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneLight {
+    /// The light. A point or spot light's position in it is [`position`](Self::position)
+    /// in f32, until [`SceneLight::placed`] measures it from the frame's origin.
     pub light: Light,
+    /// A point or spot light's position, world space; `None` for a
+    /// directional light.
     pub position: Option<DVec3>,
 }
 
@@ -208,12 +239,18 @@ impl SceneLight {
 /// One `[[object]]`: a mesh placed in the world.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
+    /// The mesh file, resolved against the scene file's folder: the key of
+    /// its mesh in [`Meshes`].
     pub mesh: PathBuf,
     /// M = T · R · S.
     pub world_from_object: DMat4,
+    /// The shading model: the object's own, else `[render]`'s.
     pub shading: Shading,
+    /// The interpolation: the object's own, else `[render]`'s.
     pub interpolation: Interpolation,
+    /// Which faces are not drawn: the object's own, else `[render]`'s.
     pub cull: Cull,
+    /// `[object.material]`, laid over the mesh's own materials.
     pub material: MaterialPatch,
 }
 

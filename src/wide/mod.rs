@@ -16,8 +16,38 @@
 //! hence the `needless_range_loop` allowance); only `memory` does, for
 //! moving data: prefetches, streaming stores, and transposes into and out
 //! of lanes, where what the vectorizer made of plain copies measured
-//! slower. (One loop outside, the rasterizer's narrow triangles, has an
-//! AVX2 twin for the same reason.)
+//! slower.
+//!
+//! **Kernels.** `kernel!` compiles a function twice (baseline and AVX2,
+//! picked at run time), or three times with AVX-512 for the few kernels
+//! measured faster so on CPUs that run 512-bit work at full clock
+//! ([`has_avx512_kernels`]: AMD's). Kernel bodies avoid closures: a closure
+//! does not inherit the enclosing function's target features, so it is
+//! compiled for the baseline and called, not inlined (the AVX2 build of the
+//! tile rasterizer ran 2× slower until they were removed).
+//!
+//! **Intrinsics beside portable twins.** Where the vectorizer assembled a
+//! hot loop from 4-wide halves with inserts, shuffles and blends, or
+//! spilled, the loop has an AVX2 twin in intrinsics, chosen by the `const
+//! AVX2` that `kernel!` gives each body: in `memory`, the moves into and
+//! out of lanes (`transpose_4x8`, `transpose_8x4`, `vec3_columns`,
+//! `write_color_pairs`); outside `wide`, a narrow triangle's setup and its
+//! blocks of two rows by four samples, a tiny record's blocks, the
+//! eight-wide rows of wider triangles, and the setup's sixteen centres of
+//! eight tiny triangles. Unit tests hold each twin to the portable form's
+//! bits on thousands of random inputs.
+//!
+//! **AVX-512 for the lighting.** The lighting of a batch of 64 samples
+//! (`shade::Batch::light`) is compiled a third time with AVX-512 and called
+//! where the CPU has it ([`has_avx512`]): thirty-two registers of sixteen
+//! lanes hold most of a batch's values, which spill at every operation with
+//! AVX2's sixteen of eight. Whole kernels so compiled measured slower on
+//! Intel. The same IEEE operations, so the same bits: `LUMINA_NO_AVX2` and
+//! `LUMINA_NO_AVX512` switch the builds off, `LUMINA_AVX512_KERNELS=0|1`
+//! the third builds of whole kernels, and a CLI test renders with each.
+//!
+//! The rule that paid most: look at what the vectorizer made of a hot loop
+//! before measuring around it.
 #![allow(clippy::needless_range_loop)]
 
 mod f64;

@@ -288,13 +288,10 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
 /// lanes at a time (one triangle's samples). Sixty-four are gathered, and
 /// lit in runs of thirty-two or sixty-four ([`Batch::light`]): each
 /// operation of the lighting equation then covers several vectors,
-/// independent of each other, which the processor overlaps (measured on
-/// the dragon's shading, one thread, in the second session, on the Intel
-/// machine in AVX2: 8 lanes 48.4 ms, 16 lanes 43.9, 32 lanes 38.7, 64 lanes
-/// 37.9, when the bunny's frame, whose tiles end in more part-filled
-/// batches, was 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64; in the eighth,
-/// 32 → 64 lanes: dragon shading 18.3 → 18.1 and 18.7 → 18.3 ms, the bunny
-/// unchanged).
+/// independent of each other, which the processor overlaps (the dragon's
+/// shading, one thread, Intel Xeon, AVX2: 8 lanes 48.4 ms, 16 lanes 43.9,
+/// 32 lanes 38.7, 64 lanes 37.9, the bunny's frame, whose tiles end in more
+/// part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
 struct Batch<'a> {
     count: usize,
     /// Eight lanes more than a batch: a triangle's samples are appended
@@ -371,7 +368,7 @@ impl<'a> Batch<'a> {
     /// sixteen lanes a run's values mostly stay in registers, where eight
     /// vectors of AVX2's eight lanes spilled at every operation (the
     /// dragon's shading 22.6 → 20.9 ms on one thread; whole kernels built
-    /// for AVX-512 measured slower, see docs/performance-history.md). In
+    /// for AVX-512 measured slower: docs/PERFORMANCE.md). In
     /// AVX2, out of line in runs of thirty-two, the shading took 0.96 of its
     /// time inlined in runs of sixty-four, on the AMD Zen 3 machine; runs
     /// of sixteen took 1.2 times as long as runs of thirty-two.
