@@ -1,5 +1,5 @@
 //! A frame: the scene placed and the camera resolved, drawn through the
-//! pipeline's stages ([`crate::pipeline`]) by a rasterizer
+//! pipeline's stages (`crate::pipeline`, internal) by a rasterizer
 //! ([`crate::raster`]) into a framebuffer, and resolved to an image.
 //!
 //! This is the top of the renderer: it knows every stage, and no stage
