@@ -1,4 +1,4 @@
-//! `lumina color convert` and `lumina color mix`, as scripts use them.
+//! `lumina color convert`, `mix` and `complement`, as scripts use them.
 
 mod common;
 use common::{lumina, lumina_with_stdin};
@@ -123,4 +123,29 @@ fn bad_mix_arguments() {
     mix(&["--t", "0.5", "--hue", "sideways", "rgb:1,0,0", "rgb:0,1,0"]).assert_error("unknown hue method");
     lumina(&["color", "mix", "--space", "hsl", "--t", "0.5", "rgb:1,0,0", "rgb:0,1,0"])
         .assert_error("unknown color model");
+}
+
+#[test]
+fn complement_in_the_colors_own_model_by_default() {
+    // RGB and HSV disagree for a color that is not fully saturated.
+    let r = lumina(&["color", "complement", "rgb:0.8,0.6,0.4"]);
+    assert_eq!((r.code, r.stderr.as_str()), (0, ""));
+    assert_eq!(r.stdout, "rgb 0.19999999999999996 0.4 0.6\nrgb 0.19999999999999996 0.4 0.6\n");
+    let r = lumina(&["color", "complement", "hsv:30,0.5,0.8"]);
+    assert_eq!(r.stdout, "hsv 210 0.5 0.8\nrgb 0.4 0.6000000000000001 0.8\n");
+    let r = lumina(&["color", "complement", "--in", "hsv", "#cc9966"]);
+    assert_eq!(r.stdout, "hsv 210 0.5 0.8\nrgb 0.4 0.6000000000000001 0.8\n");
+    // A grey's hue is powerless: its complement in HLS is itself.
+    let r = lumina(&["color", "complement", "--in", "hls", "rgb:0.5,0.5,0.5"]);
+    assert_eq!(r.stdout, "hls 0 0.5 0\nrgb 0.5 0.5 0.5\n");
+}
+
+#[test]
+fn complement_refuses_models_without_one() {
+    for m in ["lab", "yiq", "xyz", "linear", "oklab"] {
+        let r = lumina(&["color", "complement", "--in", m, "rgb:0.8,0.6,0.4"]);
+        r.assert_error(&format!("{m} has no complement: complements are taken in rgb, cmy (1 - c), hsv, hls or oklch"));
+    }
+    lumina(&["color", "complement", "lab:50,10,10"]).assert_error("lab has no complement");
+    lumina(&["color", "complement", "hsv:30,2,0.8"]).assert_error("outside 0..1");
 }

@@ -1,7 +1,7 @@
-//! `lumina color convert` and `lumina color mix`.
+//! `lumina color convert`, `mix`, `complement` and `ramp`.
 
 use super::{CliError, warn};
-use crate::color::{HueMethod, Model, Rgb, mix, parse_components, parse_literal};
+use crate::color::{HueMethod, Model, Rgb, complement, mix, parse_components, parse_literal};
 use clap::{Args, Subcommand};
 use std::io::{self, BufRead, Write};
 
@@ -17,6 +17,9 @@ pub(super) enum ColorCommand {
     Convert(ConvertArgs),
     /// Interpolate between two colors in a model.
     Mix(MixArgs),
+    /// The complementary color: 1 - c in rgb and cmy, the hue turned by
+    /// 180 degrees in hsv, hls and oklch.
+    Complement(ComplementArgs),
     /// One gradient strip per model (and per hue method for hsv, hls and
     /// oklch) from C1 to C2, labelled, as a PNG.
     Ramp(RampArgs),
@@ -78,10 +81,24 @@ pub(super) struct MixArgs {
     c2: String,
 }
 
+#[derive(Debug, Args)]
+pub(super) struct ComplementArgs {
+    /// The model to take the complement in: rgb, cmy, hsv, hls or oklch
+    /// (default: the model the color is written in; rgb for #rrggbb).
+    #[arg(long = "in", value_name = "MODEL")]
+    model: Option<Model>,
+    /// Clamp a result outside the RGB cube instead of warning.
+    #[arg(long)]
+    clamp: bool,
+    /// The color: MODEL:a,b,c (e.g. hsv:30,0.5,0.8) or #rrggbb.
+    color: String,
+}
+
 pub(super) fn run(cmd: ColorCommand) -> Result<(), CliError> {
     match cmd {
         ColorCommand::Convert(args) => convert(args),
         ColorCommand::Mix(args) => mix_cmd(args),
+        ColorCommand::Complement(args) => complement_cmd(args),
         ColorCommand::Ramp(args) => ramp(args),
     }
 }
@@ -159,6 +176,20 @@ fn mix_cmd(args: MixArgs) -> Result<(), CliError> {
         writeln!(out, "{} {}", args.space, format_triple(coords))?;
         writeln!(out, "rgb {}", format_triple(rgb.to_array()))?;
     }
+    Ok(())
+}
+
+fn complement_cmd(args: ComplementArgs) -> Result<(), CliError> {
+    let literal = parse_literal(&args.color)?;
+    let model = args.model.unwrap_or(literal.model);
+    let coords = if model == literal.model { literal.coords } else { model.from_rgb(literal.to_rgb()) };
+    let turned = complement(coords, model).map_err(|e| CliError::msg(e.to_string()))?;
+    let raw = model.to_rgb(turned);
+    let rgb = gamut(raw, args.clamp, "the complement");
+    let turned = if rgb == raw { turned } else { model.from_rgb(rgb) };
+    let mut out = io::stdout().lock();
+    writeln!(out, "{model} {}", format_triple(turned))?;
+    writeln!(out, "rgb {}", format_triple(rgb.to_array()))?;
     Ok(())
 }
 

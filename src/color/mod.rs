@@ -16,6 +16,9 @@
 //! curve: [`LinearRgb`], [`Xyz`] (D65), [`Lab`] (CIELAB, D65 white),
 //! [`Oklab`] and [`Oklch`].
 //!
+//! [`complement`] takes a color's complement both ways the lecture gives:
+//! `1 − c` in RGB, the hue turned by 180° in HSV and HLS.
+//!
 //! Conversions never clamp. A color outside the RGB cube is returned as
 //! computed; [`Rgb::in_gamut`] and [`Rgb::clamped`] make clamping an explicit
 //! choice of the caller.
@@ -34,6 +37,7 @@
 
 mod cie;
 mod cmy;
+mod complement;
 mod hls;
 mod hsv;
 mod hue;
@@ -47,6 +51,7 @@ mod yiq;
 
 pub use cie::{Lab, LinearRgb, Xyz, srgb_decode, srgb_encode};
 pub use cmy::Cmy;
+pub use complement::{COMPLEMENT_MODELS, NoComplement, complement};
 pub use hls::Hls;
 pub use hsv::Hsv;
 pub use hue::{HueMethod, wrap_degrees};
