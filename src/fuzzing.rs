@@ -26,7 +26,7 @@ fn exercise(mesh: &Mesh) {
         assert_eq!(n.len(), mesh.positions.len());
     }
     let scene = Scene::for_mesh(Path::new("fuzz.obj"));
-    let g = ObjectGeometry::new(&scene.objects[0], mesh, &scene, DVec3::ZERO);
+    let g = ObjectGeometry::new(&scene.objects[0], mesh, DVec3::ZERO);
     assert!(g.triangles.iter().flatten().all(|&i| (i as usize) < g.positions.len()));
 }
 
@@ -207,9 +207,8 @@ pub fn pipeline(data: &[u8]) {
     let mesh = Mesh {
         positions,
         triangles: (0..n as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
-        normals: None,
         triangle_materials: vec![NO_MATERIAL; n],
-        materials: vec![],
+        ..Mesh::default()
     };
     let meshes = HashMap::from([(scene.objects[0].mesh.clone(), mesh)]);
     let Ok(frame) = Frame::new(&scene, &meshes) else { return };

@@ -19,7 +19,7 @@ use crate::pipeline::shader::{Flat, Gouraud, Phong};
 use crate::pipeline::{geometry, vertex};
 use crate::raster::tiled::{self, Stages};
 use crate::raster::{Rasterizer, reference};
-use crate::scene::{Camera, ImageSettings, Scene, Shading};
+use crate::scene::{Camera, ImageSettings, Scene, SceneError, Shading};
 use glam::{DMat4, DVec3, Mat4};
 
 /// A scene ready to draw: geometry in world space, the camera resolved, the
@@ -44,10 +44,11 @@ pub struct Frame {
 impl Frame {
     /// Places the scene's meshes (`meshes`, by path) and resolves the camera.
     pub fn new(scene: &Scene, meshes: &Meshes) -> Result<Frame, Error> {
+        check_meshes(scene, meshes)?;
         // The vertex normals (on all the workers, each sum added up in
         // triangle order) and the bounds, side by side.
         let (normals, bounds): (Vec<_>, Vec<_>) = rayon::join(
-            || scene.objects.iter().map(|o| geometry::face_normals(&meshes[&o.mesh], scene)).collect(),
+            || scene.objects.iter().map(|o| geometry::face_normals(&meshes[&o.mesh], o)).collect(),
             || scene.objects.iter().map(|o| geometry::world_bounds(o, &meshes[&o.mesh])).collect(),
         );
         let lo = bounds.iter().fold(DVec3::INFINITY, |a, b| a.min(b.0));
@@ -62,7 +63,7 @@ impl Frame {
             .zip(bounds.into_iter().zip(normals))
             .map(|(o, (bounds, computed_normals))| {
                 let early = geometry::Early { bounds, computed_normals };
-                ObjectGeometry::placed(o, &meshes[&o.mesh], scene, origin, early)
+                ObjectGeometry::placed(o, &meshes[&o.mesh], origin, early)
             })
             .collect();
         let lights = if scene.lights.is_empty() {
@@ -231,6 +232,30 @@ impl Frame {
         self.draw_into(rasterizer, &mut target);
         Ok((target.framebuffer.resolve(samples, gamma), target.stages))
     }
+}
+
+/// Checks that every object's mesh was given, and has vertex colors where
+/// its material takes them.
+fn check_meshes(scene: &Scene, meshes: &Meshes) -> Result<(), Error> {
+    for (i, o) in scene.objects.iter().enumerate() {
+        let error = |key: &str, reason: String| {
+            let key = Some(format!("[[object]] #{}{key}", i + 1));
+            Error::Scene(SceneError { path: scene.path.clone(), line: Some(o.line), key, reason })
+        };
+        let Some(mesh) = meshes.get(&o.mesh) else {
+            return Err(error("", format!("no mesh '{}' was loaded for it", o.mesh.display())));
+        };
+        if o.vertex_colors && mesh.colors.is_none() {
+            return Err(error(
+                " material color",
+                format!(
+                    "is \"vertex\", but {} has no vertex colors (PLY red green blue, or OBJ v x y z r g b)",
+                    o.mesh.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A framebuffer that frames are drawn into one after another, with the

@@ -31,6 +31,16 @@ impl Default for Material {
     }
 }
 
+impl Material {
+    /// This material with `color` as its ambient and diffuse colors: what a
+    /// vertex color does to it (GL's `GL_COLOR_MATERIAL` with
+    /// `GL_AMBIENT_AND_DIFFUSE`).
+    #[must_use]
+    pub fn with_color(self, color: Color) -> Material {
+        Material { ambient: color, diffuse: color, ..self }
+    }
+}
+
 /// Some of a material's terms: what an `.mtl` entry or a scene's
 /// `[object.material]` sets, laid over another material.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

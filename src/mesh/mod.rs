@@ -7,6 +7,7 @@
 //! before allocating, and report errors with the file, line or byte
 //! offset, and the reason.
 
+pub mod bpt;
 mod error;
 mod mtl;
 mod normals;
@@ -15,13 +16,15 @@ pub(crate) mod ply;
 
 mod read;
 mod stl;
+mod surface;
 mod text;
 
 pub use error::MeshError;
 pub use normals::{NormalWeighting, computed_normals};
 pub use read::{inflate, io_reason};
+pub use surface::{MAX_SURFACE_TRIANGLES, Surface, Tessellation};
 
-use crate::lighting::MaterialPatch;
+use crate::lighting::{Color, MaterialPatch};
 use glam::DVec3;
 use std::path::Path;
 
@@ -47,6 +50,11 @@ pub struct Mesh {
     pub triangle_materials: Vec<u32>,
     /// The materials the file names (OBJ `usemtl` with its `.mtl`).
     pub materials: Vec<MaterialPatch>,
+    /// Per position, the file's vertex color (linear RGB, 0..1 for the
+    /// displayable range), if every vertex has one: PLY `red green blue`,
+    /// OBJ `v x y z r g b`. Used where an object's material says
+    /// `color = "vertex"`.
+    pub colors: Option<Vec<Color>>,
 }
 
 /// Normals given by the file, indexed per triangle corner.
@@ -136,6 +144,18 @@ impl Mesh {
         if let Some(n) = &self.normals {
             if let Some(i) = n.normals.iter().position(|p| !p.is_finite()) {
                 return Err(MeshError::at(path, format!("normal {} has a non-finite component", i + 1)));
+            }
+        }
+        if let Some(colors) = &self.colors {
+            if colors.len() != self.positions.len() {
+                return Err(MeshError::at(path, "vertex colors do not match the vertices one for one"));
+            }
+            let bad = |c: &Color| c.to_array().iter().any(|v| !v.is_finite() || *v < 0.0);
+            if let Some(i) = colors.iter().position(bad) {
+                return Err(MeshError::at(
+                    path,
+                    format!("vertex {} has a color that is negative or not finite: {:?}", i + 1, colors[i].to_array()),
+                ));
             }
         }
         Ok(())

@@ -1,5 +1,6 @@
-//! Wavefront OBJ: `v`, `vn`, `f` (every `v/vt/vn` form, negative indices),
-//! `mtllib` and `usemtl`. Other statements (`vt`, `o`, `g`, `s`, …) do not
+//! Wavefront OBJ: `v` (and the common `v x y z r g b` extension: a color
+//! per vertex, linear RGB), `vn`, `f` (every `v/vt/vn` form, negative
+//! indices), `mtllib` and `usemtl`. Other statements (`vt`, `o`, `g`, `s`, …) do not
 //! change how a mesh is lit, and are skipped.
 //!
 //! Hand-written rather than tobj: errors must name the line, a face corner
@@ -7,7 +8,7 @@
 //! index out of range is an error, not a panic or a silent skip.
 
 use super::{FileNormals, Mesh, MeshError, NO_MATERIAL, NO_NORMAL, fan, mtl, text};
-use crate::lighting::MaterialPatch;
+use crate::lighting::{Color, MaterialPatch};
 use glam::DVec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -20,6 +21,10 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     let mut used: Vec<String> = Vec::new();
     let mut current = NO_MATERIAL;
     let mut corners: Vec<(u32, u32)> = Vec::new();
+    let mut colors = Vec::new();
+    // Whether the vertices give colors (decided by the first), and the line
+    // of one that breaks the rule.
+    let (mut colored, mut partly_colored) = (None, None);
 
     for (line, text) in text::statements(bytes) {
         let mut words = text.split_ascii_whitespace();
@@ -27,8 +32,9 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
         let fail = |reason: String| MeshError::at_line(path, line, reason);
         match op {
             "v" | "vn" => {
+                let numbers = if op == "v" { 6 } else { 3 };
                 let xyz: Vec<f64> = words
-                    .take(3)
+                    .take(numbers)
                     .map(|w| text::number(w.as_bytes()).filter(|x| x.is_finite()))
                     .collect::<Option<_>>()
                     .ok_or_else(|| fail(format!("'{op}' needs 3 finite numbers")))?;
@@ -36,7 +42,22 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
                     return Err(fail(format!("'{op}' needs 3 finite numbers")));
                 }
                 let p = DVec3::new(xyz[0], xyz[1], xyz[2]);
-                if op == "v" { mesh.positions.push(p) } else { normals.push(p) }
+                if op == "vn" {
+                    normals.push(p);
+                    continue;
+                }
+                mesh.positions.push(p);
+                // `v x y z r g b`: a color per vertex (`v x y z w`, the
+                // rational form, has none).
+                match &xyz[3..] {
+                    &[r, g, b] if colored != Some(false) => {
+                        colored = Some(true);
+                        colors.push(Color::from_f64([r, g, b]));
+                    }
+                    &[_, _, _] => partly_colored = Some(line),
+                    _ if colored == Some(true) => partly_colored = Some(line),
+                    _ => colored = Some(false),
+                }
             }
             "f" => {
                 corners.clear();
@@ -79,6 +100,14 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
             MaterialPatch::default()
         });
         mesh.materials.push(patch);
+    }
+    match partly_colored {
+        None if colored == Some(true) => mesh.colors = Some(colors),
+        None => {}
+        Some(line) => warnings.push(format!(
+            "{}:{line}: only some vertices give a color (v x y z r g b): the vertex colors are not used",
+            path.display()
+        )),
     }
     if corner_normals.iter().flatten().any(|&n| n != NO_NORMAL) {
         mesh.normals = Some(FileNormals { normals, corners: corner_normals });
@@ -145,6 +174,23 @@ mod tests {
         assert!(e.to_string().contains("index 0"), "{e}");
         let e = parse_str("v 0 0 0\nf 1//x 1 1\n").unwrap_err();
         assert!(e.to_string().contains("malformed face corner"), "{e}");
+    }
+
+    #[test]
+    fn vertex_colors_when_every_vertex_has_one() {
+        let m = parse_str("v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 0.5\nf 1 2 3\n").unwrap();
+        assert_eq!(
+            m.colors.unwrap(),
+            vec![Color::new(1.0, 0.0, 0.0), Color::new(0.0, 1.0, 0.0), Color::new(0.0, 0.0, 0.5)]
+        );
+        // `v x y z w` is the rational form, not a color.
+        assert!(parse_str("v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 1\nf 1 2 3\n").unwrap().colors.is_none());
+        for text in ["v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n", "v 0 0 0\nv 1 0 0 1 1 1\nv 0 1 0\nf 1 2 3\n"] {
+            let mut w = vec![];
+            let m = parse(Path::new("t.obj"), text.as_bytes(), &mut w).unwrap();
+            assert!(m.colors.is_none());
+            assert!(w[0].starts_with("t.obj:2: only some vertices give a color"), "{w:?}");
+        }
     }
 
     #[test]

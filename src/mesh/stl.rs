@@ -69,7 +69,7 @@ fn ascii(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
 fn soup(positions: Vec<DVec3>) -> Mesh {
     let n = positions.len() / 3;
     let triangles = (0..n as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-    Mesh { positions, triangles, normals: None, triangle_materials: vec![NO_MATERIAL; n], materials: vec![] }
+    Mesh { positions, triangles, triangle_materials: vec![NO_MATERIAL; n], ..Mesh::default() }
 }
 
 #[cfg(test)]

@@ -2,9 +2,9 @@
 //! space, with the object's materials resolved. This is what a GPU driver
 //! would upload once; the frame ([`crate::Frame`]) reads it.
 
-use crate::lighting::{Material, MaterialPatch};
+use crate::lighting::{Color, Material, MaterialPatch};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
-use crate::scene::{Cull, Interpolation, NormalsMode, Object, Scene, Shading};
+use crate::scene::{Cull, Interpolation, NormalsMode, Object, Shading};
 use glam::{DMat3, DVec3, Vec3, Vec3A};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -18,6 +18,10 @@ pub struct ObjectGeometry {
     pub normals: Vec<Vec3>,
     /// Per vertex, its index into `materials` (Gouraud lights vertices).
     pub vertex_materials: Vec<u32>,
+    /// Per vertex, its color, the ambient and diffuse color of its material
+    /// there, where the object's material says `color = "vertex"` (else
+    /// empty).
+    pub colors: Vec<Color>,
     pub triangles: Vec<[u32; 3]>,
     pub triangle_materials: Vec<u32>,
     pub materials: Vec<Material>,
@@ -74,12 +78,12 @@ pub(crate) struct Early {
     pub computed_normals: Vec<DVec3>,
 }
 
-/// The vertex normals computed from the faces, where the scene asks for
+/// The vertex normals computed from the faces, where the object asks for
 /// them or the file lacks some (else none).
-pub(crate) fn face_normals(mesh: &Mesh, scene: &Scene) -> Vec<DVec3> {
-    let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
+pub(crate) fn face_normals(mesh: &Mesh, object: &Object) -> Vec<DVec3> {
+    let file = mesh.normals.as_ref().filter(|_| object.normals == NormalsMode::Auto);
     if file.is_none_or(|f| f.corners.iter().flatten().any(|&n| n == NO_NORMAL)) {
-        computed_normals(&mesh.positions, &mesh.triangles, scene.normal_weighting)
+        computed_normals(&mesh.positions, &mesh.triangles, object.normal_weighting)
     } else {
         vec![]
     }
@@ -90,17 +94,17 @@ impl ObjectGeometry {
     /// `origin` (the centre of the scene's bounds), so that a mesh far from
     /// the world's origin keeps its f32 precision: lighting depends only on
     /// differences of positions, and the camera is moved by the same offset.
-    pub fn new(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3) -> Self {
-        let early = Early { bounds: world_bounds(object, mesh), computed_normals: face_normals(mesh, scene) };
-        Self::placed(object, mesh, scene, origin, early)
+    pub fn new(object: &Object, mesh: &Mesh, origin: DVec3) -> Self {
+        let early = Early { bounds: world_bounds(object, mesh), computed_normals: face_normals(mesh, object) };
+        Self::placed(object, mesh, origin, early)
     }
 
     /// [`ObjectGeometry::new`] with what it needs of the mesh computed
     /// already: the frame needs the bounds first (for its origin and
     /// camera), and computes the normals meanwhile, on the other core.
-    pub(crate) fn placed(object: &Object, mesh: &Mesh, scene: &Scene, origin: DVec3, early: Early) -> Self {
+    pub(crate) fn placed(object: &Object, mesh: &Mesh, origin: DVec3, early: Early) -> Self {
         let Early { bounds, computed_normals: computed } = early;
-        let file = mesh.normals.as_ref().filter(|_| scene.normals == NormalsMode::Auto);
+        let file = mesh.normals.as_ref().filter(|_| object.normals == NormalsMode::Auto);
         let materials = object_materials(&mesh.materials, &object.material);
         let default_material = (materials.len() - 1) as u32;
         let material_of = |t: usize| match mesh.triangle_materials[t] {
@@ -162,9 +166,15 @@ impl ObjectGeometry {
         } else {
             Vec::new()
         };
+        // A vertex's color is its position's (the key's first part).
+        let colors = match (&mesh.colors, object.vertex_colors) {
+            (Some(c), true) => (0..vertices).into_par_iter().map(|v| c[key(v).0 as usize]).collect(),
+            _ => Vec::new(),
+        };
         ObjectGeometry {
             positions,
             normals,
+            colors,
             surface,
             vertex_materials: (0..vertices).into_par_iter().map(|v| key(v).2).collect(),
             triangles,
@@ -207,7 +217,7 @@ mod tests {
     #[test]
     fn shared_positions_share_a_vertex() {
         let scene = Scene::for_mesh(Path::new("q.obj"));
-        let g = ObjectGeometry::new(&scene.objects[0], &quad(), &scene, DVec3::ZERO);
+        let g = ObjectGeometry::new(&scene.objects[0], &quad(), DVec3::ZERO);
         assert_eq!(g.positions.len(), 4);
         assert_eq!(g.triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert!(g.normals.iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
@@ -221,7 +231,7 @@ mod tests {
             corners: vec![[0, 0, 0], [1, NO_NORMAL, 1]],
         });
         let scene = Scene::for_mesh(Path::new("q.obj"));
-        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene, DVec3::ZERO);
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, DVec3::ZERO);
         // Vertex 0 appears with file normals 0 and 1, vertex 2 with file
         // normal 0 and its computed normal: 4 positions, 6 vertices.
         assert_eq!(g.positions.len(), 6);
@@ -237,7 +247,7 @@ mod tests {
         scene.objects[0].world_from_object = m;
         let mut mesh = quad();
         mesh.normals = Some(FileNormals { normals: vec![DVec3::new(1.0, 0.0, 1.0)], corners: vec![[0; 3]; 2] });
-        let g = ObjectGeometry::new(&scene.objects[0], &mesh, &scene, DVec3::ZERO);
+        let g = ObjectGeometry::new(&scene.objects[0], &mesh, DVec3::ZERO);
         // (1,0,1) through diag(2,1,1) = (2,0,1), normalized.
         let want = Vec3::new(2.0, 0.0, 1.0).normalize();
         assert!((g.normals[0] - want).length() < 1e-6, "{:?}", g.normals[0]);

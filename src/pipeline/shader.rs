@@ -20,7 +20,8 @@ fn facing_normal(n: Vec3, front: bool, env: &Environment) -> Vec3 {
 }
 
 /// Flat: the equation once per triangle, at its centroid, with its
-/// geometric normal normalize((v1 − v0) × (v2 − v0)).
+/// geometric normal normalize((v1 − v0) × (v2 − v0)), and with vertex
+/// colors the mean of its corners' colors.
 pub struct Flat<'a> {
     pub geometry: &'a ObjectGeometry,
     pub env: &'a Environment,
@@ -33,8 +34,13 @@ impl FragmentShader for Flat<'_> {
         let [a, b, c] = g.triangles[triangle].map(|i| g.positions[i as usize]);
         let centroid = (a + b + c) / 3.0;
         let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, self.env);
-        let material = &g.materials[g.triangle_materials[triangle] as usize];
-        self.color = shade(centroid, normal, material, self.env);
+        let mut material = g.materials[g.triangle_materials[triangle] as usize];
+        if !g.colors.is_empty() {
+            // The mean of the corners' colors, at the centroid.
+            let [p, q, r] = g.triangles[triangle].map(|i| g.colors[i as usize]);
+            material = material.with_color((p + q + r) * (1.0 / 3.0));
+        }
+        self.color = shade(centroid, normal, &material, self.env);
     }
 
     fn fragment(&self, _bary: Vec3) -> Color {
@@ -64,8 +70,8 @@ impl FragmentShader for Gouraud<'_> {
     }
 }
 
-/// Phong: position and normal interpolated, the normal renormalized, the
-/// equation evaluated per pixel.
+/// Phong: position and normal (and a vertex color) interpolated, the
+/// normal renormalized, the equation evaluated per pixel.
 pub struct Phong<'a> {
     pub geometry: &'a ObjectGeometry,
     pub env: &'a Environment,
@@ -86,6 +92,11 @@ impl FragmentShader for Phong<'_> {
         let [i, j, k] = self.corners.map(|c| c as usize);
         let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
         let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
-        shade(p, facing_normal(n, self.front, self.env), &g.materials[self.material], self.env)
+        let mut material = g.materials[self.material];
+        if !g.colors.is_empty() {
+            // The color interpolated with the normal.
+            material = material.with_color(g.colors[i] * b.x + g.colors[j] * b.y + g.colors[k] * b.z);
+        }
+        shade(p, facing_normal(n, self.front, self.env), &material, self.env)
     }
 }

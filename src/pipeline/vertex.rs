@@ -27,7 +27,11 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
         .into_par_iter()
         .map(|i| {
             let (p, n) = (g.positions[i], g.normals[i]);
-            let material = &g.materials[g.vertex_materials[i] as usize];
+            let mut material = g.materials[g.vertex_materials[i] as usize];
+            if let Some(&c) = g.colors.get(i) {
+                material = material.with_color(c);
+            }
+            let material = &material;
             let front = shade(p, n, material, env);
             let back = if env.model.two_sided { shade(p, -n, material, env) } else { front };
             [front, back]
@@ -264,6 +268,8 @@ enum BatchMaterials<'a> {
     Shared(&'a Material),
     /// Each vertex's own.
     Each([&'a Material; VERTEX_BATCH]),
+    /// Each vertex's own, with its color as ambient and diffuse.
+    Colored([Material; VERTEX_BATCH]),
 }
 
 /// The material of vertices `base..` (the last one repeated past the
@@ -271,11 +277,19 @@ enum BatchMaterials<'a> {
 /// without looking each up (the dragon's Gouraud frame: 7 M instructions).
 #[inline(always)]
 fn vertex_materials(g: &ObjectGeometry, base: usize) -> BatchMaterials<'_> {
+    // No closures here: they would not inherit the kernel's target features.
+    let last = g.positions.len() - 1;
+    if !g.colors.is_empty() {
+        let mut each = [g.materials[0]; VERTEX_BATCH];
+        for (i, m) in each.iter_mut().enumerate() {
+            let v = (base + i).min(last);
+            *m = g.materials[g.vertex_materials[v] as usize].with_color(g.colors[v]);
+        }
+        return BatchMaterials::Colored(each);
+    }
     if let [only] = &g.materials[..] {
         return BatchMaterials::Shared(only);
     }
-    // No closures here: they would not inherit the kernel's target features.
-    let last = g.positions.len() - 1;
     let mut material = [&g.materials[0]; VERTEX_BATCH];
     for (i, m) in material.iter_mut().enumerate() {
         *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
@@ -336,6 +350,13 @@ kernel! { avx512;
         let [front, back] = match vertex_materials(g, base) {
             BatchMaterials::Shared(m) => light_sides(p, normal, &OneMaterial(m), env),
             BatchMaterials::Each(each) => light_sides(p, normal, &MaterialS::from_lanes(&each), env),
+            BatchMaterials::Colored(each) => {
+                let mut lanes = [&each[0]; VERTEX_BATCH];
+                for (lane, m) in lanes.iter_mut().zip(&each) {
+                    *lane = m;
+                }
+                light_sides(p, normal, &MaterialS::from_lanes(&lanes), env)
+            }
         };
         // Written as rows, eight vertices at a time (lanes past the end of
         // the last batch one at a time).
@@ -393,15 +414,17 @@ mod tests {
     /// Lit in batches (their lanes moved in and out in registers, and the
     /// last batch's one by one), each vertex gets the bits of its own
     /// lighting alone, in every lane: on 77 vertices (two whole batches
-    /// and a part) of two materials, and of one.
+    /// and a part) of two materials, and of one, with vertex colors and
+    /// without.
     #[test]
     fn batched_vertex_colors_are_each_vertex_alone() {
         for materials in [2, 1] {
-            vertex_colors_of(materials);
+            vertex_colors_of(materials, false);
+            vertex_colors_of(materials, true);
         }
     }
 
-    fn vertex_colors_of(materials: u32) {
+    fn vertex_colors_of(materials: u32, colored: bool) {
         use crate::lighting::{Light, LightingModel, Material, Viewer};
         let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
         let mut unit = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
@@ -422,6 +445,11 @@ mod tests {
             cull: crate::scene::Cull::None,
             bounds: (glam::DVec3::ZERO, glam::DVec3::ZERO),
             surface: Vec::new(),
+            colors: if colored {
+                (0..n).map(|i| Color::new(i as f32 / 77.0, 0.5, 1.0 - i as f32 / 154.0)).collect()
+            } else {
+                Vec::new()
+            },
         };
         let mut point = Light::headlight(Vec3::Z);
         point.kind = crate::lighting::LightKind::Point { position: Vec3::new(0.5, 1.0, 2.0) };
@@ -436,8 +464,11 @@ mod tests {
         let bits = |c: Color| [c.r, c.g, c.b].map(f32::to_bits);
         for (v, got) in batched.iter().enumerate() {
             let (p, normal) = (Vec3s::<VERTEX_BATCH>::splat(g.positions[v]), Vec3s::splat(g.normals[v]));
-            let m = MaterialS::splat(&g.materials[g.vertex_materials[v] as usize]);
-            let [front, back] = shade_both_sides(p, normal, &m, &env);
+            let mut material = g.materials[g.vertex_materials[v] as usize];
+            if colored {
+                material = material.with_color(g.colors[v]);
+            }
+            let [front, back] = shade_both_sides(p, normal, &MaterialS::splat(&material), &env);
             assert_eq!(got.map(bits), [front.lane(0), back.lane(0)].map(bits), "vertex {v}");
         }
     }

@@ -13,7 +13,7 @@ pub use error::SceneError;
 pub use validate::parse_scene;
 
 use crate::lighting::{Color, Light, LightingModel, MaterialPatch};
-use crate::mesh::{MeshError, Meshes, NormalWeighting};
+use crate::mesh::{MeshError, Meshes, NormalWeighting, Surface};
 use glam::{DMat4, DVec3};
 use std::path::{Path, PathBuf};
 
@@ -240,8 +240,12 @@ impl SceneLight {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// The mesh file, resolved against the scene file's folder: the key of
-    /// its mesh in [`Meshes`].
+    /// its mesh in [`Meshes`]. For a surface, a name for it (the scene
+    /// file's path and the object's number), which [`Scene::load_meshes`]
+    /// gives the tessellated surface.
     pub mesh: PathBuf,
+    /// The surface the object is, instead of a mesh file.
+    pub surface: Option<Surface>,
     /// M = T · R · S.
     pub world_from_object: DMat4,
     /// The shading model: the object's own, else `[render]`'s.
@@ -250,8 +254,20 @@ pub struct Object {
     pub interpolation: Interpolation,
     /// Which faces are not drawn: the object's own, else `[render]`'s.
     pub cull: Cull,
+    /// Where vertex normals come from: the object's own, else `[render]`'s.
+    pub normals: NormalsMode,
+    /// How computed normals average the faces: the object's own, else
+    /// `[render]`'s.
+    pub normal_weighting: NormalWeighting,
     /// `[object.material]`, laid over the mesh's own materials.
     pub material: MaterialPatch,
+    /// `color = "vertex"` in `[object.material]`: the mesh's vertex colors
+    /// are the ambient and diffuse colors of every material of the object
+    /// (GL's `GL_COLOR_MATERIAL` with `GL_AMBIENT_AND_DIFFUSE`).
+    pub vertex_colors: bool,
+    /// The line of the `[[object]]` in the scene file (1 where there is
+    /// none), for errors found when its mesh is known.
+    pub line: usize,
 }
 
 impl Scene {
@@ -269,11 +285,16 @@ impl Scene {
             lights: vec![],
             objects: vec![Object {
                 mesh: mesh.to_path_buf(),
+                surface: None,
                 world_from_object: DMat4::IDENTITY,
                 shading: Shading::Phong,
                 interpolation: Interpolation::Perspective,
                 cull: Cull::None,
+                normals: NormalsMode::Auto,
+                normal_weighting: NormalWeighting::Area,
                 material: MaterialPatch::default(),
+                vertex_colors: false,
+                line: 1,
             }],
             warnings: vec![],
         }
@@ -286,7 +307,11 @@ impl Scene {
         let mut meshes = Meshes::new();
         for object in &self.objects {
             if !meshes.contains_key(&object.mesh) {
-                meshes.insert(object.mesh.clone(), crate::mesh::load(&object.mesh, warnings)?);
+                let mesh = match &object.surface {
+                    Some(surface) => surface.tessellate()?.mesh,
+                    None => crate::mesh::load(&object.mesh, warnings)?,
+                };
+                meshes.insert(object.mesh.clone(), mesh);
             }
         }
         Ok(meshes)

@@ -82,6 +82,7 @@ pub(super) struct RawLight {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawObject {
     pub mesh: Field<String>,
+    pub surface: Field<RawSurface>,
     pub translate: Field<Vec<f64>>,
     /// A number or an array of three: checked in validation.
     pub scale: Field<toml::Value>,
@@ -89,7 +90,25 @@ pub(super) struct RawObject {
     pub shading: Field<String>,
     pub interpolation: Field<String>,
     pub cull: Field<String>,
+    pub normals: Field<String>,
+    pub normal_weighting: Field<String>,
     pub material: Field<RawMaterial>,
+}
+
+/// `surface = { type = …, … }`: every key any type takes; validation says
+/// which apply to the type given.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSurface {
+    #[serde(rename = "type")]
+    pub kind: Field<String>,
+    pub radius: Field<f64>,
+    pub major: Field<f64>,
+    pub minor: Field<f64>,
+    pub height: Field<f64>,
+    pub caps: Field<bool>,
+    pub file: Field<String>,
+    pub segments: Field<Vec<i64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -100,4 +119,6 @@ pub(super) struct RawMaterial {
     pub diffuse: Field<Vec<f64>>,
     pub specular: Field<Vec<f64>>,
     pub shininess: Field<f64>,
+    /// `"vertex"`: the mesh's vertex colors as ambient and diffuse.
+    pub color: Field<String>,
 }

@@ -1,7 +1,9 @@
 //! Raw serde structs → a checked [`Scene`]: defaults, ranges, and messages
 //! that name the file, line and key.
 
-use super::raw::{Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene};
+use super::raw::{
+    Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene, RawSurface,
+};
 use super::*;
 use crate::lighting::{LightKind, SpecularModel};
 use std::ops::Range;
@@ -19,20 +21,7 @@ pub fn parse_scene(path: &Path, text: &str) -> Result<Scene, SceneError> {
     let default_render = RawRender::default();
     let render = render.unwrap_or(&default_render);
     let defaults = ctx.object_defaults(render)?;
-    let normals = ctx
-        .choice(
-            &render.normals,
-            "[render] normals",
-            &[("auto", NormalsMode::Auto), ("computed", NormalsMode::Computed)],
-        )?
-        .unwrap_or_default();
-    let normal_weighting = ctx
-        .choice(
-            &render.normal_weighting,
-            "[render] normal_weighting",
-            &[("area", NormalWeighting::Area), ("mean", NormalWeighting::Mean), ("angle", NormalWeighting::Angle)],
-        )?
-        .unwrap_or_default();
+    let (normals, normal_weighting) = (defaults.normals, defaults.normal_weighting);
     let lighting = ctx.lighting(raw.lighting.as_ref().map(|s| s.get_ref()).unwrap_or(&RawLighting::default()))?;
     let lights = raw
         .light
@@ -74,6 +63,8 @@ struct ObjectDefaults {
     shading: Shading,
     interpolation: Interpolation,
     cull: Cull,
+    normals: NormalsMode,
+    normal_weighting: NormalWeighting,
 }
 
 const SHADINGS: &[(&str, Shading)] =
@@ -81,6 +72,12 @@ const SHADINGS: &[(&str, Shading)] =
 const INTERPOLATIONS: &[(&str, Interpolation)] =
     &[("perspective", Interpolation::Perspective), ("screen", Interpolation::Screen)];
 const CULLS: &[(&str, Cull)] = &[("none", Cull::None), ("back", Cull::Back), ("front", Cull::Front)];
+const NORMALS: &[(&str, NormalsMode)] = &[("auto", NormalsMode::Auto), ("computed", NormalsMode::Computed)];
+const WEIGHTINGS: &[(&str, NormalWeighting)] =
+    &[("area", NormalWeighting::Area), ("mean", NormalWeighting::Mean), ("angle", NormalWeighting::Angle)];
+
+/// The most segments a surface takes along either parameter.
+const MAX_SEGMENTS: u32 = 65536;
 
 impl Ctx<'_> {
     fn line(&self, span: &Range<usize>) -> usize {
@@ -211,6 +208,10 @@ impl Ctx<'_> {
             shading: self.choice(&r.shading, "[render] shading", SHADINGS)?.unwrap_or_default(),
             interpolation: self.choice(&r.interpolation, "[render] interpolation", INTERPOLATIONS)?.unwrap_or_default(),
             cull: self.choice(&r.cull, "[render] cull", CULLS)?.unwrap_or_default(),
+            normals: self.choice(&r.normals, "[render] normals", NORMALS)?.unwrap_or_default(),
+            normal_weighting: self
+                .choice(&r.normal_weighting, "[render] normal_weighting", WEIGHTINGS)?
+                .unwrap_or_default(),
         })
     }
 
@@ -318,14 +319,25 @@ impl Ctx<'_> {
     ) -> Result<Object, SceneError> {
         let r = spanned.get_ref();
         let key = |k: &str| format!("{label} {k}");
-        let mesh = match &r.mesh {
-            None => {
-                return Err(self.error(Some(spanned.span()), Some(label), "missing required key 'mesh'".into()));
+        let (mesh, surface) = match (&r.mesh, &r.surface) {
+            (None, None) => {
+                return Err(self.error(
+                    Some(spanned.span()),
+                    Some(label),
+                    "missing required key 'mesh' (or 'surface')".into(),
+                ));
             }
-            Some(m) if m.get_ref().is_empty() => {
+            (Some(m), Some(_)) => {
+                return Err(self.fail(m, label, "give either 'mesh' or 'surface', not both".into()));
+            }
+            (Some(m), None) if m.get_ref().is_empty() => {
                 return Err(self.fail(m, &key("mesh"), "must be a path to a mesh file".into()));
             }
-            Some(m) => dir.join(m.get_ref()),
+            (Some(m), None) => (dir.join(m.get_ref()), None),
+            (None, Some(s)) => {
+                let name = PathBuf::from(format!("{} {label} surface", self.path.display()));
+                (name, Some(self.surface(s, &key("surface"), dir)?))
+            }
         };
         let translate = self.vec3(&r.translate, &key("translate"))?.unwrap_or(DVec3::ZERO);
         let scale = match &r.scale {
@@ -370,18 +382,131 @@ impl Ctx<'_> {
                 DQuat::from_axis_angle(axis.normalize(), angle.to_radians())
             }
         };
+        let no_material = RawMaterial::default();
+        let material = r.material.as_ref().map_or(&no_material, |m| m.get_ref());
+        let vertex_colors = self.choice(&material.color, &key("material color"), &[("vertex", true)])?.unwrap_or(false);
         Ok(Object {
             mesh,
+            surface,
             world_from_object: DMat4::from_scale_rotation_translation(scale, rotation, translate),
             shading: self.choice(&r.shading, &key("shading"), SHADINGS)?.unwrap_or(defaults.shading),
             interpolation: self
                 .choice(&r.interpolation, &key("interpolation"), INTERPOLATIONS)?
                 .unwrap_or(defaults.interpolation),
             cull: self.choice(&r.cull, &key("cull"), CULLS)?.unwrap_or(defaults.cull),
-            material: self.material(
-                r.material.as_ref().map(|m| m.get_ref()).unwrap_or(&RawMaterial::default()),
-                &key("material"),
-            )?,
+            normals: self.choice(&r.normals, &key("normals"), NORMALS)?.unwrap_or(defaults.normals),
+            normal_weighting: self
+                .choice(&r.normal_weighting, &key("normal_weighting"), WEIGHTINGS)?
+                .unwrap_or(defaults.normal_weighting),
+            material: self.material(material, &key("material"))?,
+            vertex_colors,
+            line: self.line(&spanned.span()),
+        })
+    }
+
+    /// `surface = { type = …, … }`: the keys its type takes, each checked.
+    fn surface(&self, spanned: &Spanned<RawSurface>, label: &str, dir: &Path) -> Result<Surface, SceneError> {
+        let r = spanned.get_ref();
+        let key = |k: &str| format!("{label} {k}");
+        const KINDS: &[(&str, &str)] = &[
+            ("sphere", "sphere"),
+            ("torus", "torus"),
+            ("cylinder", "cylinder"),
+            ("cone", "cone"),
+            ("bezier", "bezier"),
+        ];
+        let kind = self
+            .choice(&r.kind, &key("type"), KINDS)?
+            .ok_or_else(|| self.error(Some(spanned.span()), Some(label), "missing required key 'type'".into()))?;
+        let takes: &[&str] = match kind {
+            "sphere" => &["radius", "segments"],
+            "torus" => &["major", "minor", "segments"],
+            "cylinder" | "cone" => &["radius", "height", "caps", "segments"],
+            _ => &["file", "segments"],
+        };
+        let given = [
+            ("radius", r.radius.as_ref().map(|f| f.span())),
+            ("major", r.major.as_ref().map(|f| f.span())),
+            ("minor", r.minor.as_ref().map(|f| f.span())),
+            ("height", r.height.as_ref().map(|f| f.span())),
+            ("caps", r.caps.as_ref().map(|f| f.span())),
+            ("file", r.file.as_ref().map(|f| f.span())),
+        ];
+        for (name, span) in given {
+            if let Some(span) = span.filter(|_| !takes.contains(&name)) {
+                return Err(self.error(
+                    Some(span),
+                    Some(&key(name)),
+                    format!("does not apply to a {kind} (it takes {})", takes.join(", ")),
+                ));
+            }
+        }
+        let positive = |f: &Field<f64>, k: &str, default: f64| -> Result<f64, SceneError> {
+            Ok(self.num(f, &key(k), |x| x > 0.0, "(0, inf)")?.unwrap_or(default))
+        };
+        let [min_u, min_v] = Surface::min_segments(kind);
+        let segments = match &r.segments {
+            None => Surface::default_segments(kind),
+            Some(f) => {
+                let s = f.get_ref();
+                let fail = |why: String| self.fail(f, &key("segments"), why);
+                let [u, v] = <[i64; 2]>::try_from(s.as_slice())
+                    .map_err(|_| fail(format!("must be [U, V], two whole numbers, got {s:?}")))?;
+                for (n, min, what) in [(u, min_u, "U"), (v, min_v, "V")] {
+                    if n < i64::from(min) || n > i64::from(MAX_SEGMENTS) {
+                        return Err(fail(format!("{what} must be in {min}..={MAX_SEGMENTS} for a {kind}, got {n}")));
+                    }
+                }
+                let count = 2 * u as u64 * v as u64;
+                if count > crate::mesh::MAX_SURFACE_TRIANGLES {
+                    return Err(fail(format!(
+                        "[{u}, {v}] makes {count} triangles{}, more than {}",
+                        if kind == "bezier" { " a patch" } else { "" },
+                        crate::mesh::MAX_SURFACE_TRIANGLES
+                    )));
+                }
+                [u as u32, v as u32]
+            }
+        };
+        let caps = r.caps.as_ref().is_none_or(|c| *c.get_ref());
+        Ok(match kind {
+            "sphere" => Surface::Sphere { radius: positive(&r.radius, "radius", 1.0)?, segments },
+            "torus" => {
+                let major = positive(&r.major, "major", 1.0)?;
+                let minor = positive(&r.minor, "minor", 0.3)?;
+                if minor >= major {
+                    let at = r.minor.as_ref().or(r.major.as_ref()).map_or(spanned.span(), |f| f.span());
+                    return Err(self.error(
+                        Some(at),
+                        Some(&key("minor")),
+                        format!("must be less than major ({minor} >= {major})"),
+                    ));
+                }
+                Surface::Torus { major, minor, segments }
+            }
+            "cylinder" => Surface::Cylinder {
+                radius: positive(&r.radius, "radius", 1.0)?,
+                height: positive(&r.height, "height", 2.0)?,
+                caps,
+                segments,
+            },
+            "cone" => Surface::Cone {
+                radius: positive(&r.radius, "radius", 1.0)?,
+                height: positive(&r.height, "height", 2.0)?,
+                caps,
+                segments,
+            },
+            _ => match &r.file {
+                Some(f) if !f.get_ref().is_empty() => Surface::Bezier { file: dir.join(f.get_ref()), segments },
+                Some(f) => return Err(self.fail(f, &key("file"), "must be a path to a .bpt file".into())),
+                None => {
+                    return Err(self.error(
+                        Some(spanned.span()),
+                        Some(label),
+                        "a bezier surface needs 'file' (a .bpt file of bicubic patches)".into(),
+                    ));
+                }
+            },
         })
     }
 

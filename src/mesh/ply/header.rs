@@ -1,6 +1,7 @@
 //! The PLY header (format, elements, properties) and what both body
 //! readers share.
 
+use crate::lighting::Color;
 use crate::mesh::{FileNormals, Mesh, MeshError, NO_MATERIAL};
 use glam::DVec3;
 use std::path::Path;
@@ -11,7 +12,7 @@ pub(super) enum Format {
     Binary { big_endian: bool },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Scalar {
     I8,
     U8,
@@ -136,9 +137,86 @@ pub(super) fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header, MeshErro
     unreachable!("the header loop only ends by returning")
 }
 
-/// The mesh of a PLY body's vertices (with their normals, if any) and
-/// triangles.
-pub(super) fn mesh_of(positions: Vec<DVec3>, normals: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Mesh {
+/// What the vertex and face elements hold, as either body reader gathers it.
+#[derive(Default)]
+pub(super) struct Body {
+    pub positions: Vec<DVec3>,
+    /// Empty unless the vertices carry `nx ny nz`.
+    pub normals: Vec<DVec3>,
+    /// Empty unless the vertices carry `red green blue`.
+    pub colors: Vec<Color>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Body {
+    /// `part`'s lists after this body's: the next piece of the file.
+    pub fn append(&mut self, part: &Body) {
+        self.positions.extend_from_slice(&part.positions);
+        self.normals.extend_from_slice(&part.normals);
+        self.colors.extend_from_slice(&part.colors);
+        self.triangles.extend_from_slice(&part.triangles);
+    }
+}
+
+/// Where a vertex element's attributes are among its properties.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct VertexLayout {
+    pub xyz: [usize; 3],
+    pub normal: Option<[usize; 3]>,
+    /// `red green blue`, and the factor that takes their type's range to
+    /// 0..1: 1/255 for `uchar`, 1/65535 for `ushort`, 1 for `float` and
+    /// `double`. Colors of another type are not read.
+    pub color: Option<([usize; 3], f64)>,
+}
+
+impl VertexLayout {
+    /// The layout of a vertex element, or `None` if it has no `x y z`.
+    pub fn of(element: &Element) -> Option<VertexLayout> {
+        let find = |n: &str| element.properties.iter().position(|p| p.name == n && p.list.is_none());
+        let three = |names: [&str; 3]| match names.map(find) {
+            [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+            _ => None,
+        };
+        let color = three(["red", "green", "blue"]).and_then(|rgb| {
+            let types = rgb.map(|k| element.properties[k].value);
+            let scale = match types {
+                [Scalar::U8, Scalar::U8, Scalar::U8] => 1.0 / 255.0,
+                [Scalar::U16, Scalar::U16, Scalar::U16] => 1.0 / 65535.0,
+                t if t.iter().all(|s| matches!(s, Scalar::F32 | Scalar::F64)) => 1.0,
+                _ => return None,
+            };
+            Some((rgb, scale))
+        });
+        Some(VertexLayout { xyz: three(["x", "y", "z"])?, normal: three(["nx", "ny", "nz"]), color })
+    }
+
+    /// Appends the vertex whose property values are `values` to `body`.
+    #[inline(always)]
+    pub fn push(&self, values: &[f64], body: &mut Body) {
+        let [x, y, z] = self.xyz;
+        body.positions.push(DVec3::new(values[x], values[y], values[z]));
+        if let Some([a, b, c]) = self.normal {
+            body.normals.push(DVec3::new(values[a], values[b], values[c]));
+        }
+        if let Some(([r, g, b], scale)) = self.color {
+            let channel = |k: usize| (values[k] * scale) as f32;
+            body.colors.push(Color::new(channel(r), channel(g), channel(b)));
+        }
+    }
+}
+
+/// The mesh of a PLY body: its vertices (with their normals and colors, if
+/// any) and triangles.
+pub(super) fn mesh_of(body: Body) -> Mesh {
+    let Body { positions, normals, colors, triangles } = body;
     let normals = (!normals.is_empty()).then(|| FileNormals { normals, corners: triangles.clone() });
-    Mesh { positions, triangle_materials: vec![NO_MATERIAL; triangles.len()], triangles, normals, ..Mesh::default() }
+    let colors = (!colors.is_empty()).then_some(colors);
+    Mesh {
+        positions,
+        triangle_materials: vec![NO_MATERIAL; triangles.len()],
+        triangles,
+        normals,
+        colors,
+        ..Mesh::default()
+    }
 }

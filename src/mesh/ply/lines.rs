@@ -18,11 +18,10 @@
 //! the token reader's `text::index` gives, and anything else by those very
 //! functions), so both readers give the same mesh.
 
-use super::header::{Element, Header, mesh_of, parse_header};
+use super::header::{Body, Element, Header, VertexLayout, mesh_of, parse_header};
 use crate::mesh::read::io_reason;
 use crate::mesh::{Mesh, MeshError, fan, text};
 use flate2::read::MultiGzDecoder;
-use glam::DVec3;
 use rayon::prelude::*;
 use std::io::Read;
 use std::path::Path;
@@ -30,31 +29,13 @@ use std::path::Path;
 /// Bytes per piece of parallel work (about 10,000 lines of the dragon).
 const PIECE_BYTES: usize = 256 * 1024;
 
-/// What the vertex and face elements hold.
-#[derive(Default)]
-pub(super) struct Body {
-    pub positions: Vec<DVec3>,
-    /// Empty unless the vertices carry `nx ny nz`.
-    pub normals: Vec<DVec3>,
-    pub triangles: Vec<[u32; 3]>,
-}
-
-impl Body {
-    /// `part`'s lists after this body's: the next piece of the file.
-    fn append(&mut self, part: &Body) {
-        self.positions.extend_from_slice(&part.positions);
-        self.normals.extend_from_slice(&part.normals);
-        self.triangles.extend_from_slice(&part.triangles);
-    }
-}
-
 /// How to read one element's records.
 struct Layout<'a> {
     element: &'a Element,
     /// Index of its first record among all lines of the body.
     first_line: u64,
-    xyz: Option<[usize; 3]>,
-    normal: Option<[usize; 3]>,
+    /// Where a vertex element's attributes are.
+    vertex: Option<VertexLayout>,
     /// The face's vertex list, for a face element.
     list: Option<usize>,
     /// What its records are: matched once per element, not by name per line.
@@ -76,18 +57,10 @@ fn layouts(header: &Header) -> Option<(Vec<Layout<'_>>, u64, u64)> {
     let mut layouts = Vec::new();
     let mut line = 0u64;
     for element in &header.elements {
-        let find = |n: &str| element.properties.iter().position(|p| p.name == n && p.list.is_none());
         let layout = Layout {
             element,
             first_line: line,
-            xyz: match [find("x"), find("y"), find("z")] {
-                [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-                _ => None,
-            },
-            normal: match [find("nx"), find("ny"), find("nz")] {
-                [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-                _ => None,
-            },
+            vertex: VertexLayout::of(element),
             list: element
                 .properties
                 .iter()
@@ -98,7 +71,8 @@ fn layouts(header: &Header) -> Option<(Vec<Layout<'_>>, u64, u64)> {
                 _ => Kind::Other,
             },
         };
-        if (layout.kind == Kind::Vertex && layout.xyz.is_none()) || (layout.kind == Kind::Face && layout.list.is_none())
+        if (layout.kind == Kind::Vertex && layout.vertex.is_none())
+            || (layout.kind == Kind::Face && layout.list.is_none())
         {
             return None;
         }
@@ -116,6 +90,7 @@ fn join(parts: Vec<Option<Body>>) -> Option<Body> {
     let mut out = Body {
         positions: Vec::with_capacity(parts.iter().map(|p| p.positions.len()).sum()),
         normals: Vec::with_capacity(parts.iter().map(|p| p.normals.len()).sum()),
+        colors: Vec::with_capacity(parts.iter().map(|p| p.colors.len()).sum()),
         triangles: Vec::with_capacity(parts.iter().map(|p| p.triangles.len()).sum()),
     };
     for part in &parts {
@@ -145,8 +120,12 @@ impl Assembly {
         let (vertices, faces) = (count(Kind::Vertex) as usize, count(Kind::Face) as usize);
         let mut body = Body::default();
         let _ = body.positions.try_reserve_exact(vertices);
-        if layouts.iter().any(|l| l.normal.is_some()) {
+        let vertex = layouts.iter().find_map(|l| l.vertex.filter(|_| l.kind == Kind::Vertex));
+        if vertex.is_some_and(|v| v.normal.is_some()) {
             let _ = body.normals.try_reserve_exact(vertices);
+        }
+        if vertex.is_some_and(|v| v.color.is_some()) {
+            let _ = body.colors.try_reserve_exact(vertices);
         }
         let _ = body.triangles.try_reserve_exact(faces);
         Assembly { body, next: 0, waiting: Vec::new(), failed: false }
@@ -321,7 +300,7 @@ pub(crate) fn read_gz_streaming(
     lines += u64::from(!ends_line);
     let body = assembly.into_inner().expect("no panics while held").finish(parsed);
     match body.filter(|_| lines >= records) {
-        Some(body) => Ok(mesh_of(body.positions, body.normals, body.triangles)),
+        Some(body) => Ok(mesh_of(body)),
         None => fallback(),
     }
 }
@@ -480,13 +459,7 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
             end_of_line(piece, &mut pos)?;
             line += 1;
             match layout.kind {
-                Kind::Vertex => {
-                    let [x, y, z] = layout.xyz?;
-                    body.positions.push(DVec3::new(values[x], values[y], values[z]));
-                    if let Some([a, b, c]) = layout.normal {
-                        body.normals.push(DVec3::new(values[a], values[b], values[c]));
-                    }
-                }
+                Kind::Vertex => layout.vertex?.push(&values, &mut body),
                 Kind::Face => face(&corners, &mut body.triangles)?,
                 Kind::Other => {}
             }
@@ -499,6 +472,7 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
 mod tests {
     use super::*;
     use flate2::{Compression, write::GzEncoder};
+    use glam::DVec3;
     use std::io::Write;
 
     fn gzip(bytes: &[u8]) -> Vec<u8> {
@@ -638,7 +612,7 @@ mod tests {
         let header = parse_header(Path::new("a.ply"), text.as_bytes()).unwrap();
         let (layouts, _, _) = layouts(&header).unwrap();
         let part = |i: u32| {
-            Some(Body { positions: vec![DVec3::splat(f64::from(i))], normals: vec![], triangles: vec![[i; 3]] })
+            Some(Body { positions: vec![DVec3::splat(f64::from(i))], triangles: vec![[i; 3]], ..Body::default() })
         };
         let mut a = Assembly::new(&layouts);
         for i in [2, 0, 3, 1] {

@@ -39,7 +39,7 @@ fn parse_with(path: &Path, bytes: &[u8], lines: bool) -> Result<Mesh, MeshError>
     let body = &bytes[header.body..];
     if lines && header.is_ascii() {
         if let Some(b) = lines::read(&header, body) {
-            return Ok(mesh_of(b.positions, b.normals, b.triangles));
+            return Ok(mesh_of(b));
         }
     }
     tokens::read(path, &header, body)
@@ -121,6 +121,39 @@ mod tests {
             assert_eq!(m.positions, reference.positions);
             assert_eq!(m.triangles.len(), reference.triangles.len());
         }
+    }
+
+    #[test]
+    fn vertex_colors_as_uchar_or_float() {
+        use crate::lighting::Color;
+        let header = |ty: &str| {
+            format!(
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty {ty} red\nproperty {ty} green\nproperty {ty} blue\nproperty {ty} alpha\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            )
+        };
+        let uchar = header("uchar") + "0 0 0 255 0 51 255\n1 0 0 0 255 0 128\n0 1 0 0 0 255 0\n3 0 1 2\n";
+        let float = header("float") + "0 0 0 1 0 0.2 1\n1 0 0 0 1 0 0.5\n0 1 0 0 0 1 0\n3 0 1 2\n";
+        for text in [uchar, float] {
+            // The line reader and the token reader alike.
+            for m in [parse(Path::new("c.ply"), text.as_bytes()).unwrap(), by_tokens(text.as_bytes())] {
+                let colors = m.colors.expect("vertex colors");
+                assert_eq!(colors[0], Color::new(1.0, 0.0, 0.2));
+                assert_eq!(colors[1..], [Color::new(0.0, 1.0, 0.0), Color::new(0.0, 0.0, 1.0)]);
+            }
+        }
+        // A color of another type is not read; without one, none.
+        let short = header("short") + "0 0 0 1 0 0 1\n1 0 0 0 1 0 1\n0 1 0 0 0 1 0\n3 0 1 2\n";
+        assert!(parse(Path::new("c.ply"), short.as_bytes()).unwrap().colors.is_none());
+        assert!(
+            parse(Path::new("q.ply"), ascii("0 0 0 9\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1 2\n").as_bytes())
+                .unwrap()
+                .colors
+                .is_none()
+        );
+        let bad = header("float") + "0 0 0 -1 0 0 1\n1 0 0 0 1 0 1\n0 1 0 0 0 1 0\n3 0 1 2\n";
+        let e = crate::mesh::parse(crate::mesh::MeshFormat::Ply, Path::new("c.ply"), bad.as_bytes(), &mut vec![])
+            .unwrap_err();
+        assert!(e.to_string().contains("vertex 1 has a color that is negative"), "{e}");
     }
 
     #[test]

@@ -1,10 +1,9 @@
 //! The token-by-token body reader: ascii or binary, any layout, and the
 //! line or byte offset of every error.
 
-use super::header::{Element, Format, Header, Scalar, mesh_of};
+use super::header::{Body, Element, Format, Header, Scalar, VertexLayout, mesh_of};
 use crate::mesh::text::{self, Tokens};
 use crate::mesh::{Mesh, MeshError, fan};
-use glam::DVec3;
 use std::path::Path;
 
 /// Reads the values of a PLY body, one at a time, ascii or binary.
@@ -105,8 +104,7 @@ pub(super) fn read(path: &Path, header: &Header, body: &[u8]) -> Result<Mesh, Me
 
 fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
     let vertex_count = header.elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count);
-    let mut mesh = Mesh::default();
-    let mut normals: Vec<DVec3> = Vec::new();
+    let mut mesh = Body::default();
     let mut corners: Vec<u32> = Vec::new();
     for element in &header.elements {
         // Each record takes at least one byte per value (binary) or two
@@ -121,27 +119,22 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
             )));
         }
         let count = element.count as usize;
-        let find = |n: &str| element.properties.iter().position(|p| p.name == n && p.list.is_none());
         match element.name.as_str() {
             "vertex" => {
-                let [Some(x), Some(y), Some(z)] = [find("x"), find("y"), find("z")] else {
+                let Some(layout) = VertexLayout::of(element) else {
                     return Err(r.error("the vertex element has no x, y, z".into()));
                 };
-                let normal = match [find("nx"), find("ny"), find("nz")] {
-                    [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-                    _ => None,
-                };
                 mesh.positions.reserve_exact(count);
-                if normal.is_some() {
-                    normals.reserve_exact(count);
+                if layout.normal.is_some() {
+                    mesh.normals.reserve_exact(count);
+                }
+                if layout.color.is_some() {
+                    mesh.colors.reserve_exact(count);
                 }
                 let mut values = vec![0.0; element.properties.len()];
                 for _ in 0..count {
                     read_record(element, r, &mut values, |_, _| Ok(()))?;
-                    mesh.positions.push(DVec3::new(values[x], values[y], values[z]));
-                    if let Some([a, b, c]) = normal {
-                        normals.push(DVec3::new(values[a], values[b], values[c]));
-                    }
+                    layout.push(&values, &mut mesh);
                 }
             }
             "face" => {
@@ -183,7 +176,7 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
     if !header.elements.iter().any(|e| e.name == "vertex") {
         return Err(r.error("no vertex element".into()));
     }
-    Ok(mesh_of(mesh.positions, normals, mesh.triangles))
+    Ok(mesh_of(mesh))
 }
 
 /// Reads one record: scalars into `values`, list items through `item`

@@ -52,6 +52,10 @@ struct Resolved {
     /// forwarding.)
     a: [Vec3A; 3],
     b: [Vec3A; 3],
+    /// Vertex colors, where the object takes them (else unused): Phong's
+    /// corners', or flat's mean in `c[0]`.
+    c: [Vec3A; 3],
+    colored: bool,
     material: u32,
     shading: Shading,
 }
@@ -223,6 +227,9 @@ fn prefetch_ahead(visible: &[Visible], i: usize) {
                 Shading::Phong => prefetch_at(&obj.geometry.surface, v as usize),
                 Shading::Flat => prefetch_at(&obj.geometry.positions, v as usize),
             }
+            if !obj.geometry.colors.is_empty() {
+                prefetch_at(&obj.geometry.colors, v as usize);
+            }
         }
     }
 }
@@ -237,13 +244,23 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
     let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];
     // The rule for the back of a two-sided surface.
     let back = !tri.front() && job.env.model.two_sided;
-    let (mut a, mut b) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
+    let (mut a, mut b, mut c) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
+    // Gouraud's vertices were lit with their colors already.
+    let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
+    if colored {
+        for k in 0..3 {
+            c[k] = Vec3A::from_array(g.colors[v[k]].to_array());
+        }
+    }
     match g.shading {
         Shading::Flat => {
             let [p, q, r] = [g.positions[v[0]], g.positions[v[1]], g.positions[v[2]]];
             let n = (q - p).cross(r - p).normalize_or_zero();
             a[0] = ((p + q + r) / 3.0).into();
             b[0] = if back { -n } else { n }.into();
+            // The mean of the corners' colors, as the reference's
+            // `(p + q + r) * (1 / 3)`.
+            c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
         }
         Shading::Gouraud => {
             let side = usize::from(!tri.front());
@@ -267,9 +284,10 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
         // A clipped piece: its corners' attributes, interpolated in the
         // mesh triangle.
         let corners = &chunk.pieces[tri.piece as usize];
-        let (mesh_a, mesh_b) = (a, b);
+        let (mesh_a, mesh_b, mesh_c) = (a, b, c);
         for k in 0..3 {
             (a[k], b[k]) = (blend(&mesh_a, corners[k].to_array()), blend(&mesh_b, corners[k].to_array()));
+            c[k] = blend(&mesh_c, corners[k].to_array());
         }
     }
     Resolved {
@@ -278,6 +296,8 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
         lambda: weights::<AVX2>(raster, tri, &chunk.big),
         a,
         b,
+        c,
+        colored,
         material: tri.material(),
         shading: g.shading,
     }
@@ -300,6 +320,12 @@ struct Batch<'a> {
     p: [[f32; BATCH + LANES]; 3],
     n: [[f32; BATCH + LANES]; 3],
     material: [&'a Material; BATCH + LANES],
+    /// Per lane, a vertex color (its material's ambient and diffuse), where
+    /// `colored` says so; both only written once a tile has shown an
+    /// object with vertex colors (`any_colored`).
+    color: [[f32; BATCH + LANES]; 3],
+    colored: [bool; BATCH + LANES],
+    any_colored: bool,
 }
 
 /// Samples lit at once.
@@ -316,6 +342,7 @@ impl<'a> Batch<'a> {
         p: Vec3x8,
         n: Vec3x8,
         material: &'a Material,
+        vertex_color: Option<Vec3x8>,
         env: &Environment,
         color: &mut TileColors,
     ) {
@@ -326,6 +353,15 @@ impl<'a> Batch<'a> {
             self.n[c][k..k + LANES].copy_from_slice(&n.0);
         }
         self.material[k..k + LANES].fill(material);
+        if let Some(vc) = vertex_color {
+            for (c, v) in [vc.x, vc.y, vc.z].iter().enumerate() {
+                self.color[c][k..k + LANES].copy_from_slice(&v.0);
+            }
+            self.colored[k..k + LANES].fill(true);
+            self.any_colored = true;
+        } else if self.any_colored {
+            self.colored[k..k + LANES].fill(false);
+        }
         self.count += count;
         if self.count >= BATCH {
             self.light(BATCH, env, color);
@@ -337,6 +373,12 @@ impl<'a> Batch<'a> {
                 self.n[c].copy_within(BATCH..BATCH + LANES, 0);
             }
             self.material.copy_within(BATCH..BATCH + LANES, 0);
+            if self.any_colored {
+                for c in 0..3 {
+                    self.color[c].copy_within(BATCH..BATCH + LANES, 0);
+                }
+                self.colored.copy_within(BATCH..BATCH + LANES, 0);
+            }
             self.count -= BATCH;
         }
     }
@@ -352,8 +394,10 @@ impl<'a> Batch<'a> {
         for i in self.count..BATCH {
             for c in 0..3 {
                 (self.p[c][i], self.n[c][i]) = (self.p[c][0], self.n[c][0]);
+                self.color[c][i] = self.color[c][0];
             }
             self.material[i] = self.material[0];
+            self.colored[i] = self.colored[0];
             self.target[i] = SPARE as u16;
         }
         self.light(self.count, env, color);
@@ -443,9 +487,17 @@ impl<'a> Batch<'a> {
             Vec3s { x: run_lanes(&self.n[0], start), y: run_lanes(&self.n[1], start), z: run_lanes(&self.n[2], start) };
         // Phong's interpolated normals are renormalized here, eight at once.
         let n = n.normalize_or_zero();
+        let mut colored = false;
+        if self.any_colored {
+            for &c in &self.colored[start..start + L] {
+                colored |= c;
+            }
+        }
         // One material for the run (most runs): its products with the
         // lights' colors once, not per lane.
-        let lit = if same {
+        let lit = if colored {
+            shade_lanes(p, n, &self.colored_materials::<L>(start, material), env)
+        } else if same {
             shade_lanes(p, n, &OneMaterial(material[0]), env)
         } else {
             shade_lanes(p, n, &MaterialS::<L>::from_lanes(material), env)
@@ -462,6 +514,24 @@ impl<'a> Batch<'a> {
                 [eight_lanes(&lit.r.0, k), eight_lanes(&lit.g.0, k), eight_lanes(&lit.b.0, k)],
             );
         }
+    }
+}
+
+impl Batch<'_> {
+    /// The materials of lanes `start..start + L`, each colored lane's with
+    /// its vertex color as ambient and diffuse (as
+    /// [`Material::with_color`], lane by lane).
+    #[inline(always)]
+    fn colored_materials<const L: usize>(&self, start: usize, material: &[&Material; L]) -> MaterialS<L> {
+        let mut m = MaterialS::<L>::from_lanes(material);
+        for i in 0..L {
+            if self.colored[start + i] {
+                let (r, g, b) = (self.color[0][start + i], self.color[1][start + i], self.color[2][start + i]);
+                (m.ambient.r.0[i], m.ambient.g.0[i], m.ambient.b.0[i]) = (r, g, b);
+                (m.diffuse.r.0[i], m.diffuse.g.0[i], m.diffuse.b.0[i]) = (r, g, b);
+            }
+        }
+        m
     }
 }
 
@@ -610,7 +680,8 @@ impl<'a> Group<'_, 'a> {
         match resolved.shading {
             Shading::Flat => {
                 let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
-                batch.push(count, target, p, n, material, env, local);
+                let color = if resolved.colored { Some(Vec3x8::splat(resolved.c[0].into())) } else { None };
+                batch.push(count, target, p, n, material, color, env, local);
             }
             Shading::Gouraud => {
                 let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
@@ -620,12 +691,14 @@ impl<'a> Group<'_, 'a> {
             }
             Shading::Phong => {
                 let w = resolved.weights(dx, dy);
+                let color = if resolved.colored { Some(blend_lanes(&resolved.c, w)) } else { None };
                 batch.push(
                     count,
                     target,
                     blend_lanes(&resolved.a, w),
                     blend_lanes(&resolved.b, w),
                     material,
+                    color,
                     env,
                     local,
                 );
@@ -708,6 +781,9 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
         p: [[0.0; BATCH + LANES]; 3],
         n: [[0.0; BATCH + LANES]; 3],
         material: [&placeholder; BATCH + LANES],
+        color: [[0.0; BATCH + LANES]; 3],
+        colored: [false; BATCH + LANES],
+        any_colored: false,
     };
     // Shaded into the tile-local buffer, then streamed out (see
     // `stream_copy`): on the dragon at 1080p, normal stores into the
