@@ -1,6 +1,6 @@
-//! Writing the image: PNG (8-bit RGB) through a temporary file in the same
-//! folder, renamed into place, so a failed or interrupted write never
-//! leaves a partial file under the output's name.
+//! Writing files: PNG (8-bit RGB), and any file through a temporary file
+//! in the same folder, renamed into place, so a failed or interrupted
+//! write never leaves a partial file under the output's name.
 
 use crate::Error;
 use crate::framebuffer::Image;
@@ -23,13 +23,24 @@ pub static WRITE_LOCK: Mutex<()> = Mutex::new(());
 
 /// Encodes `image` as PNG to `path`, atomically.
 pub fn write_png(path: &Path, image: &Image) -> Result<(), Error> {
+    write_file(path, "PNG", |w| encode(w, image).map_err(|e| e.to_string()))
+}
+
+/// Writes `path` atomically: `write` fills a temporary file beside it,
+/// which is synced and renamed into place, or removed if anything fails.
+/// `what` names the content in messages ("cannot write PNG: …").
+pub fn write_file(
+    path: &Path,
+    what: &str,
+    write: impl FnOnce(&mut BufWriter<File>) -> Result<(), String>,
+) -> Result<(), Error> {
     let _writing = WRITE_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = temporary_path(path);
     let fail = |what: &str, e: String| Error::Output(format!("{}: {what}: {e}", path.display()));
     let result = (|| {
         let file = File::create(&tmp).map_err(|e| fail("cannot create", io_reason(&e)))?;
         let mut writer = BufWriter::new(file);
-        encode(&mut writer, image).map_err(|e| fail("cannot write PNG", e.to_string()))?;
+        write(&mut writer).map_err(|e| fail(&format!("cannot write {what}"), e))?;
         let file = writer.into_inner().map_err(|e| fail("cannot write", io_reason(e.error())))?;
         file.sync_all().map_err(|e| fail("cannot write", io_reason(&e)))?;
         std::fs::rename(&tmp, path).map_err(|e| fail("cannot rename the finished file into place", io_reason(&e)))

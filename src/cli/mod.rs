@@ -4,6 +4,7 @@
 
 mod color;
 mod explain;
+mod export;
 mod pictures;
 mod render;
 
@@ -33,6 +34,9 @@ enum Command {
     Profile(pictures::ProfileArgs),
     /// Frames orbiting the model, and optionally an animated GIF or PNG.
     Turntable(pictures::TurntableArgs),
+    /// Write a scene's surfaces as OBJ meshes and the scene naming them, to
+    /// render with lumina or any other renderer.
+    Export(export::ExportArgs),
 }
 
 /// A failure that ends the command: printed as `lumina: error: …`.
@@ -103,6 +107,7 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => pictures::compare(args),
         Command::Profile(args) => pictures::profile_cmd(args),
         Command::Turntable(args) => pictures::turntable(args),
+        Command::Export(args) => export::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

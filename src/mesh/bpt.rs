@@ -1,7 +1,9 @@
 //! Bicubic Bézier patches in the plain BPT text format: the number of
 //! patches, then per patch a line `3 3` (its degrees in u and v) and its 16
-//! control points, one `x y z` per line, row by row (u the row, v the
-//! column). Newell's teapot ships in this form (`examples/teapot.bpt`).
+//! control points, one `x y z` per line, row by row. A patch's u runs along
+//! its rows (the column index), v from row to row: so `∂p/∂u × ∂p/∂v`
+//! points out of Newell's teapot, which ships in this form
+//! (`examples/teapot.bpt`), for every one of its 32 patches.
 //!
 //! Only bicubic patches are read: another degree is an error naming its
 //! line, as is a malformed number, a missing point, or text after the last
@@ -13,7 +15,8 @@ use super::{MeshError, text};
 use glam::DVec3;
 use std::path::Path;
 
-/// One bicubic patch: `points[i][j]`, row i (along u), column j (along v).
+/// One bicubic patch: `points[i][j]`, row i (at v = i/3), column j (at
+/// u = j/3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Patch {
     /// The control points.
@@ -37,10 +40,10 @@ impl Patch {
         for i in 0..4 {
             for j in 0..4 {
                 let p = self.points[i][j];
-                out[0] += bu[i] * bv[j] * p;
-                out[1] += du[i] * bv[j] * p;
-                out[2] += bu[i] * dv[j] * p;
-                out[3] += du[i] * dv[j] * p;
+                out[0] += bv[i] * bu[j] * p;
+                out[1] += bv[i] * du[j] * p;
+                out[2] += dv[i] * bu[j] * p;
+                out[3] += dv[i] * du[j] * p;
             }
         }
         out
@@ -124,10 +127,11 @@ mod tests {
         let patches = parse(Path::new("t.bpt"), text.as_bytes()).unwrap();
         assert_eq!(patches.len(), 2);
         assert_eq!(patches[0].points[1][2], DVec3::new(1.0, 2.0, 0.0));
-        // A plane of evenly spaced points: p(u, v) = (3u, 3v, 0).
+        // A plane of evenly spaced points, row i at x = i, column j at
+        // y = j: p(u, v) = (3v, 3u, 0).
         let [p, pu, pv, puv] = patches[0].eval(0.25, 0.5);
-        assert!((p - DVec3::new(0.75, 1.5, 0.0)).length() < 1e-12, "{p}");
-        assert!((pu - DVec3::new(3.0, 0.0, 0.0)).length() < 1e-12 && (pv - DVec3::new(0.0, 3.0, 0.0)).length() < 1e-12);
+        assert!((p - DVec3::new(1.5, 0.75, 0.0)).length() < 1e-12, "{p}");
+        assert!((pu - DVec3::new(0.0, 3.0, 0.0)).length() < 1e-12 && (pv - DVec3::new(3.0, 0.0, 0.0)).length() < 1e-12);
         assert!(puv.length() < 1e-12);
     }
 

@@ -21,6 +21,7 @@ mod text;
 
 pub use error::MeshError;
 pub use normals::{NormalWeighting, computed_normals};
+pub use obj::write as write_obj;
 pub use read::{inflate, io_reason};
 pub use surface::{MAX_SURFACE_TRIANGLES, Surface, Tessellation};
 

@@ -115,6 +115,45 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     Ok(mesh)
 }
 
+/// The mesh as OBJ text that [`parse`](crate::mesh::parse) reads back as the same mesh, bit for
+/// bit: positions and normals in f64's shortest round-trip form, vertex
+/// colors (`v x y z r g b`) where the mesh has them, faces as triangles
+/// with a normal per corner where the mesh has them. Materials are not
+/// written (a scene gives them).
+pub fn write(mesh: &Mesh) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let num = |x: f64| x + 0.0; // no "-0"
+    for (i, p) in mesh.positions.iter().enumerate() {
+        let _ = write!(out, "v {} {} {}", num(p.x), num(p.y), num(p.z));
+        if let Some(c) = mesh.colors.as_ref().map(|c| c[i]) {
+            // The f32 channels as the f64 values they are: read as f64 and
+            // rounded to f32, they come back exactly.
+            let _ = write!(out, " {} {} {}", f64::from(c.r), f64::from(c.g), f64::from(c.b));
+        }
+        out.push('\n');
+    }
+    if let Some(n) = &mesh.normals {
+        for v in &n.normals {
+            let _ = writeln!(out, "vn {} {} {}", num(v.x), num(v.y), num(v.z));
+        }
+    }
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        out.push('f');
+        for k in 0..3 {
+            let _ = write!(out, " {}", tri[k] + 1);
+            match mesh.normals.as_ref().map(|n| n.corners[t][k]) {
+                Some(NO_NORMAL) | None => {}
+                Some(n) => {
+                    let _ = write!(out, "//{}", n + 1);
+                }
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// One face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based position
 /// index and normal index (or [`NO_NORMAL`]). Negative indices count back
 /// from the last element read so far.
@@ -191,6 +230,20 @@ mod tests {
             assert!(m.colors.is_none());
             assert!(w[0].starts_with("t.obj:2: only some vertices give a color"), "{w:?}");
         }
+    }
+
+    #[test]
+    fn written_meshes_read_back_bit_for_bit() {
+        let mut m = parse_str("v 0.1 -0 1e-7\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3\nf 2 4 3\n").unwrap();
+        m.positions[0] = DVec3::new(0.1 + 0.2, std::f64::consts::PI, -1.0 / 3.0);
+        m.colors = Some(vec![Color::new(0.1, 1.0 / 3.0, 0.7); 4]);
+        let back = parse_str(&write(&m)).unwrap();
+        let bits = |v: &[DVec3]| v.iter().map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&back.positions), bits(&m.positions));
+        assert_eq!(back.triangles, m.triangles);
+        let (a, b) = (back.normals.unwrap(), m.normals.unwrap());
+        assert_eq!((bits(&a.normals), a.corners), (bits(&b.normals), b.corners));
+        assert_eq!(back.colors, m.colors);
     }
 
     #[test]
