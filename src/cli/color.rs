@@ -23,6 +23,42 @@ pub(super) enum ColorCommand {
     /// One gradient strip per model (and per hue method for hsv, hls and
     /// oklch) from C1 to C2, labelled, as a PNG.
     Ramp(RampArgs),
+    /// A color model drawn as a solid: the RGB or CMY cube, the HSV
+    /// hexcone, the HLS double hexcone, each point in its own color.
+    Solid(SolidArgs),
+}
+
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub(super) enum SolidArg {
+    Rgb,
+    Cmy,
+    Hsv,
+    Hls,
+}
+
+#[derive(Debug, Args)]
+pub(super) struct SolidArgs {
+    /// The model: rgb, cmy, hsv or hls.
+    #[arg(value_enum)]
+    model: SolidArg,
+    /// The PNG to write.
+    #[arg(short, long, value_name = "OUT.png")]
+    output: std::path::PathBuf,
+    /// The image size.
+    #[arg(long, value_name = "WxH", value_parser = super::render::parse_size, default_value = "600x600")]
+    size: (u32, u32),
+    /// The camera's angle around the vertical axis, in degrees.
+    #[arg(long, value_name = "DEG", default_value_t = 35.0, allow_negative_numbers = true)]
+    azimuth: f64,
+    /// The camera's angle above the horizontal, in degrees (-90..=90).
+    #[arg(long, value_name = "DEG", default_value_t = 25.0, allow_negative_numbers = true)]
+    elevation: f64,
+    /// Cut a quarter away so that the inside shows.
+    #[arg(long)]
+    cut: bool,
+    /// Light the solid (by default each point shows its color as it is).
+    #[arg(long)]
+    lit: bool,
 }
 
 #[derive(Debug, Args)]
@@ -99,6 +135,7 @@ pub(super) fn run(cmd: ColorCommand) -> Result<(), CliError> {
         ColorCommand::Convert(args) => convert(args),
         ColorCommand::Mix(args) => mix_cmd(args),
         ColorCommand::Complement(args) => complement_cmd(args),
+        ColorCommand::Solid(args) => solid(args),
         ColorCommand::Ramp(args) => ramp(args),
     }
 }
@@ -204,6 +241,31 @@ fn parse_t(text: &str) -> Result<f64, CliError> {
 /// Shortest round-trip formatting, one space apart; -0 prints as 0.
 fn format_triple(c: [f64; 3]) -> String {
     c.map(|x| format!("{}", x + 0.0)).join(" ")
+}
+
+fn solid(args: SolidArgs) -> Result<(), CliError> {
+    use crate::pictures::solid::{Solid, View, scene};
+    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(CliError::msg(format!("{}: the output folder does not exist", args.output.display())));
+    }
+    if !(-90.0..=90.0).contains(&args.elevation) || !args.azimuth.is_finite() {
+        return Err(CliError::msg(format!(
+            "--elevation must be in -90..=90 and --azimuth finite, got {} and {}",
+            args.elevation, args.azimuth
+        )));
+    }
+    let solid = match args.model {
+        SolidArg::Rgb => Solid::Rgb,
+        SolidArg::Cmy => Solid::Cmy,
+        SolidArg::Hsv => Solid::Hsv,
+        SolidArg::Hls => Solid::Hls,
+    };
+    let view = View { size: args.size, azimuth: args.azimuth, elevation: args.elevation, cut: args.cut, lit: args.lit };
+    let (scene, meshes) = scene(solid, view);
+    let image = crate::frame::Frame::new(&scene, &meshes)?.render()?;
+    crate::output::write_png(&args.output, &image)?;
+    Ok(())
 }
 
 fn ramp(args: RampArgs) -> Result<(), CliError> {

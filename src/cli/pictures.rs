@@ -5,7 +5,7 @@ use super::{CliError, warn};
 use crate::frame::Frame;
 use crate::mesh::Meshes;
 use crate::output;
-use crate::pictures::Variant;
+use crate::pictures::{NormalSource, Variant};
 use crate::pictures::compare::{Region, comparison_sheet};
 use crate::pictures::profile::profile;
 use crate::pictures::turntable::{Axis, orbit};
@@ -56,6 +56,11 @@ pub(super) struct CompareArgs {
     models: Vec<ModelArg>,
     #[arg(long, value_enum, default_value = "scene")]
     interpolation: InterpolationArg,
+    /// Where the normals come from, a row of panels each: analytic (the
+    /// surface's or the file's own), area, mean or angle (averaged from the
+    /// faces so weighted). Default: each object's own.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_normals)]
+    normals: Vec<NormalSource>,
     /// Outline this region (pixels of a panel) and show it magnified in
     /// every panel.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
@@ -150,14 +155,31 @@ fn prepare(input: &Path, size: Option<(u32, u32)>, default_width: Option<u32>) -
     Ok((scene, meshes))
 }
 
-fn variants(models: &[ModelArg], interpolation: InterpolationArg) -> Vec<Variant> {
+fn parse_normals(s: &str) -> Result<NormalSource, String> {
+    NormalSource::ALL.into_iter().find(|n| n.name() == s).ok_or_else(|| {
+        format!("'{s}' is not a source of normals (analytic, area, mean or angle)")
+    })
+}
+
+/// The panels: each interpolation, each source of normals, each model.
+fn variants(models: &[ModelArg], interpolation: InterpolationArg, normals: &[NormalSource]) -> Vec<Variant> {
     let interps: Vec<Option<Interpolation>> = match interpolation {
         InterpolationArg::Scene => vec![None],
         InterpolationArg::Perspective => vec![Some(Interpolation::Perspective)],
         InterpolationArg::Screen => vec![Some(Interpolation::Screen)],
         InterpolationArg::Both => vec![Some(Interpolation::Perspective), Some(Interpolation::Screen)],
     };
-    interps.iter().flat_map(|&i| models.iter().map(move |&m| Variant { shading: m.into(), interpolation: i })).collect()
+    let normals: Vec<Option<NormalSource>> =
+        if normals.is_empty() { vec![None] } else { normals.iter().copied().map(Some).collect() };
+    let mut out = Vec::new();
+    for &interpolation in &interps {
+        for &n in &normals {
+            for &m in models {
+                out.push(Variant { shading: m.into(), interpolation, normals: n });
+            }
+        }
+    }
+    out
 }
 
 fn check_output_folder(path: &Path) -> Result<(), CliError> {
@@ -179,7 +201,7 @@ pub(super) fn compare(args: CompareArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let vs = variants(&args.models, args.interpolation);
+    let vs = variants(&args.models, args.interpolation, &args.normals);
     let sheet = comparison_sheet(&scene, &meshes, &vs, args.models.len(), args.zoom)?;
     output::write_png(&args.output, &sheet.into_image())?;
     Ok(())
@@ -204,14 +226,14 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
     if args.row >= scene.image.height {
         return Err(CliError::msg(format!("--row {} is outside the image (rows 0..{})", args.row, scene.image.height)));
     }
-    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene), args.row)?;
+    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene, &[]), args.row)?;
     if args.csv {
         std::io::stdout().lock().write_all(p.csv().as_bytes())?;
     }
     if let Some(path) = &args.output {
         if svg {
             let text = p.to_svg().map_err(|e| CliError::msg(format!("{}: {e}", path.display())))?;
-            write_atomically(path, text.as_bytes())?;
+            output::write_file(path, "SVG", |w| w.write_all(text.as_bytes()).map_err(|e| e.to_string()))?;
         } else {
             output::write_png(path, &p.to_image())?;
         }
@@ -219,16 +241,6 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Writes bytes through a temporary file and a rename, as images are.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let tmp = output::temporary_path(path);
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(CliError::msg(format!("{}: cannot write: {}", path.display(), crate::mesh::io_reason(&e))));
-    }
-    Ok(())
-}
 
 /// Reports progress: a bar on a terminal, a line every few seconds otherwise.
 struct Progress {

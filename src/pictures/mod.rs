@@ -7,33 +7,73 @@ pub mod canvas;
 pub mod compare;
 pub mod profile;
 pub mod ramp;
+pub mod solid;
 pub mod turntable;
 
 use crate::Error;
 use crate::frame::Frame;
 use crate::framebuffer::Image;
 use crate::mesh::Meshes;
-use crate::scene::{Interpolation, Scene, Shading};
+use crate::mesh::NormalWeighting;
+use crate::scene::{Interpolation, NormalsMode, Scene, Shading};
 
 /// One way of shading a scene: every object with this model (and, if
-/// given, this interpolation).
+/// given, this interpolation and these normals).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Variant {
     /// The shading model every object gets.
     pub shading: Shading,
     /// The interpolation every object gets; `None` keeps each object's own.
     pub interpolation: Option<Interpolation>,
+    /// Where every object's vertex normals come from; `None` keeps each
+    /// object's own.
+    pub normals: Option<NormalSource>,
+}
+
+/// Where vertex normals come from, for a comparison of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalSource {
+    /// The surface's analytic normals, or the mesh file's own
+    /// (`normals = "auto"`).
+    Analytic,
+    /// Averaged from the faces with this weighting (`normals = "computed"`).
+    Computed(NormalWeighting),
+}
+
+impl NormalSource {
+    /// Every source, in the order `analytic, area, mean, angle`.
+    pub const ALL: [NormalSource; 4] = [
+        NormalSource::Analytic,
+        NormalSource::Computed(NormalWeighting::Area),
+        NormalSource::Computed(NormalWeighting::Mean),
+        NormalSource::Computed(NormalWeighting::Angle),
+    ];
+
+    /// The name `--normals` takes: `analytic`, `area`, `mean` or `angle`.
+    pub fn name(self) -> &'static str {
+        match self {
+            NormalSource::Analytic => "analytic",
+            NormalSource::Computed(NormalWeighting::Area) => "area",
+            NormalSource::Computed(NormalWeighting::Mean) => "mean",
+            NormalSource::Computed(NormalWeighting::Angle) => "angle",
+        }
+    }
 }
 
 impl Variant {
-    /// A caption: the shading model's name, with ` / perspective` or
-    /// ` / screen` after it when the interpolation is set.
+    /// A caption: the shading model's name, then the interpolation and the
+    /// normals where they are set (`gouraud / screen / mean normals`).
     pub fn label(&self) -> String {
+        let mut label = self.shading.name().to_string();
         match self.interpolation {
-            None => self.shading.name().to_string(),
-            Some(Interpolation::Perspective) => format!("{} / perspective", self.shading.name()),
-            Some(Interpolation::Screen) => format!("{} / screen", self.shading.name()),
+            None => {}
+            Some(Interpolation::Perspective) => label += " / perspective",
+            Some(Interpolation::Screen) => label += " / screen",
         }
+        if let Some(n) = self.normals {
+            label += &format!(" / {} normals", n.name());
+        }
+        label
     }
 
     /// The scene with every object drawn this way.
@@ -43,6 +83,11 @@ impl Variant {
             o.shading = self.shading;
             if let Some(i) = self.interpolation {
                 o.interpolation = i;
+            }
+            match self.normals {
+                None => {}
+                Some(NormalSource::Analytic) => o.normals = NormalsMode::Auto,
+                Some(NormalSource::Computed(w)) => (o.normals, o.normal_weighting) = (NormalsMode::Computed, w),
             }
         }
         s
