@@ -14,7 +14,6 @@ use lumina::frame::Frame;
 use lumina::framebuffer::Framebuffer;
 use lumina::raster::Rasterizer;
 use lumina::scene::{Gamma, Scene, Shading, parse_scene};
-use std::collections::HashMap;
 use std::path::Path;
 
 fn frame(path: &Path) -> Frame {
@@ -23,11 +22,7 @@ fn frame(path: &Path) -> Frame {
 }
 
 fn frame_of(scene: &Scene) -> Frame {
-    let mut meshes = HashMap::new();
-    for o in &scene.objects {
-        meshes.insert(o.mesh.clone(), lumina::mesh::load(&o.mesh, &mut vec![]).unwrap());
-    }
-    Frame::new(scene, &meshes).unwrap()
+    Frame::new(scene, &scene.load_meshes(&mut vec![]).unwrap()).unwrap()
 }
 
 fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
@@ -129,6 +124,43 @@ fn feature_scenes() {
         let text = text.replace("[image]\nsamples = 3\n", "[image]\nwidth = 90\nheight = 70\nsamples = 3\n");
         let dir = folder(&[("scene.toml", &text), ("s.obj", &sphere), ("p.obj", &plane)]);
         check(what, &frame(&dir.path().join("scene.toml")));
+    }
+}
+
+#[test]
+fn vertex_colors_and_surfaces() {
+    // A sphere whose vertex colors vary with position, the surfaces, and a
+    // colored floor that crosses the near plane (clipped pieces interpolate
+    // the colors of their mesh triangle), in every shading model.
+    let mut sphere = String::new();
+    for line in sphere_obj(10, 14).lines() {
+        match line.strip_prefix("v ") {
+            Some(p) => {
+                let xyz: Vec<f64> = p.split(' ').map(|w| w.parse().unwrap()).collect();
+                let c = xyz.iter().map(|v| format!("{}", 0.5 + 0.5 * v)).collect::<Vec<_>>().join(" ");
+                sphere += &format!("v {p} {c}\n");
+            }
+            None => sphere += &format!("{line}\n"),
+        }
+    }
+    let floor = "v -9 -9 0 1 0 0\nv 9 -9 0 0 1 0\nv 9 9 0 0 0 1\nv -9 9 0 1 1 0\nf 1 2 3 4\n";
+    let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/teapot.bpt");
+    for shading in ["flat", "gouraud", "phong"] {
+        let text = format!(
+            "[image]\nwidth = 160\nheight = 120\n[camera]\nposition = [0, 0.6, 3.5]\ntarget = [0, 0, 0]\nnear = 0.5\n\
+             [render]\nshading = \"{shading}\"\n\
+             [[light]]\ntype = \"directional\"\ndirection = [-0.3, -0.5, -1]\n\
+             [[light]]\ntype = \"point\"\nposition = [1, 2, 2]\nambient = [0.2, 0.2, 0.2]\n\
+             [[object]]\nmesh = \"s.obj\"\nmaterial = {{ color = \"vertex\" }}\n\
+             [[object]]\nmesh = \"s.obj\"\ntranslate = [1.2, 0, 0]\nscale = 0.5\n\
+             [[object]]\nmesh = \"f.obj\"\nrotate = [-90, 1, 0, 0]\ntranslate = [0, -1, 0]\nmaterial = {{ color = \"vertex\" }}\n\
+             [[object]]\nsurface = {{ type = \"torus\", segments = [20, 10] }}\ntranslate = [-1.3, 0.3, 0]\nscale = 0.5\n\
+             [[object]]\nsurface = {{ type = \"cone\", segments = [12, 3] }}\ntranslate = [0, 1, -1]\nscale = 0.4\n\
+             [[object]]\nsurface = {{ type = \"bezier\", file = {teapot:?}, segments = [3, 3] }}\nrotate = [-90, 1, 0, 0]\n\
+             translate = [0.8, -0.9, 0.6]\nscale = 0.2\nnormals = \"computed\"\nnormal_weighting = \"angle\"\n"
+        );
+        let dir = folder(&[("scene.toml", &text), ("s.obj", &sphere), ("f.obj", floor)]);
+        check(&format!("vertex colors and surfaces, {shading}"), &frame(&dir.path().join("scene.toml")));
     }
 }
 
