@@ -200,6 +200,81 @@ fn bad_inputs_exit_2_and_write_nothing() {
             "parallel to the view direction",
         ),
         (
+            "surface segments 0",
+            vec![("scene.toml", surface("type = \"sphere\", segments = [0, 8]"))],
+            vec![],
+            "scene.toml:2: [[object]] #1 surface segments: U must be in 3..=65536 for a sphere, got 0",
+        ),
+        (
+            "surface segments huge",
+            vec![("scene.toml", surface("type = \"torus\", segments = [65536, 65536]"))],
+            vec![],
+            "makes 8589934592 triangles, more than 16000000",
+        ),
+        (
+            "bezier segments huge for its patches",
+            vec![
+                ("scene.toml", surface("type = \"bezier\", file = \"t.bpt\", segments = [2000, 2001]")),
+                ("t.bpt", bpt().replacen("1\n", "2\n", 1) + &bpt()[2..]),
+            ],
+            vec![],
+            "t.bpt: segments [2000, 2001] make 16008000 triangles, more than 16000000",
+        ),
+        (
+            "surface key of another type",
+            vec![("scene.toml", surface("type = \"sphere\", major = 2"))],
+            vec![],
+            "[[object]] #1 surface major: does not apply to a sphere (it takes radius, segments)",
+        ),
+        (
+            "unknown surface key",
+            vec![("scene.toml", surface("type = \"cone\", radius = 1, colour = 2"))],
+            vec![],
+            "scene.toml:2: unknown field `colour`",
+        ),
+        (
+            "unknown surface type",
+            vec![("scene.toml", surface("type = \"cube\""))],
+            vec![],
+            "surface type: must be one of 'sphere', 'torus', 'cylinder', 'cone', 'bezier', got 'cube'",
+        ),
+        (
+            "torus minor not less than major",
+            vec![("scene.toml", surface("type = \"torus\", major = 1, minor = 1"))],
+            vec![],
+            "surface minor: must be less than major (1 >= 1)",
+        ),
+        (
+            "surface and mesh",
+            vec![("scene.toml", "[[object]]\nmesh = \"s.obj\"\nsurface = { type = \"sphere\" }\n".into())],
+            vec![],
+            "give either 'mesh' or 'surface', not both",
+        ),
+        (
+            "malformed bpt",
+            vec![
+                ("scene.toml", surface("type = \"bezier\", file = \"t.bpt\"")),
+                ("t.bpt", bpt().replacen("1 0 0", "1 0 zero", 1)),
+            ],
+            vec![],
+            "t.bpt:4: expected a control point 'x y z', got '1 0 zero'",
+        ),
+        (
+            "truncated bpt",
+            vec![
+                ("scene.toml", surface("type = \"bezier\", file = \"t.bpt\"")),
+                ("t.bpt", bpt().lines().take(12).map(|l| format!("{l}\n")).collect()),
+            ],
+            vec![],
+            "t.bpt:1: 1 patches need 17 lines, more than the 11 the file has",
+        ),
+        (
+            "missing bpt",
+            vec![("scene.toml", surface("type = \"bezier\", file = \"gone.bpt\""))],
+            vec![],
+            "gone.bpt: cannot",
+        ),
+        (
             "bad --size",
             vec![("scene.toml", scene(LIGHT, "s.obj")), ("s.obj", sphere.clone())],
             vec!["--size", "0x10"],
@@ -229,6 +304,22 @@ fn bad_inputs_exit_2_and_write_nothing() {
         let inputs: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
         assert_nothing_written(dir.path(), &inputs);
     }
+}
+
+/// A scene of one object, the surface `fields`.
+fn surface(fields: &str) -> String {
+    format!("[[object]]\nsurface = {{ {fields} }}\n")
+}
+
+/// A BPT file of one flat patch.
+fn bpt() -> String {
+    let mut s = String::from("1\n3 3\n");
+    for i in 0..4 {
+        for j in 0..4 {
+            s += &format!("{j} {i} 0\n");
+        }
+    }
+    s
 }
 
 #[test]

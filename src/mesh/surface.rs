@@ -40,7 +40,7 @@ use std::path::PathBuf;
 
 /// The most triangles a surface may be tessellated into, checked before
 /// anything is allocated.
-pub const MAX_SURFACE_TRIANGLES: u64 = 50_000_000;
+pub const MAX_SURFACE_TRIANGLES: u64 = 16_000_000;
 
 /// A surface, as an `[[object]]`'s `surface = { type = … }` gives it.
 /// Every `segments` is `[U, V]`: around (or along a patch's u), and along
