@@ -36,6 +36,17 @@ fi
 "$lumina" profile examples/teapot.toml --row 200 -o "$out/teapot_profile.png"
 "$lumina" profile examples/teapot.toml --row 200 -o "$out/teapot_profile.svg"
 
+# Analytic normals against normals averaged from the faces.
+"$lumina" compare examples/normals.toml -o "$out/normals_compare.png" \
+    --models gouraud,phong --normals analytic,mean --size 480x240
+"$lumina" render examples/surfaces.toml -o "$out/surfaces.png"
+
+# The color models as solids: each point in its own color, and cut open, lit.
+for m in rgb cmy hsv hls; do
+    "$lumina" color solid "$m" -o "$out/solid_$m.png" --size 300x300
+    "$lumina" color solid "$m" -o "$out/solid_${m}_cut.png" --size 300x300 --cut --lit
+done
+
 # The lecture's red to green, in every model.
 "$lumina" color ramp rgb:1,0,0 rgb:0,1,0 -o "$out/ramp_red_green.png" --width 360
 "$lumina" color ramp '#2040ff' '#ffd020' -o "$out/ramp_blue_gold.png" --width 360 --hue shorter
