@@ -42,6 +42,28 @@ pub fn obj(data: &[u8]) {
     parse(MeshFormat::Obj, "fuzz/none/fuzz.obj", data);
 }
 
+/// BPT patches: parsed, and where they parse, tessellated as a surface
+/// (few segments), every normal of unit length or zero.
+pub fn bpt(data: &[u8]) {
+    let Ok(patches) = mesh::bpt::parse(Path::new("fuzz.bpt"), data) else { return };
+    assert!(!patches.is_empty());
+    if patches.iter().flat_map(|p| p.points.iter().flatten()).any(|p| !p.is_finite() || p.abs().max_element() > 1e12) {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("lumina-fuzz-bpt-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let file = dir.join("fuzz.bpt");
+    if std::fs::write(&file, data).is_err() {
+        return;
+    }
+    let surface = mesh::Surface::Bezier { file, segments: [2, 3] };
+    if let Ok(t) = surface.tessellate() {
+        let normals = t.mesh.normals.expect("a surface has normals");
+        assert!(normals.normals.iter().all(|n| n.length() == 0.0 || (n.length() - 1.0).abs() < 1e-9));
+        assert!(t.mesh.triangles.iter().flatten().all(|&i| (i as usize) < t.mesh.positions.len()));
+    }
+}
+
 pub fn mtl(data: &[u8]) {
     let _ = mesh::parse_mtl(Path::new("fuzz.mtl"), data);
 }

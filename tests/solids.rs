@@ -36,7 +36,10 @@ fn check(solid: Solid, eye: DVec3, target: DVec3, up: DVec3, expect: impl Fn(DVe
             let got = &image.rgb[i..i + 3];
             for (c, (&g, w)) in got.iter().zip(want.to_array()).enumerate() {
                 let w = (255.0 * w).round();
-                assert!((f64::from(g) - w).abs() <= 2.0, "{solid:?} pixel ({x}, {y}) at {point}: channel {c} {g}, want {w}");
+                assert!(
+                    (f64::from(g) - w).abs() <= 2.0,
+                    "{solid:?} pixel ({x}, {y}) at {point}: channel {c} {g}, want {w}"
+                );
             }
             checked += 1;
         }

@@ -70,7 +70,8 @@ fn barycentric(x: f64, y: f64) -> Option<[f64; 3]> {
 }
 
 const AMBIENT: &str = "[lighting]\nglobal_ambient = [1, 1, 1]\n[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\ndiffuse = [0, 0, 0]\nspecular = [0, 0, 0]\n";
-const HEAD_ON: &str = "[lighting]\nglobal_ambient = [0, 0, 0]\n[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\n";
+const HEAD_ON: &str =
+    "[lighting]\nglobal_ambient = [0, 0, 0]\n[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\n";
 
 #[test]
 fn interpolated_vertex_colors_from_ply_and_obj() {

@@ -33,8 +33,7 @@ pub(super) fn run(args: ExportArgs) -> Result<(), CliError> {
     let scene = load_scene(&args.scene)?;
     let text = std::fs::read_to_string(&args.scene)
         .map_err(|e| CliError::msg(format!("{}: {}", args.scene.display(), crate::mesh::io_reason(&e))))?;
-    let mut doc: DocumentMut =
-        text.parse().map_err(|e| CliError::msg(format!("{}: {e}", args.scene.display())))?;
+    let mut doc: DocumentMut = text.parse().map_err(|e| CliError::msg(format!("{}: {e}", args.scene.display())))?;
     let out_scene = args.output.join("scene.toml");
     if same_file(&out_scene, &args.scene) {
         return Err(CliError::msg(format!("{}: would overwrite the scene being exported", out_scene.display())));
@@ -80,7 +79,9 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// array, or inline tables in `object = [...]`).
 fn object_tables(doc: &mut DocumentMut) -> Result<Vec<&mut dyn toml_edit::TableLike>, CliError> {
     match doc.get_mut("object") {
-        Some(Item::ArrayOfTables(tables)) => Ok(tables.iter_mut().map(|t: &mut Table| t as &mut dyn toml_edit::TableLike).collect()),
+        Some(Item::ArrayOfTables(tables)) => {
+            Ok(tables.iter_mut().map(|t: &mut Table| t as &mut dyn toml_edit::TableLike).collect())
+        }
         Some(Item::Value(toml_edit::Value::Array(array))) => Ok(array
             .iter_mut()
             .filter_map(|v| v.as_inline_table_mut().map(|t| t as &mut dyn toml_edit::TableLike))

@@ -5,10 +5,10 @@ use super::{CliError, warn};
 use crate::frame::Frame;
 use crate::mesh::Meshes;
 use crate::output;
-use crate::pictures::{NormalSource, Variant};
 use crate::pictures::compare::{Region, comparison_sheet};
 use crate::pictures::profile::profile;
 use crate::pictures::turntable::{Axis, orbit};
+use crate::pictures::{NormalSource, Variant};
 use crate::raster::Rasterizer;
 use crate::scene::{Interpolation, Scene, Shading};
 use clap::{Args, ValueEnum};
@@ -156,9 +156,10 @@ fn prepare(input: &Path, size: Option<(u32, u32)>, default_width: Option<u32>) -
 }
 
 fn parse_normals(s: &str) -> Result<NormalSource, String> {
-    NormalSource::ALL.into_iter().find(|n| n.name() == s).ok_or_else(|| {
-        format!("'{s}' is not a source of normals (analytic, area, mean or angle)")
-    })
+    NormalSource::ALL
+        .into_iter()
+        .find(|n| n.name() == s)
+        .ok_or_else(|| format!("'{s}' is not a source of normals (analytic, area, mean or angle)"))
 }
 
 /// The panels: each interpolation, each source of normals, each model.
@@ -240,7 +241,6 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
     }
     Ok(())
 }
-
 
 /// Reports progress: a bar on a terminal, a line every few seconds otherwise.
 struct Progress {

@@ -49,12 +49,12 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
                 mesh.positions.push(p);
                 // `v x y z r g b`: a color per vertex (`v x y z w`, the
                 // rational form, has none).
-                match &xyz[3..] {
-                    &[r, g, b] if colored != Some(false) => {
+                match xyz[3..] {
+                    [r, g, b] if colored != Some(false) => {
                         colored = Some(true);
                         colors.push(Color::from_f64([r, g, b]));
                     }
-                    &[_, _, _] => partly_colored = Some(line),
+                    [_, _, _] => partly_colored = Some(line),
                     _ if colored == Some(true) => partly_colored = Some(line),
                     _ => colored = Some(false),
                 }
@@ -140,8 +140,8 @@ pub fn write(mesh: &Mesh) -> String {
     }
     for (t, tri) in mesh.triangles.iter().enumerate() {
         out.push('f');
-        for k in 0..3 {
-            let _ = write!(out, " {}", tri[k] + 1);
+        for (k, v) in tri.iter().enumerate() {
+            let _ = write!(out, " {}", v + 1);
             match mesh.normals.as_ref().map(|n| n.corners[t][k]) {
                 Some(NO_NORMAL) | None => {}
                 Some(n) => {

@@ -588,6 +588,25 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+        /// Any segment count from 3 to 256 (V from 1 where the type takes
+        /// it), any size.
+        #[test]
+        fn normals_equal_the_closed_forms_for_any_segments(u in 3u32..=256, v in 1u32..=256, size in 0.01f64..100.0) {
+            let segments = [u, v];
+            let shapes = [
+                Surface::Sphere { radius: size, segments: [u, v.max(2)] },
+                Surface::Torus { major: size, minor: size * 0.4, segments: [u, v.max(3)] },
+                Surface::Cylinder { radius: size, height: 2.0 * size, caps: v % 2 == 0, segments },
+                Surface::Cone { radius: size, height: 3.0 * size, caps: true, segments },
+            ];
+            for s in &shapes {
+                check(s);
+            }
+        }
+    }
+
     #[test]
     fn seams_and_poles_share_positions() {
         let sphere = Surface::Sphere { radius: 1.0, segments: [12, 8] }.tessellate().unwrap().mesh;

@@ -116,7 +116,8 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
     // 270° (hue counter-clockwise from +x seen from above: +x 0°, −z 90°).
     let facing_hue = 270.0 + view.azimuth;
     let mesh = mesh(solid, view.cut, facing_hue);
-    let (lo, hi) = mesh.positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| (l.min(*p), h.max(*p)));
+    let (lo, hi) =
+        mesh.positions.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| (l.min(*p), h.max(*p)));
     let (target, radius) = ((lo + hi) / 2.0, (hi - lo).length() / 2.0);
     let fov_y: f64 = 30.0;
     let (az, el) = (view.azimuth.to_radians(), view.elevation.clamp(-90.0, 90.0).to_radians());
@@ -149,11 +150,8 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
         let mut dark = Light::headlight(Vec3::NEG_Z);
         (dark.diffuse, dark.specular) = (Color::BLACK, Color::BLACK);
         let lighting = LightingModel { global_ambient: Color::WHITE, ..LightingModel::default() };
-        let material = MaterialPatch {
-            specular: Some(Color::BLACK),
-            emission: Some(Color::BLACK),
-            ..MaterialPatch::default()
-        };
+        let material =
+            MaterialPatch { specular: Some(Color::BLACK), emission: Some(Color::BLACK), ..MaterialPatch::default() };
         (lighting, vec![SceneLight { light: dark, position: None }], material)
     };
     let scene = Scene {
@@ -328,9 +326,8 @@ fn hexcone(b: &mut Builder, solid: Solid, cut: Option<f64>) {
     // Height of a point of lightness or value t, and the hexagon's scale there.
     let hsv = solid == Solid::Hsv;
     let height = |t: f64| if hsv { 1.5 * t } else { 2.0 * t - 1.0 };
-    let color = |h: f64, s: f64, t: f64| -> Rgb {
-        if hsv { Hsv { h, s, v: t }.into() } else { Hls { h, l: t, s }.into() }
-    };
+    let color =
+        |h: f64, s: f64, t: f64| -> Rgb { if hsv { Hsv { h, s, v: t }.into() } else { Hls { h, l: t, s }.into() } };
     let point = |h: f64, s: f64, t: f64, scale: f64| {
         hue_direction(h) * (s * scale * hexagon_radius(h)) + DVec3::new(0.0, height(t), 0.0)
     };
