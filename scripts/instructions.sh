@@ -23,7 +23,7 @@ for line in sys.stdin:
     if m:
         per_fn[m.group(2).split(" [")[0]] += int(m.group(1).replace(",", ""))
 # The shading includes its batch lighting, out of line in the AVX2 build.
-stages = [("shading", ("shade_tile", "Batch::light")), ("finding the visible", ("find_visible",)),
+stages = [("shading", ("shade_tile", "Batch::light", "Batch<_>::light")), ("finding the visible", ("find_visible",)),
           ("grouping samples", ("group_samples",)), ("rasterization", ("tile::rasterize",)),
           ("setup and binning", ("set_up_chunk",)), ("vertex stage", ("vertex::",))]
 frames = int(os.environ["FRAMES"])

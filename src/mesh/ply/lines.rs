@@ -459,7 +459,7 @@ fn read_piece(piece: &[u8], first: u64, records: u64, layouts: &[Layout], vertex
             end_of_line(piece, &mut pos)?;
             line += 1;
             match layout.kind {
-                Kind::Vertex => layout.vertex?.push(&values, &mut body),
+                Kind::Vertex => layout.vertex.as_ref()?.push(&values, &mut body),
                 Kind::Face => face(&corners, &mut body.triangles)?,
                 Kind::Other => {}
             }

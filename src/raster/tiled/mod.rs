@@ -77,6 +77,10 @@ pub(crate) struct ObjectVertices<'a> {
     pub outcodes: Vec<u8>,
     /// Gouraud only: each vertex lit with its normal and its negation.
     pub colors: Vec<[Color; 2]>,
+    /// Whether the shading interpolates the geometry's vertex colors (an
+    /// object that takes them, not Gouraud-shaded: Gouraud's were lit with
+    /// them in the vertex stage).
+    pub colored: bool,
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
@@ -134,7 +138,8 @@ fn draw_bands<'o>(
             } else {
                 colors.clear();
             }
-            ObjectVertices { geometry: g, window, outcodes, colors }
+            let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
+            ObjectVertices { geometry: g, window, outcodes, colors, colored }
         })
         .collect();
     let vertex = start.elapsed();
@@ -143,6 +148,7 @@ fn draw_bands<'o>(
     bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &grid, clip_from_world);
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
+    let any_colored = vertices.iter().any(|v| v.colored);
     out.enumerate().for_each_init(
         || (tile::Scratch::default(), shade::ShadeScratch::default()),
         |(scratch, shade_scratch), (band, mut out)| {
@@ -159,6 +165,7 @@ fn draw_bands<'o>(
                     grid: &grid,
                     background,
                     tile: t,
+                    any_colored,
                 };
                 shade::shade_tile(&job, shade_scratch, &mut out);
                 raster_ns.fetch_add((t1 - t0).as_nanos() as u64, Ordering::Relaxed);

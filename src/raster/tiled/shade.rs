@@ -22,7 +22,7 @@ use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 #[cfg(target_arch = "x86_64")]
 use crate::wide::{has_avx2, has_avx512};
-use glam::Vec3A;
+use glam::{Vec3, Vec3A};
 
 /// Everything shading a tile reads.
 pub(super) struct TileJob<'a> {
@@ -33,6 +33,8 @@ pub(super) struct TileJob<'a> {
     pub grid: &'a Grid,
     pub background: Color,
     pub tile: TileRect,
+    /// Whether some object's shading interpolates vertex colors.
+    pub any_colored: bool,
 }
 
 /// A drawn triangle with what its fragments interpolate, per corner of
@@ -52,10 +54,6 @@ struct Resolved {
     /// forwarding.)
     a: [Vec3A; 3],
     b: [Vec3A; 3],
-    /// Vertex colors, where the object takes them (else unused): Phong's
-    /// corners', or flat's mean in `c[0]`.
-    c: [Vec3A; 3],
-    colored: bool,
     material: u32,
     shading: Shading,
 }
@@ -227,9 +225,6 @@ fn prefetch_ahead(visible: &[Visible], i: usize) {
                 Shading::Phong => prefetch_at(&obj.geometry.surface, v as usize),
                 Shading::Flat => prefetch_at(&obj.geometry.positions, v as usize),
             }
-            if !obj.geometry.colors.is_empty() {
-                prefetch_at(&obj.geometry.colors, v as usize);
-            }
         }
     }
 }
@@ -244,23 +239,13 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
     let v = [tri.vertices[0] as usize, tri.vertices[1] as usize, tri.vertices[2] as usize];
     // The rule for the back of a two-sided surface.
     let back = !tri.front() && job.env.model.two_sided;
-    let (mut a, mut b, mut c) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
-    // Gouraud's vertices were lit with their colors already.
-    let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
-    if colored {
-        for k in 0..3 {
-            c[k] = Vec3A::from_array(g.colors[v[k]].to_array());
-        }
-    }
+    let (mut a, mut b) = ([Vec3A::ZERO; 3], [Vec3A::ZERO; 3]);
     match g.shading {
         Shading::Flat => {
             let [p, q, r] = [g.positions[v[0]], g.positions[v[1]], g.positions[v[2]]];
             let n = (q - p).cross(r - p).normalize_or_zero();
             a[0] = ((p + q + r) / 3.0).into();
             b[0] = if back { -n } else { n }.into();
-            // The mean of the corners' colors, as the reference's
-            // `(p + q + r) * (1 / 3)`.
-            c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
         }
         Shading::Gouraud => {
             let side = usize::from(!tri.front());
@@ -284,10 +269,9 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
         // A clipped piece: its corners' attributes, interpolated in the
         // mesh triangle.
         let corners = &chunk.pieces[tri.piece as usize];
-        let (mesh_a, mesh_b, mesh_c) = (a, b, c);
+        let (mesh_a, mesh_b) = (a, b);
         for k in 0..3 {
             (a[k], b[k]) = (blend(&mesh_a, corners[k].to_array()), blend(&mesh_b, corners[k].to_array()));
-            c[k] = blend(&mesh_c, corners[k].to_array());
         }
     }
     Resolved {
@@ -296,11 +280,35 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
         lambda: weights::<AVX2>(raster, tri, &chunk.big),
         a,
         b,
-        c,
-        colored,
         material: tri.material(),
         shading: g.shading,
     }
+}
+
+/// A visible triangle's vertex colors, for an object that takes them and
+/// is not Gouraud-shaded (whose vertices were lit with them): Phong's
+/// corners (a clipped piece's interpolated in the mesh triangle), flat's
+/// mean in the first, as the reference's `(p + q + r) * (1 / 3)`. Apart
+/// from [`resolve`], so that the objects without colors pay nothing for
+/// them.
+#[inline(always)]
+fn vertex_colors(visible: &Visible) -> [Vec3A; 3] {
+    let Visible { obj, chunk, key: tri, .. } = *visible;
+    let g = obj.geometry;
+    let mut c = [Vec3A::ZERO; 3];
+    for k in 0..3 {
+        c[k] = Vec3A::from_array(g.colors[tri.vertices[k] as usize].to_array());
+    }
+    if g.shading == Shading::Flat {
+        c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
+    } else if tri.piece != super::triangle::NO_INDEX {
+        let corners = &chunk.pieces[tri.piece as usize];
+        let mesh = c;
+        for k in 0..3 {
+            c[k] = blend(&mesh, corners[k].to_array());
+        }
+    }
+    c
 }
 
 /// Samples waiting to be lit together, with normals not yet normalized,
@@ -312,7 +320,11 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
 /// shading, one thread, Intel Xeon, AVX2: 8 lanes 48.4 ms, 16 lanes 43.9,
 /// 32 lanes 38.7, 64 lanes 37.9, the bunny's frame, whose tiles end in more
 /// part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
-struct Batch<'a> {
+///
+/// `COLORED`: every lane carries a vertex color, its material's ambient and
+/// diffuse there. The objects with vertex colors go into a batch of their
+/// own, so that the others' batch is the same as without them.
+struct Batch<'a, const COLORED: bool> {
     count: usize,
     /// Eight lanes more than a batch: a triangle's samples are appended
     /// eight lanes at a time, and the lanes past a full batch carried over.
@@ -320,19 +332,28 @@ struct Batch<'a> {
     p: [[f32; BATCH + LANES]; 3],
     n: [[f32; BATCH + LANES]; 3],
     material: [&'a Material; BATCH + LANES],
-    /// Per lane, a vertex color (its material's ambient and diffuse), where
-    /// `colored` says so; both only written once a tile has shown an
-    /// object with vertex colors (`any_colored`).
+    /// `COLORED` only: each lane's vertex color.
     color: [[f32; BATCH + LANES]; 3],
-    colored: [bool; BATCH + LANES],
-    any_colored: bool,
 }
 
 /// Samples lit at once.
 const BATCH: usize = 8 * LANES;
 
-impl<'a> Batch<'a> {
-    /// Appends the first `count` of eight samples of one material.
+impl<'a, const COLORED: bool> Batch<'a, COLORED> {
+    /// An empty batch; `placeholder` fills the material slots.
+    fn new(placeholder: &'a Material) -> Self {
+        Batch {
+            count: 0,
+            target: [0; BATCH + LANES],
+            p: [[0.0; BATCH + LANES]; 3],
+            n: [[0.0; BATCH + LANES]; 3],
+            material: [placeholder; BATCH + LANES],
+            color: [[0.0; BATCH + LANES]; 3],
+        }
+    }
+
+    /// Appends the first `count` of eight samples of one material, with
+    /// their vertex colors `vertex_color` where `COLORED`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn push(
@@ -342,7 +363,7 @@ impl<'a> Batch<'a> {
         p: Vec3x8,
         n: Vec3x8,
         material: &'a Material,
-        vertex_color: Option<Vec3x8>,
+        vertex_color: Vec3x8,
         env: &Environment,
         color: &mut TileColors,
     ) {
@@ -353,14 +374,10 @@ impl<'a> Batch<'a> {
             self.n[c][k..k + LANES].copy_from_slice(&n.0);
         }
         self.material[k..k + LANES].fill(material);
-        if let Some(vc) = vertex_color {
-            for (c, v) in [vc.x, vc.y, vc.z].iter().enumerate() {
+        if COLORED {
+            for (c, v) in [vertex_color.x, vertex_color.y, vertex_color.z].iter().enumerate() {
                 self.color[c][k..k + LANES].copy_from_slice(&v.0);
             }
-            self.colored[k..k + LANES].fill(true);
-            self.any_colored = true;
-        } else if self.any_colored {
-            self.colored[k..k + LANES].fill(false);
         }
         self.count += count;
         if self.count >= BATCH {
@@ -371,14 +388,11 @@ impl<'a> Batch<'a> {
             for c in 0..3 {
                 self.p[c].copy_within(BATCH..BATCH + LANES, 0);
                 self.n[c].copy_within(BATCH..BATCH + LANES, 0);
-            }
-            self.material.copy_within(BATCH..BATCH + LANES, 0);
-            if self.any_colored {
-                for c in 0..3 {
+                if COLORED {
                     self.color[c].copy_within(BATCH..BATCH + LANES, 0);
                 }
-                self.colored.copy_within(BATCH..BATCH + LANES, 0);
             }
+            self.material.copy_within(BATCH..BATCH + LANES, 0);
             self.count -= BATCH;
         }
     }
@@ -394,10 +408,11 @@ impl<'a> Batch<'a> {
         for i in self.count..BATCH {
             for c in 0..3 {
                 (self.p[c][i], self.n[c][i]) = (self.p[c][0], self.n[c][0]);
-                self.color[c][i] = self.color[c][0];
+                if COLORED {
+                    self.color[c][i] = self.color[c][0];
+                }
             }
             self.material[i] = self.material[0];
-            self.colored[i] = self.colored[0];
             self.target[i] = SPARE as u16;
         }
         self.light(self.count, env, color);
@@ -487,15 +502,9 @@ impl<'a> Batch<'a> {
             Vec3s { x: run_lanes(&self.n[0], start), y: run_lanes(&self.n[1], start), z: run_lanes(&self.n[2], start) };
         // Phong's interpolated normals are renormalized here, eight at once.
         let n = n.normalize_or_zero();
-        let mut colored = false;
-        if self.any_colored {
-            for &c in &self.colored[start..start + L] {
-                colored |= c;
-            }
-        }
         // One material for the run (most runs): its products with the
         // lights' colors once, not per lane.
-        let lit = if colored {
+        let lit = if COLORED {
             shade_lanes(p, n, &self.colored_materials::<L>(start, material), env)
         } else if same {
             shade_lanes(p, n, &OneMaterial(material[0]), env)
@@ -517,20 +526,17 @@ impl<'a> Batch<'a> {
     }
 }
 
-impl Batch<'_> {
-    /// The materials of lanes `start..start + L`, each colored lane's with
-    /// its vertex color as ambient and diffuse (as
-    /// [`Material::with_color`], lane by lane).
+impl<const COLORED: bool> Batch<'_, COLORED> {
+    /// The materials of lanes `start..start + L`, each with its lane's
+    /// vertex color as ambient and diffuse (as [`Material::with_color`],
+    /// lane by lane).
     #[inline(always)]
     fn colored_materials<const L: usize>(&self, start: usize, material: &[&Material; L]) -> MaterialS<L> {
         let mut m = MaterialS::<L>::from_lanes(material);
-        for i in 0..L {
-            if self.colored[start + i] {
-                let (r, g, b) = (self.color[0][start + i], self.color[1][start + i], self.color[2][start + i]);
-                (m.ambient.r.0[i], m.ambient.g.0[i], m.ambient.b.0[i]) = (r, g, b);
-                (m.diffuse.r.0[i], m.diffuse.g.0[i], m.diffuse.b.0[i]) = (r, g, b);
-            }
-        }
+        m.ambient.r.0.copy_from_slice(&self.color[0][start..start + L]);
+        m.ambient.g.0.copy_from_slice(&self.color[1][start..start + L]);
+        m.ambient.b.0.copy_from_slice(&self.color[2][start..start + L]);
+        m.diffuse = m.ambient;
         m
     }
 }
@@ -654,6 +660,9 @@ fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
 struct Group<'r, 'a> {
     resolved: &'r Resolved,
     material: &'a Material,
+    /// Its vertex colors ([`vertex_colors`]), where it takes them (read by
+    /// a `COLORED` batch only).
+    colors: &'r [Vec3A; 3],
     /// The tile's grouped samples; this triangle's end at `end`.
     grouped: &'r [u16],
     end: usize,
@@ -664,10 +673,17 @@ struct Group<'r, 'a> {
 }
 
 impl<'a> Group<'_, 'a> {
-    /// Shades the eight samples from `start` (those before `end`).
+    /// Shades the eight samples from `start` (those before `end`), into a
+    /// batch with vertex colors or one without.
     #[inline(always)]
-    fn shade(&self, start: usize, batch: &mut Batch<'a>, env: &Environment, local: &mut TileColors) {
-        let Group { resolved, material, grouped, end, column, row } = *self;
+    fn shade<const COLORED: bool>(
+        &self,
+        start: usize,
+        batch: &mut Batch<'a, COLORED>,
+        env: &Environment,
+        local: &mut TileColors,
+    ) {
+        let Group { resolved, material, colors, grouped, end, column, row } = *self;
         // Eight samples' positions; lanes past the triangle's samples take
         // the next ones' (`grouped` has eight more) and are not written.
         let count = (end - start).min(LANES);
@@ -680,8 +696,8 @@ impl<'a> Group<'_, 'a> {
         match resolved.shading {
             Shading::Flat => {
                 let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
-                let color = if resolved.colored { Some(Vec3x8::splat(resolved.c[0].into())) } else { None };
-                batch.push(count, target, p, n, material, color, env, local);
+                let c = if COLORED { Vec3x8::splat(colors[0].into()) } else { Vec3x8::splat(Vec3::ZERO) };
+                batch.push(count, target, p, n, material, c, env, local);
             }
             Shading::Gouraud => {
                 let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
@@ -691,17 +707,9 @@ impl<'a> Group<'_, 'a> {
             }
             Shading::Phong => {
                 let w = resolved.weights(dx, dy);
-                let color = if resolved.colored { Some(blend_lanes(&resolved.c, w)) } else { None };
-                batch.push(
-                    count,
-                    target,
-                    blend_lanes(&resolved.a, w),
-                    blend_lanes(&resolved.b, w),
-                    material,
-                    color,
-                    env,
-                    local,
-                );
+                let (p, n) = (blend_lanes(&resolved.a, w), blend_lanes(&resolved.b, w));
+                let c = if COLORED { blend_lanes(colors, w) } else { Vec3x8::splat(Vec3::ZERO) };
+                batch.push(count, target, p, n, material, c, env, local);
             }
         }
     }
@@ -766,25 +774,67 @@ kernel! {
     }
 }
 
+/// Shades the visible triangles' samples into `local`, each triangle's
+/// grouped samples (`grouped[first[r]..first[r + 1]]`) eight at a time, in
+/// batches lit together. `ANY_COLORED`: some object has vertex colors (its
+/// triangles go to a batch of their own). No closures here: they would not
+/// inherit the kernel's target features.
+#[inline(always)]
+fn shade_visible<const AVX2: bool, const ANY_COLORED: bool>(
+    job: &TileJob,
+    visible: &[Visible],
+    first: &[u32],
+    grouped: &[u16],
+    local: &mut TileColors,
+) {
+    let (env, t) = (job.env, job.tile);
+    let placeholder = Material::default();
+    let mut batch = Batch::<false>::new(&placeholder);
+    // Made for the first triangle with vertex colors.
+    let mut colored_batch: Option<Batch<true>> = None;
+    for (r, v) in visible.iter().enumerate() {
+        prefetch_ahead(visible, r);
+        let resolved = &resolve::<AVX2>(job, v);
+        let material = &v.obj.geometry.materials[resolved.material as usize];
+        let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
+        if ANY_COLORED && v.obj.colored {
+            let colors = &vertex_colors(v);
+            if colored_batch.is_none() {
+                colored_batch = Some(Batch::new(&placeholder));
+            }
+            let colored = colored_batch.as_mut().expect("made");
+            let group = Group { resolved, material, colors, grouped, end, column, row };
+            for start in (first[r] as usize..end).step_by(LANES) {
+                group.shade(start, colored, env, local);
+            }
+            continue;
+        }
+        // A triangle of one group apart from the loop (most are): in the
+        // loop, the compiler splats the triangle's planes and corners ahead
+        // of it and spills them to the stack, for every triangle.
+        let group = Group { resolved, material, colors: &[Vec3A::ZERO; 3], grouped, end, column, row };
+        if end - first[r] as usize <= LANES {
+            group.shade(first[r] as usize, &mut batch, env, local);
+        } else {
+            for start in (first[r] as usize..end).step_by(LANES) {
+                group.shade(start, &mut batch, env, local);
+            }
+        }
+    }
+    batch.flush(env, local);
+    if let Some(colored) = &mut colored_batch {
+        colored.flush(env, local);
+    }
+}
+
 /// `AVX2`: this is the AVX2 version of the kernel.
 #[inline(always)]
 fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, out: &mut Out) {
     find_visible(job.scratch, shade);
     group_samples(job.scratch, shade);
     let (order, first, grouped) = (&shade.order, &shade.first, &shade.samples);
-    let TileJob { scratch, env, grid, background, tile: t, .. } = *job;
+    let TileJob { scratch, grid, background, tile: t, .. } = *job;
     let width = grid.width as usize;
-    let placeholder = Material::default();
-    let mut batch = Batch {
-        count: 0,
-        target: [0; BATCH + LANES],
-        p: [[0.0; BATCH + LANES]; 3],
-        n: [[0.0; BATCH + LANES]; 3],
-        material: [&placeholder; BATCH + LANES],
-        color: [[0.0; BATCH + LANES]; 3],
-        colored: [false; BATCH + LANES],
-        any_colored: false,
-    };
     // Shaded into the tile-local buffer, then streamed out (see
     // `stream_copy`): on the dragon at 1080p, normal stores into the
     // framebuffer were a third of the shading stage.
@@ -800,24 +850,13 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     }
     shade.background = if order.is_empty() { Some(background) } else { None };
     let visible = visible_records(job, order);
-    for (r, v) in visible.iter().enumerate() {
-        prefetch_ahead(&visible, r);
-        let resolved = &resolve::<AVX2>(job, v);
-        let material = &v.obj.geometry.materials[resolved.material as usize];
-        let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
-        // A triangle of one group apart from the loop (most are): in the
-        // loop, the compiler splats the triangle's planes and corners ahead
-        // of it and spills them to the stack, for every triangle.
-        let group = Group { resolved, material, grouped, end, column, row };
-        if end - first[r] as usize <= LANES {
-            group.shade(first[r] as usize, &mut batch, env, local);
-        } else {
-            for start in (first[r] as usize..end).step_by(LANES) {
-                group.shade(start, &mut batch, env, local);
-            }
-        }
+    // Frames without vertex colors (most) run a loop that has no test for
+    // them.
+    if job.any_colored {
+        shade_visible::<AVX2, true>(job, &visible, first, grouped, local);
+    } else {
+        shade_visible::<AVX2, false>(job, &visible, first, grouped, local);
     }
-    batch.flush(env, local);
     match out {
         Out::Planes { color, depth } => {
             for row in 0..(t.y1 - t.y0) as usize {
