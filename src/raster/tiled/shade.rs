@@ -296,8 +296,8 @@ fn vertex_colors(visible: &Visible) -> [Vec3A; 3] {
     let Visible { obj, chunk, key: tri, .. } = *visible;
     let g = obj.geometry;
     let mut c = [Vec3A::ZERO; 3];
-    for k in 0..3 {
-        c[k] = Vec3A::from_array(g.colors[tri.vertices[k] as usize].to_array());
+    for (c, &v) in c.iter_mut().zip(&tri.vertices) {
+        *c = Vec3A::from_array(g.colors[v as usize].to_array());
     }
     if g.shading == Shading::Flat {
         c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
