@@ -24,20 +24,20 @@ struct Report<'a> {
 
 impl Explain for Report<'_> {
     fn start(&mut self, emission: Color, global_ambient: Color, view: Vec3) {
-        let _ = writeln!(self.out, "    {:<34}{}", "v (toward the viewer)", v(view));
-        let _ = writeln!(self.out, "    {:<34}{}", "e (emission)", c(emission));
-        let _ = writeln!(self.out, "    {:<34}{}", "a_m · A_global", c(global_ambient));
+        let _ = writeln!(self.out, "    {:<38}{}", "v (toward the viewer)", v(view));
+        let _ = writeln!(self.out, "    {:<38}{}", "e (emission)", c(emission));
+        let _ = writeln!(self.out, "    {:<38}{}", "a_m · A_global", c(global_ambient));
     }
 
     fn light(&mut self, i: usize, l: Vec3, reach: f32, ambient: Color, diffuse: Color, specular: Color) {
         let _ = writeln!(self.out, "    light {} ({}): l = {}, att · spot = {reach:.4}", i + 1, self.kinds[i], v(l));
-        let _ = writeln!(self.out, "      {:<32}{}", "ambient   a_m · a_i", c(ambient));
-        let _ = writeln!(self.out, "      {:<32}{}", "diffuse   max(n·l, 0) · d_m · d_i", c(diffuse));
-        let _ = writeln!(self.out, "      {:<32}{}", "specular  f · spec · s_m · s_i", c(specular));
+        let _ = writeln!(self.out, "      {:<36}{}", "ambient   a_m · a_i", c(ambient));
+        let _ = writeln!(self.out, "      {:<36}{}", "diffuse   max(n·l, 0) · d_m · d_i", c(diffuse));
+        let _ = writeln!(self.out, "      {:<36}{}", "specular  f · spec · s_m · s_i", c(specular));
     }
 
     fn total(&mut self, unclamped: Color) {
-        let _ = writeln!(self.out, "    {:<34}{}", "sum, before clamping", c(unclamped));
+        let _ = writeln!(self.out, "    {:<38}{}", "sum, before clamping", c(unclamped));
     }
 }
 
@@ -55,7 +55,7 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
     };
     let g = &frame.objects[p.object];
     let tri = g.triangles[p.triangle].map(|i| i as usize);
-    let material = &g.materials[g.triangle_materials[p.triangle] as usize];
+    let base = g.materials[g.triangle_materials[p.triangle] as usize];
     let env = &frame.env;
     let kinds: Vec<&str> = env
         .lights
@@ -92,8 +92,19 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
             };
             let _ = writeln!(out, "  {how}");
             let _ = writeln!(out, "    p {}, n {}{side}", v(point + offset), v(flip(n)));
+            let mut material = base;
+            if !g.colors.is_empty() {
+                let [ca, cb, cc] = tri.map(|i| g.colors[i]);
+                let color = if g.shading == Shading::Flat {
+                    (ca + cb + cc) * (1.0 / 3.0)
+                } else {
+                    ca * p.bary.x + cb * p.bary.y + cc * p.bary.z
+                };
+                let _ = writeln!(out, "    {:<38}{}", "vertex color (ambient, diffuse)", c(color));
+                material = material.with_color(color);
+            }
             let mut report = Report { out: String::new(), kinds: kinds.clone() };
-            let color = shade_explained(point, flip(n), material, env, &mut report);
+            let color = shade_explained(point, flip(n), &material, env, &mut report);
             out += &report.out;
             color
         }
@@ -103,18 +114,22 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
             for (k, &i) in tri.iter().enumerate() {
                 let n = flip(g.normals[i]);
                 let _ = writeln!(out, "  vertex {}: p {}, n {}{side}", k + 1, v(g.positions[i] + offset), v(n));
-                let m = &g.materials[g.vertex_materials[i] as usize];
+                let mut m = g.materials[g.vertex_materials[i] as usize];
+                if let Some(&vc) = g.colors.get(i) {
+                    let _ = writeln!(out, "    {:<38}{}", "vertex color (ambient, diffuse)", c(vc));
+                    m = m.with_color(vc);
+                }
                 let mut report = Report { out: String::new(), kinds: kinds.clone() };
-                colors[k] = shade_explained(g.positions[i], n, m, env, &mut report);
+                colors[k] = shade_explained(g.positions[i], n, &m, env, &mut report);
                 out += &report.out;
-                let _ = writeln!(out, "    {:<34}{}", "vertex color", c(colors[k]));
+                let _ = writeln!(out, "    {:<38}{}", "vertex color", c(colors[k]));
             }
             colors[0] * p.bary.x + colors[1] * p.bary.y + colors[2] * p.bary.z
         }
     };
-    let _ = writeln!(out, "  {:<36}{}", "color (clamped to [0, 1])", c(color));
+    let _ = writeln!(out, "  {:<40}{}", "color (clamped to [0, 1])", c(color));
     let bytes = color.to_array().map(|ch| quantize(f64::from(ch), frame.image.gamma));
-    let _ = writeln!(out, "  {:<36}{} {} {}", "written as 8 bits", bytes[0], bytes[1], bytes[2]);
+    let _ = writeln!(out, "  {:<40}{} {} {}", "written as 8 bits", bytes[0], bytes[1], bytes[2]);
     if s > 1 {
         let _ = writeln!(out, "  (the pixel averages its {} samples; this is one of them)", s * s);
     }
