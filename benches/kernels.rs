@@ -12,7 +12,7 @@ use glam::{Vec3, Vec4};
 use lumina::frame::Frame;
 use lumina::framebuffer::Framebuffer;
 use lumina::lighting::{
-    Color, Environment, Light, LightKind, LightingModel, Material, MaterialX8, Viewer, shade, shade_x8,
+    Color, Environment, Light, LightKind, LightingModel, Material, MaterialX8, Spectra, Terms, Viewer, shade, shade_x8,
 };
 use lumina::mesh::{MeshFormat, NormalWeighting, computed_normals};
 use lumina::pipeline::clip::ClipVertex;
@@ -72,7 +72,7 @@ fn kernels(c: &mut Criterion) {
         })
     });
     let e = env();
-    let m = Material::default();
+    let m = Terms::for_env(&Material::default(), &e, &Spectra::default());
     let ps: [Vec3; 8] = std::array::from_fn(|i| Vec3::new(i as f32 * 0.1, 0.2, 0.0));
     let ns: [Vec3; 8] = std::array::from_fn(|i| Vec3::new(0.1 * i as f32, 0.3, 1.0).normalize());
     c.bench_function("shade, 8 points one by one", |b| {

@@ -6,7 +6,7 @@
 
 use crate::color::{HueMethod, Model, mix, parse_components, parse_literal};
 use crate::frame::Frame;
-use crate::lighting::{Color, Light, LightKind};
+use crate::lighting::{Light, LightKind, Paint};
 use crate::mesh::{self, Mesh, MeshFormat, NO_MATERIAL, NormalWeighting, computed_normals};
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::raster::Rasterizer;
@@ -214,9 +214,9 @@ pub fn pipeline(data: &[u8]) {
         let position = Some(f.vec3()).filter(|_| !matches!(kind, LightKind::Directional { .. }));
         let light = Light {
             kind,
-            ambient: Color::splat(0.1),
-            diffuse: Color::WHITE,
-            specular: Color::WHITE,
+            ambient: Paint::grey(0.1),
+            diffuse: Paint::WHITE,
+            specular: Paint::WHITE,
             attenuation: [1.0, f.next().abs(), 0.0],
         };
         scene.lights.push(SceneLight { light, position });

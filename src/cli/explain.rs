@@ -55,7 +55,7 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
     };
     let g = &frame.objects[p.object];
     let tri = g.triangles[p.triangle].map(|i| i as usize);
-    let base = g.materials[g.triangle_materials[p.triangle] as usize];
+    let base = &g.terms[g.triangle_materials[p.triangle] as usize];
     let env = &frame.env;
     let kinds: Vec<&str> = env
         .lights
@@ -92,19 +92,19 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
             };
             let _ = writeln!(out, "  {how}");
             let _ = writeln!(out, "    p {}, n {}{side}", v(point + offset), v(flip(n)));
-            let mut material = base;
+            let mut terms = base.clone();
             if !g.colors.is_empty() {
                 let [ca, cb, cc] = tri.map(|i| g.colors[i]);
-                let color = if g.shading == Shading::Flat {
-                    (ca + cb + cc) * (1.0 / 3.0)
+                let (color, products) = if g.shading == Shading::Flat {
+                    ((ca + cb + cc) * (1.0 / 3.0), g.vertex_terms.mean(tri))
                 } else {
-                    ca * p.bary.x + cb * p.bary.y + cc * p.bary.z
+                    (ca * p.bary.x + cb * p.bary.y + cc * p.bary.z, g.vertex_terms.blend(tri, p.bary.to_array()))
                 };
                 let _ = writeln!(out, "    {:<38}{}", "vertex color (ambient, diffuse)", c(color));
-                material = material.with_color(color);
+                terms = terms.with_vertex(&products);
             }
             let mut report = Report { out: String::new(), kinds: kinds.clone() };
-            let color = shade_explained(point, flip(n), &material, env, &mut report);
+            let color = shade_explained(point, flip(n), &terms, env, &mut report);
             out += &report.out;
             color
         }
@@ -114,10 +114,10 @@ pub(super) fn debug_pixel(frame: &Frame, scene: &Scene, x: u32, y: u32) -> Strin
             for (k, &i) in tri.iter().enumerate() {
                 let n = flip(g.normals[i]);
                 let _ = writeln!(out, "  vertex {}: p {}, n {}{side}", k + 1, v(g.positions[i] + offset), v(n));
-                let mut m = g.materials[g.vertex_materials[i] as usize];
+                let mut m = g.terms[g.vertex_materials[i] as usize].clone();
                 if let Some(&vc) = g.colors.get(i) {
                     let _ = writeln!(out, "    {:<38}{}", "vertex color (ambient, diffuse)", c(vc));
-                    m = m.with_color(vc);
+                    m = m.with_vertex(g.vertex_terms.of(i));
                 }
                 let mut report = Report { out: String::new(), kinds: kinds.clone() };
                 colors[k] = shade_explained(g.positions[i], n, &m, env, &mut report);

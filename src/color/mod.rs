@@ -47,6 +47,7 @@ mod mix;
 mod model;
 mod oklab;
 mod rgb;
+pub mod spectrum;
 mod yiq;
 
 pub use cie::{Lab, LinearRgb, Xyz, srgb_decode, srgb_encode};

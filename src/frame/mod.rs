@@ -12,7 +12,7 @@ pub use probe::Probe;
 
 use crate::Error;
 use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
-use crate::lighting::{Color, Environment, Light, Viewer};
+use crate::lighting::{Color, Environment, Light, Spectra, Viewer};
 use crate::mesh::Meshes;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::shader::{Flat, Gouraud, Phong};
@@ -21,6 +21,7 @@ use crate::raster::tiled::{self, Stages};
 use crate::raster::{Rasterizer, reference};
 use crate::scene::{Camera, ImageSettings, Scene, SceneError, Shading};
 use glam::{DMat4, DVec3, Mat4};
+use rayon::prelude::*;
 
 /// A scene ready to draw: geometry in world space, the camera resolved, the
 /// lights and light model gathered. Drawing it again draws the same frame.
@@ -39,6 +40,8 @@ pub struct Frame {
     pub origin: DVec3,
     /// Clip coordinates from positions relative to `origin`.
     clip_from_world: Mat4,
+    /// How the frame's colors were reduced: per channel or per wavelength.
+    pub spectra: Spectra,
 }
 
 impl Frame {
@@ -57,7 +60,7 @@ impl Frame {
         let camera = Camera::resolve(&scene.camera, lo, hi, aspect, &scene.path)?;
         // Everything the f32 stages see is relative to the scene's centre.
         let origin = if ((lo + hi) / 2.0).is_finite() { (lo + hi) / 2.0 } else { DVec3::ZERO };
-        let objects: Vec<ObjectGeometry> = scene
+        let mut objects: Vec<ObjectGeometry> = scene
             .objects
             .iter()
             .zip(bounds.into_iter().zip(normals))
@@ -76,13 +79,19 @@ impl Frame {
         } else {
             Viewer::Infinite { toward_viewer: (-camera.forward).as_vec3() }
         };
+        let env = Environment { model: scene.lighting.clone(), lights, viewer };
+        // Each material's products with the lights, once: per channel, or
+        // per wavelength.
+        let spectra = scene.color.spectra();
+        objects.par_iter_mut().for_each(|g| g.light(&env, &spectra));
         Ok(Frame {
             objects,
             clip_from_world: (camera.clip_from_world() * DMat4::from_translation(origin)).as_mat4(),
             origin,
             camera,
-            env: Environment { model: scene.lighting, lights, viewer },
+            env,
             image: scene.image,
+            spectra,
         })
     }
 

@@ -1,6 +1,6 @@
 //! The lighting equation, as one pure function.
 
-use super::{Color, Light, LightKind, LightingModel, Material, SpecularModel};
+use super::{Color, Light, LightKind, LightingModel, SpecularModel, Terms};
 use glam::Vec3;
 
 /// Where the viewer is, for the specular term.
@@ -40,23 +40,28 @@ pub struct Environment {
     pub viewer: Viewer,
 }
 
-/// The color of point `p` with unit normal `n` (world space):
+/// The color of point `p` with unit normal `n` (world space), of a
+/// material whose colors' products with the lights are `t`:
 ///
 /// ```text
 /// color = e + a_m * A_global
 ///        + sum_i att_i * spot_i * ( a_m * a_i
 ///                                 + max(n·l_i, 0) * d_m * d_i
-///                                 + f_i * spec_i * s_m * s_i )
+///                                 + f_i * spec_i * w(i) * s_i )
 /// ```
 ///
 /// with `l_i` the unit vector from `p` toward light i, `f_i = 1` if
 /// `n·l_i > 0` else 0, `spec_i = max(n·h_i, 0)^s` (Blinn) or
-/// `max(r_i·v, 0)^s` (Phong), and `0^0 = 1`. The result is clamped to
-/// `[0, 1]` per channel. A zero `n` (a vertex whose adjacent faces cancel)
-/// leaves emission and ambient terms only.
+/// `max(r_i·v, 0)^s` (Phong), `0^0 = 1`, and `w(i)` the specular
+/// reflectance at the angle of incidence (cos i = max(n·l_i, 0); the
+/// classic model's constant `s_m`). Each product of colors is `t`'s
+/// ([`Terms`]): per channel in rgb mode, integrated over the wavelengths in
+/// spectral mode. The result is clamped to `[0, 1]` per channel. A zero `n`
+/// (a vertex whose adjacent faces cancel) leaves emission and ambient terms
+/// only.
 #[must_use]
-pub fn shade(p: Vec3, n: Vec3, m: &Material, env: &Environment) -> Color {
-    shade_explained(p, n, m, env, &mut ())
+pub fn shade(p: Vec3, n: Vec3, t: &Terms, env: &Environment) -> Color {
+    shade_explained(p, n, t, env, &mut ())
 }
 
 /// Hears the terms of the lighting equation as [`shade_explained`]
@@ -75,24 +80,25 @@ pub trait Explain {
 impl Explain for () {}
 
 /// [`shade`], telling `out` each term.
-pub fn shade_explained(p: Vec3, n: Vec3, m: &Material, env: &Environment, out: &mut impl Explain) -> Color {
+pub fn shade_explained(p: Vec3, n: Vec3, t: &Terms, env: &Environment, out: &mut impl Explain) -> Color {
     let v = env.viewer.direction_from(p);
-    let mut color = m.emission + m.ambient * env.model.global_ambient;
-    out.start(m.emission, m.ambient * env.model.global_ambient, v);
+    let mut color = t.emission + t.global;
+    out.start(t.emission, t.global, v);
     for (i, light) in env.lights.iter().enumerate() {
         let (l, reach) = incidence(light, p, env.model.clamp_attenuation);
         if reach == 0.0 {
             out.light(i, l, reach, Color::BLACK, Color::BLACK, Color::BLACK);
             continue;
         }
+        let lt = &t.lights[i];
         let n_dot_l = n.dot(l);
-        let ambient = m.ambient * light.ambient;
-        let diffuse = m.diffuse * light.diffuse * n_dot_l.max(0.0);
+        let ambient = lt.ambient;
+        let diffuse = lt.diffuse * n_dot_l.max(0.0);
         let mut term = ambient + diffuse;
         let mut specular = Color::BLACK;
         if n_dot_l > 0.0 {
-            let spec = specular_term(n, l, v, n_dot_l, m.shininess, env.model.specular);
-            specular = m.specular * light.specular * spec;
+            let spec = specular_term(n, l, v, n_dot_l, t.shininess, env.model.specular);
+            specular = lt.specular.at(n_dot_l) * spec;
             term += specular;
         }
         out.light(i, l, reach, ambient * reach, diffuse * reach, specular * reach);
@@ -163,17 +169,28 @@ fn pow0(x: f32, e: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lighting::{Material, Paint};
+
+    /// The equation for a material with RGB colors.
+    fn shade(p: Vec3, n: Vec3, m: &Material, env: &Environment) -> Color {
+        super::shade(p, n, &Terms::for_env(m, env, &Default::default()), env)
+    }
 
     fn env(lights: Vec<Light>) -> Environment {
         Environment {
-            model: LightingModel { global_ambient: Color::BLACK, ..LightingModel::default() },
+            model: LightingModel { global_ambient: Paint::BLACK, ..LightingModel::default() },
             lights,
             viewer: Viewer::Infinite { toward_viewer: Vec3::Z },
         }
     }
 
     fn matte() -> Material {
-        Material { ambient: Color::BLACK, specular: Color::BLACK, diffuse: Color::splat(0.5), ..Material::default() }
+        Material {
+            ambient: Paint::Rgb(Color::BLACK),
+            specular: Paint::Rgb(Color::BLACK),
+            diffuse: Paint::Rgb(Color::splat(0.5)),
+            ..Material::default()
+        }
     }
 
     #[test]
@@ -189,28 +206,28 @@ mod tests {
         let mut light = Light::headlight(Vec3::Z);
         light.kind = LightKind::Point { position: Vec3::new(0.0, 0.0, 2.0) };
         light.attenuation = [0.5, 0.25, 0.125];
-        let c = shade(Vec3::ZERO, Vec3::Z, &matte(), &env(vec![light]));
+        let c = shade(Vec3::ZERO, Vec3::Z, &matte(), &env(vec![light.clone()]));
         // att = 1 / (0.5 + 0.5 + 0.5) = 2/3; n·l = 1.
         assert!((c.r - 0.5 * 2.0 / 3.0).abs() < 1e-6, "{c:?}");
-        let mut e = env(vec![light]);
+        let mut e = env(vec![light.clone()]);
         e.model.clamp_attenuation = true;
         light.attenuation = [0.25, 0.0, 0.0];
-        e.lights = vec![light];
+        e.lights = vec![light.clone()];
         assert!((shade(Vec3::ZERO, Vec3::Z, &matte(), &e).r - 0.5).abs() < 1e-6);
     }
 
     #[test]
     fn spot_cone_and_exponent() {
         let mut light = Light::headlight(Vec3::Z);
-        light.ambient = Color::splat(1.0);
+        light.ambient = Paint::grey(1.0);
         let cos_cutoff = 30f32.to_radians().cos();
         light.kind =
             LightKind::Spot { position: Vec3::new(0.0, 0.0, 1.0), direction: -Vec3::Z, cos_cutoff, exponent: 2.0 };
-        let m = Material { ambient: Color::splat(0.1), ..matte() };
-        let inside = shade(Vec3::ZERO, Vec3::Z, &m, &env(vec![light]));
+        let m = Material { ambient: Paint::Rgb(Color::splat(0.1)), ..matte() };
+        let inside = shade(Vec3::ZERO, Vec3::Z, &m, &env(vec![light.clone()]));
         assert!((inside.r - (0.1 + 0.5)).abs() < 1e-6, "{inside:?}");
         // 45° off axis: outside the 30° cone, even the light's ambient is gone.
-        let outside = shade(Vec3::new(1.0, 0.0, 0.0), Vec3::Z, &m, &env(vec![light]));
+        let outside = shade(Vec3::new(1.0, 0.0, 0.0), Vec3::Z, &m, &env(vec![light.clone()]));
         assert_eq!(outside, Color::BLACK);
     }
 
@@ -219,9 +236,9 @@ mod tests {
         // Light from 45° in the xz plane, viewer along +z, shininess 1.
         let dir = -Vec3::new(1.0, 0.0, 1.0).normalize();
         let m = Material {
-            diffuse: Color::BLACK,
-            ambient: Color::BLACK,
-            specular: Color::WHITE,
+            diffuse: Paint::Rgb(Color::BLACK),
+            ambient: Paint::Rgb(Color::BLACK),
+            specular: Paint::Rgb(Color::WHITE),
             shininess: 1.0,
             ..Material::default()
         };
@@ -238,9 +255,9 @@ mod tests {
     #[test]
     fn facing_term_and_zero_to_the_zero() {
         let m = Material {
-            diffuse: Color::BLACK,
-            ambient: Color::BLACK,
-            specular: Color::WHITE,
+            diffuse: Paint::Rgb(Color::BLACK),
+            ambient: Paint::Rgb(Color::BLACK),
+            specular: Paint::Rgb(Color::WHITE),
             shininess: 0.0,
             ..Material::default()
         };

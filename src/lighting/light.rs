@@ -1,12 +1,12 @@
 //! Lights and the light model.
 
-use super::Color;
+use super::Paint;
 use glam::Vec3;
 
 /// Where a light is and which way it shines.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
-    /// At infinity; `direction` is the unit vector the light travels along.
+    /// At infinity.
     Directional {
         /// Unit vector the light travels along, from the light into the scene.
         direction: Vec3,
@@ -16,8 +16,7 @@ pub enum LightKind {
         /// Where the light is, in the space of the shaded points.
         position: Vec3,
     },
-    /// A point light limited to a cone around `direction` (unit), with
-    /// `cos_cutoff` the cosine of the cone's half-angle.
+    /// A point light limited to a cone around `direction`.
     Spot {
         /// Where the light is, in the space of the shaded points.
         position: Vec3,
@@ -33,16 +32,16 @@ pub enum LightKind {
 }
 
 /// One light (GL_LIGHTi), world space.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Light {
     /// What kind of light, with its position and direction.
     pub kind: LightKind,
     /// GL_AMBIENT: the light's ambient color (may exceed 1).
-    pub ambient: Color,
+    pub ambient: Paint,
     /// GL_DIFFUSE: the light's diffuse color (may exceed 1).
-    pub diffuse: Color,
+    pub diffuse: Paint,
     /// GL_SPECULAR: the light's specular color (may exceed 1).
-    pub specular: Color,
+    pub specular: Paint,
     /// `[kc, kl, kq]`: att = 1 / (kc + kl d + kq d²), point and spot only.
     pub attenuation: [f32; 3],
 }
@@ -54,9 +53,9 @@ impl Light {
     pub fn headlight(forward: Vec3) -> Self {
         Light {
             kind: LightKind::Directional { direction: forward },
-            ambient: Color::BLACK,
-            diffuse: Color::WHITE,
-            specular: Color::WHITE,
+            ambient: Paint::BLACK,
+            diffuse: Paint::WHITE,
+            specular: Paint::WHITE,
             attenuation: [1.0, 0.0, 0.0],
         }
     }
@@ -73,11 +72,11 @@ pub enum SpecularModel {
 }
 
 /// The scene-wide light model (glLightModel and the spec's extras).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct LightingModel {
     /// GL_LIGHT_MODEL_AMBIENT: ambient light everywhere, reflected by each
     /// material's ambient color.
-    pub global_ambient: Color,
+    pub global_ambient: Paint,
     /// How the specular term is computed.
     pub specular: SpecularModel,
     /// GL_LIGHT_MODEL_LOCAL_VIEWER: true, v = normalize(eye − p) at each
@@ -94,7 +93,7 @@ pub struct LightingModel {
 impl Default for LightingModel {
     fn default() -> Self {
         LightingModel {
-            global_ambient: Color::splat(0.2),
+            global_ambient: Paint::grey(0.2),
             specular: SpecularModel::Blinn,
             local_viewer: false,
             two_sided: true,

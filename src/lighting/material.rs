@@ -1,32 +1,103 @@
-//! Materials: how a surface answers each term of the lighting equation.
+//! Materials: how a surface answers each term of the lighting equation, as
+//! a scene describes it: each color an RGB triple or a spectrum
+//! ([`Paint`]), and the specular reflectance w(i, λ) that stands where the
+//! classic model has a constant ks ([`Fresnel`]).
 
 use super::Color;
+use crate::color::spectrum::Spectrum;
+use std::sync::Arc;
+
+/// A color as a scene gives it: linear RGB, or a spectrum with a scale. A
+/// light's spectrum is normalized to luminance Y = 1 before its scale; a
+/// reflectance's is taken as it is, times its scale.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Paint {
+    /// Linear RGB, per channel.
+    Rgb(Color),
+    /// A function of wavelength, and the factor it is taken times.
+    Spectrum(Arc<Spectrum>, f64),
+}
+
+impl Paint {
+    /// Black (RGB 0, 0, 0).
+    pub const BLACK: Paint = Paint::Rgb(Color::BLACK);
+    /// White (RGB 1, 1, 1).
+    pub const WHITE: Paint = Paint::Rgb(Color::WHITE);
+
+    /// A grey of RGB value `v`.
+    pub const fn grey(v: f32) -> Paint {
+        Paint::Rgb(Color::splat(v))
+    }
+
+    /// The RGB color, if this is one.
+    pub fn rgb(&self) -> Option<Color> {
+        match self {
+            Paint::Rgb(c) => Some(*c),
+            Paint::Spectrum(..) => None,
+        }
+    }
+}
+
+impl From<Color> for Paint {
+    fn from(c: Color) -> Paint {
+        Paint::Rgb(c)
+    }
+}
+
+/// The specular reflectance w(i, λ): what multiplies the light's specular
+/// color, with i the angle of incidence (cos i = max(n·l, 0)).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Fresnel {
+    /// The classic model: the material's specular color, ks, at every
+    /// angle.
+    #[default]
+    Constant,
+    /// Schlick's approximation from the reflectance at normal incidence
+    /// F0: `F0 + (1 − F0)(1 − cos i)⁵`.
+    Schlick(Paint),
+    /// The exact unpolarized Fresnel reflectance of a dielectric of this
+    /// index of refraction (> 0).
+    Dielectric(f64),
+    /// The exact unpolarized Fresnel reflectance of a conductor of complex
+    /// index of refraction `n + ik`.
+    Conductor {
+        /// The real part of the index, per wavelength.
+        n: Arc<Spectrum>,
+        /// The extinction coefficient, per wavelength.
+        k: Arc<Spectrum>,
+    },
+}
 
 /// The fixed-function material (GL_EMISSION, GL_AMBIENT, GL_DIFFUSE,
-/// GL_SPECULAR, GL_SHININESS).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// GL_SPECULAR, GL_SHININESS), and its specular reflectance.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Material {
-    /// GL_EMISSION: color given off, whatever the lights.
-    pub emission: Color,
+    /// GL_EMISSION: light given off, whatever the lights (a spectrum here
+    /// is a light's).
+    pub emission: Paint,
     /// GL_AMBIENT: reflectance of ambient light, global and per light.
-    pub ambient: Color,
+    pub ambient: Paint,
     /// GL_DIFFUSE: reflectance of diffuse light, scaled by max(n·l, 0).
-    pub diffuse: Color,
-    /// GL_SPECULAR: reflectance of the specular highlight.
-    pub specular: Color,
+    pub diffuse: Paint,
+    /// GL_SPECULAR: reflectance of the specular highlight (ks), where
+    /// `fresnel` is [`Fresnel::Constant`].
+    pub specular: Paint,
     /// GL_SHININESS: the specular exponent, 0..=1000 (beyond OpenGL's 128).
     pub shininess: f32,
+    /// What stands for ks in the specular term.
+    pub fresnel: Fresnel,
 }
 
 impl Default for Material {
     /// The spec's defaults (OpenGL's, but for a dimmer specular).
     fn default() -> Self {
         Material {
-            emission: Color::BLACK,
-            ambient: Color::splat(0.2),
-            diffuse: Color::splat(0.8),
-            specular: Color::splat(0.3),
+            emission: Paint::BLACK,
+            ambient: Paint::grey(0.2),
+            diffuse: Paint::grey(0.8),
+            specular: Paint::grey(0.3),
             shininess: 32.0,
+            fresnel: Fresnel::Constant,
         }
     }
 }
@@ -36,37 +107,41 @@ impl Material {
     /// vertex color does to it (GL's `GL_COLOR_MATERIAL` with
     /// `GL_AMBIENT_AND_DIFFUSE`).
     #[must_use]
-    pub fn with_color(self, color: Color) -> Material {
-        Material { ambient: color, diffuse: color, ..self }
+    pub fn with_color(&self, color: Color) -> Material {
+        Material { ambient: Paint::Rgb(color), diffuse: Paint::Rgb(color), ..self.clone() }
     }
 }
 
 /// Some of a material's terms: what an `.mtl` entry or a scene's
 /// `[object.material]` sets, laid over another material.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct MaterialPatch {
-    /// Replaces [`Material::emission`] (`.mtl` `Ke`); `None` keeps the base's.
-    pub emission: Option<Color>,
-    /// Replaces [`Material::ambient`] (`.mtl` `Ka`); `None` keeps the base's.
-    pub ambient: Option<Color>,
-    /// Replaces [`Material::diffuse`] (`.mtl` `Kd`); `None` keeps the base's.
-    pub diffuse: Option<Color>,
-    /// Replaces [`Material::specular`] (`.mtl` `Ks`); `None` keeps the base's.
-    pub specular: Option<Color>,
-    /// Replaces [`Material::shininess`] (`.mtl` `Ns`); `None` keeps the base's.
+    /// Replaces the emission if set.
+    pub emission: Option<Paint>,
+    /// Replaces the ambient reflectance if set.
+    pub ambient: Option<Paint>,
+    /// Replaces the diffuse reflectance if set.
+    pub diffuse: Option<Paint>,
+    /// Replaces the specular reflectance if set.
+    pub specular: Option<Paint>,
+    /// Replaces the shininess if set.
     pub shininess: Option<f32>,
+    /// Replaces the specular reflectance w(i, λ) if set.
+    pub fresnel: Option<Fresnel>,
 }
 
 impl MaterialPatch {
     /// `base` with this patch's terms in place of its own.
     #[must_use]
-    pub fn over(&self, base: Material) -> Material {
+    pub fn over(&self, base: &Material) -> Material {
+        let pick = |p: &Option<Paint>, b: &Paint| p.clone().unwrap_or_else(|| b.clone());
         Material {
-            emission: self.emission.unwrap_or(base.emission),
-            ambient: self.ambient.unwrap_or(base.ambient),
-            diffuse: self.diffuse.unwrap_or(base.diffuse),
-            specular: self.specular.unwrap_or(base.specular),
+            emission: pick(&self.emission, &base.emission),
+            ambient: pick(&self.ambient, &base.ambient),
+            diffuse: pick(&self.diffuse, &base.diffuse),
+            specular: pick(&self.specular, &base.specular),
             shininess: self.shininess.unwrap_or(base.shininess),
+            fresnel: self.fresnel.clone().unwrap_or_else(|| base.fresnel.clone()),
         }
     }
 }
@@ -77,11 +152,13 @@ mod tests {
 
     #[test]
     fn patches_layer() {
-        let mtl = MaterialPatch { diffuse: Some(Color::splat(0.5)), shininess: Some(8.0), ..Default::default() };
-        let scene = MaterialPatch { shininess: Some(64.0), ..Default::default() };
-        let m = scene.over(mtl.over(Material::default()));
-        assert_eq!(m.diffuse, Color::splat(0.5));
+        let mtl = MaterialPatch { diffuse: Some(Paint::grey(0.5)), shininess: Some(8.0), ..Default::default() };
+        let scene =
+            MaterialPatch { shininess: Some(64.0), fresnel: Some(Fresnel::Dielectric(1.5)), ..Default::default() };
+        let m = scene.over(&mtl.over(&Material::default()));
+        assert_eq!(m.diffuse, Paint::grey(0.5));
         assert_eq!(m.shininess, 64.0);
-        assert_eq!(m.ambient, Color::splat(0.2));
+        assert_eq!(m.ambient, Paint::grey(0.2));
+        assert_eq!(m.fresnel, Fresnel::Dielectric(1.5));
     }
 }

@@ -1,8 +1,10 @@
 //! The lighting equation for eight points at once: the same terms as
 //! [`super::shade`], a term per line, on [`F32x8`] lanes. The fast path
-//! shades with it; tests hold it to the scalar equation.
+//! shades with it; tests hold it to the scalar equation. Lanes are index
+//! loops, which the vectorizer handles best.
+#![allow(clippy::needless_range_loop)]
 
-use super::{Color, Environment, Light, LightKind, Material, SpecularModel, Viewer};
+use super::{Color, Environment, LightKind, Specular, SpecularModel, Terms, Viewer};
 use crate::wide::{F32s, LANES, Vec3s};
 
 /// `N` colors.
@@ -45,11 +47,6 @@ impl<const N: usize> ColorS<N> {
     }
 
     #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        ColorS { r: self.r * o.r, g: self.g * o.g, b: self.b * o.b }
-    }
-
-    #[inline(always)]
     fn scale(self, k: F32s<N>) -> Self {
         ColorS { r: self.r * k, g: self.g * k, b: self.b * k }
     }
@@ -60,88 +57,105 @@ impl<const N: usize> ColorS<N> {
     }
 }
 
-/// `N` materials, one per lane.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MaterialS<const N: usize> {
-    /// Emission, one per lane.
-    pub emission: ColorS<N>,
-    /// Ambient reflectance, one per lane.
-    pub ambient: ColorS<N>,
-    /// Diffuse reflectance, one per lane.
-    pub diffuse: ColorS<N>,
-    /// Specular reflectance, one per lane.
-    pub specular: ColorS<N>,
-    /// Shininess, one per lane.
+/// `N` materials, one per lane: each lane's [`Terms`].
+#[derive(Clone, Copy, Debug)]
+pub struct MaterialS<'a, const N: usize> {
+    /// Each lane's terms.
+    pub terms: [&'a Terms; N],
+    /// Each lane's `e + a_m · A_global`.
+    pub unlit: ColorS<N>,
+    /// Each lane's shininess.
     pub shininess: F32s<N>,
 }
 
 /// Eight materials.
-pub type MaterialX8 = MaterialS<LANES>;
+pub type MaterialX8<'a> = MaterialS<'a, LANES>;
 
-impl<const N: usize> MaterialS<N> {
-    /// `m` in every lane.
+impl<'a, const N: usize> MaterialS<'a, N> {
+    /// Lane `i` has `t[i]`.
     #[inline(always)]
-    pub fn splat(m: &Material) -> Self {
-        MaterialS {
-            emission: ColorS::<N>::splat(m.emission),
-            ambient: ColorS::<N>::splat(m.ambient),
-            diffuse: ColorS::<N>::splat(m.diffuse),
-            specular: ColorS::<N>::splat(m.specular),
-            shininess: F32s::<N>::splat(m.shininess),
-        }
-    }
-
-    /// Lane `i` holds `*m[i]`.
-    #[inline(always)]
-    pub fn from_lanes(m: &[&Material; N]) -> Self {
+    pub fn from_lanes(t: &[&'a Terms; N]) -> Self {
         // No closures here: they would not inherit a kernel's target features.
-        let (mut emission, mut ambient, mut diffuse, mut specular) =
-            ([Color::BLACK; N], [Color::BLACK; N], [Color::BLACK; N], [Color::BLACK; N]);
+        let mut unlit = [Color::BLACK; N];
         let mut shininess = [0f32; N];
         for i in 0..N {
-            emission[i] = m[i].emission;
-            ambient[i] = m[i].ambient;
-            diffuse[i] = m[i].diffuse;
-            specular[i] = m[i].specular;
-            shininess[i] = m[i].shininess;
+            unlit[i] = t[i].emission + t[i].global;
+            shininess[i] = t[i].shininess;
         }
-        MaterialS {
-            emission: ColorS::from_lanes(&emission),
-            ambient: ColorS::from_lanes(&ambient),
-            diffuse: ColorS::from_lanes(&diffuse),
-            specular: ColorS::from_lanes(&specular),
-            shininess: F32s(shininess),
-        }
+        MaterialS { terms: *t, unlit: ColorS::from_lanes(&unlit), shininess: F32s(shininess) }
+    }
+
+    /// `t` in every lane.
+    #[inline(always)]
+    pub fn splat(t: &'a Terms) -> Self {
+        Self::from_lanes(&[t; N])
     }
 }
 
 /// What the lighting equation reads of the materials of `N` lanes: each
 /// lane's own ([`MaterialS`]), or one for all of them ([`OneMaterial`]),
-/// whose products with the lights' colors are then computed once, not lane
-/// by lane (for most batches of a frame: a mesh of one material).
+/// whose values are then splat once, not gathered lane by lane (for most
+/// batches of a frame: a mesh of one material).
 pub trait MaterialLanes<const N: usize> {
-    /// The emission plus the ambient reflectance times the global ambient.
-    fn unlit(&self, global_ambient: Color) -> ColorS<N>;
-    /// The ambient, diffuse and specular reflectances, each times the
-    /// light's color of the same term.
-    fn reflected(&self, light: &Light) -> [ColorS<N>; 3];
+    /// `e + a_m · A_global`.
+    fn unlit(&self) -> ColorS<N>;
+    /// Light `i`'s ambient and diffuse products, `a_m · a_i` and `d_m · d_i`.
+    fn reflected(&self, i: usize) -> [ColorS<N>; 2];
+    /// Light `i`'s specular product `w(i) · s_i` at angles of incidence
+    /// of cosines `cos_i`.
+    fn specular(&self, i: usize, cos_i: F32s<N>) -> ColorS<N>;
     /// The specular cosine `cosine` to the power of the shininess.
     fn highlight(&self, cosine: F32s<N>) -> F32s<N>;
 }
 
-impl<const N: usize> MaterialLanes<N> for MaterialS<N> {
+/// `s` at each lane's cosine, as [`Specular::at`] gives it.
+#[inline(always)]
+fn specular_lanes<const N: usize>(s: &Specular, cos_i: F32s<N>) -> ColorS<N> {
+    match s {
+        Specular::Constant(c) => ColorS::<N>::splat(*c),
+        Specular::Schlick { normal, rest } => {
+            let m = F32s::<N>::ONE - cos_i;
+            let m2 = m * m;
+            let f = m2 * m2 * m;
+            ColorS {
+                r: F32s::<N>::splat(normal.r) + F32s::<N>::splat(rest.r) * f,
+                g: F32s::<N>::splat(normal.g) + F32s::<N>::splat(rest.g) * f,
+                b: F32s::<N>::splat(normal.b) + F32s::<N>::splat(rest.b) * f,
+            }
+        }
+        Specular::Table(t) => {
+            let mut c = [Color::BLACK; N];
+            for k in 0..N {
+                c[k] = t.at(cos_i.0[k]);
+            }
+            ColorS::from_lanes(&c)
+        }
+    }
+}
+
+impl<const N: usize> MaterialLanes<N> for MaterialS<'_, N> {
     #[inline(always)]
-    fn unlit(&self, global_ambient: Color) -> ColorS<N> {
-        self.emission.add(self.ambient.mul(ColorS::<N>::splat(global_ambient)))
+    fn unlit(&self) -> ColorS<N> {
+        self.unlit
     }
 
     #[inline(always)]
-    fn reflected(&self, light: &Light) -> [ColorS<N>; 3] {
-        [
-            self.ambient.mul(ColorS::<N>::splat(light.ambient)),
-            self.diffuse.mul(ColorS::<N>::splat(light.diffuse)),
-            self.specular.mul(ColorS::<N>::splat(light.specular)),
-        ]
+    fn reflected(&self, i: usize) -> [ColorS<N>; 2] {
+        let (mut a, mut d) = ([Color::BLACK; N], [Color::BLACK; N]);
+        for k in 0..N {
+            let l = &self.terms[k].lights[i];
+            (a[k], d[k]) = (l.ambient, l.diffuse);
+        }
+        [ColorS::from_lanes(&a), ColorS::from_lanes(&d)]
+    }
+
+    #[inline(always)]
+    fn specular(&self, i: usize, cos_i: F32s<N>) -> ColorS<N> {
+        let mut c = [Color::BLACK; N];
+        for k in 0..N {
+            c[k] = self.terms[k].lights[i].specular.at(cos_i.0[k]);
+        }
+        ColorS::from_lanes(&c)
     }
 
     #[inline(always)]
@@ -150,37 +164,67 @@ impl<const N: usize> MaterialLanes<N> for MaterialS<N> {
     }
 }
 
-/// One material for every lane: the same operations as [`MaterialS`] on
-/// its values, once, so the same bits.
+/// One material for every lane: the same values as [`MaterialS`], splat,
+/// so the same bits.
 #[derive(Clone, Copy, Debug)]
-pub struct OneMaterial<'a>(pub &'a Material);
-
-/// `a` times `b`, channel by channel, as [`ColorS`] multiplies.
-#[inline(always)]
-fn times(a: Color, b: Color) -> Color {
-    Color::new(a.r * b.r, a.g * b.g, a.b * b.b)
-}
+pub struct OneMaterial<'a>(pub &'a Terms);
 
 impl<const N: usize> MaterialLanes<N> for OneMaterial<'_> {
     #[inline(always)]
-    fn unlit(&self, global_ambient: Color) -> ColorS<N> {
-        let (e, a) = (self.0.emission, times(self.0.ambient, global_ambient));
-        ColorS::<N>::splat(Color::new(e.r + a.r, e.g + a.g, e.b + a.b))
+    fn unlit(&self) -> ColorS<N> {
+        ColorS::<N>::splat(self.0.emission + self.0.global)
     }
 
     #[inline(always)]
-    fn reflected(&self, light: &Light) -> [ColorS<N>; 3] {
-        let m = self.0;
-        [
-            ColorS::<N>::splat(times(m.ambient, light.ambient)),
-            ColorS::<N>::splat(times(m.diffuse, light.diffuse)),
-            ColorS::<N>::splat(times(m.specular, light.specular)),
-        ]
+    fn reflected(&self, i: usize) -> [ColorS<N>; 2] {
+        let l = &self.0.lights[i];
+        [ColorS::<N>::splat(l.ambient), ColorS::<N>::splat(l.diffuse)]
+    }
+
+    #[inline(always)]
+    fn specular(&self, i: usize, cos_i: F32s<N>) -> ColorS<N> {
+        specular_lanes(&self.0.lights[i].specular, cos_i)
     }
 
     #[inline(always)]
     fn highlight(&self, cosine: F32s<N>) -> F32s<N> {
         cosine.pow0_uniform(self.0.shininess)
+    }
+}
+
+/// Lanes of one or more materials whose ambient and diffuse products are
+/// each lane's own (a vertex color's, interpolated): `unlit` and
+/// `reflected` per lane, the specular product and shininess from
+/// `materials`.
+#[derive(Clone, Debug)]
+pub struct ColoredLanes<'a, const N: usize> {
+    /// Each lane's material, for its specular product and shininess.
+    pub materials: MaterialS<'a, N>,
+    /// Each lane's `e + a_v · A_global`.
+    pub unlit: ColorS<N>,
+    /// Per light, each lane's `a_v · a_i` and `d_v · d_i`.
+    pub reflected: Vec<[ColorS<N>; 2]>,
+}
+
+impl<const N: usize> MaterialLanes<N> for ColoredLanes<'_, N> {
+    #[inline(always)]
+    fn unlit(&self) -> ColorS<N> {
+        self.unlit
+    }
+
+    #[inline(always)]
+    fn reflected(&self, i: usize) -> [ColorS<N>; 2] {
+        self.reflected[i]
+    }
+
+    #[inline(always)]
+    fn specular(&self, i: usize, cos_i: F32s<N>) -> ColorS<N> {
+        self.materials.specular(i, cos_i)
+    }
+
+    #[inline(always)]
+    fn highlight(&self, cosine: F32s<N>) -> F32s<N> {
+        self.materials.highlight(cosine)
     }
 }
 
@@ -238,9 +282,9 @@ fn shade_sides<const N: usize, const BACK: bool>(
         Viewer::Local { eye } => (Vec3s::<N>::splat(eye) - p).normalize_or_zero(),
         Viewer::Infinite { toward_viewer } => Vec3s::<N>::splat(toward_viewer),
     };
-    let mut color = m.unlit(env.model.global_ambient);
+    let mut color = m.unlit();
     let mut back = color;
-    for light in &env.lights {
+    for (i, light) in env.lights.iter().enumerate() {
         let (l, reach) = match light.kind {
             LightKind::Directional { direction } => (Vec3s::<N>::splat(-direction), F32s::<N>::ONE),
             LightKind::Point { position } | LightKind::Spot { position, .. } => {
@@ -275,12 +319,14 @@ fn shade_sides<const N: usize, const BACK: bool>(
             SpecularModel::Phong => (n * (n_dot_l * 2.0) - l).dot(v),
         };
         let spec = m.highlight(cosine.max(zero));
-        let [ambient, diffuse, specular] = m.reflected(light);
+        let [ambient, diffuse] = m.reflected(i);
+        let specular = m.specular(i, n_dot_l.max(zero));
         let term = ambient.add(diffuse.scale(n_dot_l.max(zero))).add(specular.scale(facing.select(spec, zero)));
         color = color.add(term.scale(reach));
         if BACK {
             let n_dot_l = -n_dot_l;
             let facing = n_dot_l.gt(zero);
+            let specular = m.specular(i, n_dot_l.max(zero));
             let term = ambient.add(diffuse.scale(n_dot_l.max(zero))).add(specular.scale(facing.select(spec, zero)));
             back = back.add(term.scale(reach));
         }
@@ -296,7 +342,7 @@ fn shade_sides<const N: usize, const BACK: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lighting::{Light, LightingModel, shade};
+    use crate::lighting::{Fresnel, Light, LightingModel, Material, Paint, Spectra, shade};
     use crate::wide::Vec3x8;
     use glam::Vec3;
 
@@ -304,7 +350,7 @@ mod tests {
         let mut point = Light::headlight(Vec3::Z);
         point.kind = LightKind::Point { position: Vec3::new(0.5, 1.0, 2.0) };
         point.attenuation = [0.5, 0.3, 0.1];
-        point.ambient = Color::new(0.1, 0.05, 0.0);
+        point.ambient = Paint::Rgb(Color::new(0.1, 0.05, 0.0));
         let mut spot = Light::headlight(Vec3::Z);
         spot.kind = LightKind::Spot {
             position: Vec3::new(0.0, 0.0, 2.0),
@@ -326,6 +372,23 @@ mod tests {
         Environment { model, lights: lights(), viewer }
     }
 
+    /// Every kind of specular reflectance, in turn.
+    fn fresnels() -> [Fresnel; 4] {
+        [
+            Fresnel::Constant,
+            Fresnel::Schlick(Paint::Rgb(Color::new(0.9, 0.6, 0.2))),
+            Fresnel::Dielectric(1.5),
+            Fresnel::Conductor {
+                n: std::sync::Arc::new(crate::color::spectrum::Spectrum::Constant(0.2)),
+                k: std::sync::Arc::new(crate::color::spectrum::Spectrum::Constant(3.0)),
+            },
+        ]
+    }
+
+    fn terms(m: &Material, env: &Environment) -> Terms {
+        Terms::for_env(m, env, &Spectra::default())
+    }
+
     /// Both sides at once are each side alone, bit for bit, for every
     /// specular model and light kind, unit and zero normals.
     #[test]
@@ -336,6 +399,16 @@ mod tests {
             for local_viewer in [false, true] {
                 let env =
                     test_env(LightingModel { specular, local_viewer, two_sided: true, ..LightingModel::default() });
+                let ts: Vec<Terms> = (0..8)
+                    .map(|i| {
+                        let m = Material {
+                            shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
+                            fresnel: fresnels()[i % 4].clone(),
+                            ..Material::default()
+                        };
+                        terms(&m, &env)
+                    })
+                    .collect();
                 for round in 0..500 {
                     let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
                     let ns: [Vec3; 8] = std::array::from_fn(|i| match (i + round) % 8 {
@@ -343,12 +416,8 @@ mod tests {
                         1 => Vec3::Z,
                         _ => Vec3::new(rnd(), rnd(), rnd()).normalize(),
                     });
-                    let mats: [Material; 8] = std::array::from_fn(|i| Material {
-                        shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
-                        ..Material::default()
-                    });
                     let (p, n) = (Vec3x8::from_lanes(&ps), Vec3x8::from_lanes(&ns));
-                    let m = MaterialX8::from_lanes(&std::array::from_fn(|i| &mats[i]));
+                    let m = MaterialX8::from_lanes(&std::array::from_fn(|i| &ts[i]));
                     let [front, back] = shade_both_sides(p, n, &m, &env);
                     let bits = |c: ColorX8| [c.r.0, c.g.0, c.b.0].map(|v| v.map(f32::to_bits));
                     assert_eq!(bits(front), bits(shade_lanes(p, n, &m, &env)));
@@ -359,8 +428,9 @@ mod tests {
     }
 
     /// One material for all lanes gives the bits of that material in each
-    /// lane, for every specular model, viewer and side, integer and
-    /// fractional shininess, and a spot's fractional exponent.
+    /// lane, for every specular model, viewer, side and specular
+    /// reflectance, integer and fractional shininess, and a spot's
+    /// fractional exponent.
     #[test]
     fn one_material_gives_the_lanes_bits() {
         let mut rng = crate::test_rng::XorShift(0x5eed_0f0e_a7e1_1a1e);
@@ -372,7 +442,7 @@ mod tests {
                     specular,
                     local_viewer,
                     two_sided: true,
-                    global_ambient: Color::new(0.2, 0.1, 0.05),
+                    global_ambient: Paint::Rgb(Color::new(0.2, 0.1, 0.05)),
                     ..LightingModel::default()
                 });
                 if let LightKind::Spot { exponent, .. } = &mut env.lights[2].kind {
@@ -381,25 +451,27 @@ mod tests {
                 for (k, light) in env.lights.iter_mut().enumerate() {
                     let k = k as f32;
                     (light.ambient, light.diffuse, light.specular) = (
-                        Color::new(0.1 + k * 0.1, 0.05, 0.2),
-                        Color::new(0.9, 0.7 - k * 0.1, 0.5),
-                        Color::new(0.4, 0.6, 0.8 + k * 0.1),
+                        Paint::Rgb(Color::new(0.1 + k * 0.1, 0.05, 0.2)),
+                        Paint::Rgb(Color::new(0.9, 0.7 - k * 0.1, 0.5)),
+                        Paint::Rgb(Color::new(0.4, 0.6, 0.8 + k * 0.1)),
                     );
                 }
-                for shininess in [0.0, 1.0, 30.0, 77.7, 1000.0] {
+                for (f, shininess) in [0.0, 1.0, 30.0, 77.7, 1000.0].into_iter().enumerate() {
                     let m = Material {
                         shininess,
-                        emission: Color::new(0.01, 0.02, 0.03),
-                        ambient: Color::new(0.3, 0.2, 0.1),
-                        diffuse: Color::new(0.7, 0.5, 0.3),
-                        specular: Color::new(0.25, 0.5, 0.75),
+                        emission: Paint::Rgb(Color::new(0.01, 0.02, 0.03)),
+                        ambient: Paint::Rgb(Color::new(0.3, 0.2, 0.1)),
+                        diffuse: Paint::Rgb(Color::new(0.7, 0.5, 0.3)),
+                        specular: Paint::Rgb(Color::new(0.25, 0.5, 0.75)),
+                        fresnel: fresnels()[f % 4].clone(),
                     };
+                    let t = terms(&m, &env);
                     for _ in 0..50 {
                         let p = Vec3s::<16>::from_lanes(&std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5)));
                         let n = Vec3s::<16>::from_lanes(&std::array::from_fn(|i| {
                             if i == 5 { Vec3::ZERO } else { Vec3::new(rnd(), rnd(), rnd()).normalize() }
                         }));
-                        let (one, lanes) = (OneMaterial(&m), MaterialS::<16>::splat(&m));
+                        let (one, lanes) = (OneMaterial(&t), MaterialS::<16>::splat(&t));
                         assert_eq!(bits(shade_lanes(p, n, &one, &env)), bits(shade_lanes(p, n, &lanes, &env)));
                         let [front, back] = shade_both_sides(p, n, &one, &env);
                         let [want_front, want_back] = shade_both_sides(p, n, &lanes, &env);
@@ -426,24 +498,30 @@ mod tests {
                         clamp_attenuation,
                         ..LightingModel::default()
                     });
+                    let ts: Vec<Terms> = (0..8)
+                        .map(|i| {
+                            let m = Material {
+                                shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
+                                emission: Paint::grey(0.02 * i as f32),
+                                fresnel: fresnels()[i % 4].clone(),
+                                ..Material::default()
+                            };
+                            terms(&m, &env)
+                        })
+                        .collect();
                     for _ in 0..200 {
                         let ps: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd() * 0.5));
                         let ns: [Vec3; 8] = std::array::from_fn(|i| {
                             if i == 7 { Vec3::ZERO } else { Vec3::new(rnd(), rnd(), rnd()).normalize() }
                         });
-                        let mats: [Material; 8] = std::array::from_fn(|i| Material {
-                            shininess: [0.0, 1.0, 5.0, 30.0, 77.0, 128.0, 500.0, 1000.0][i],
-                            emission: Color::splat(0.02 * i as f32),
-                            ..Material::default()
-                        });
                         let out = shade_x8(
                             Vec3x8::from_lanes(&ps),
                             Vec3x8::from_lanes(&ns),
-                            &MaterialX8::from_lanes(&std::array::from_fn(|i| &mats[i])),
+                            &MaterialX8::from_lanes(&std::array::from_fn(|i| &ts[i])),
                             &env,
                         );
                         for i in 0..8 {
-                            let want = shade(ps[i], ns[i], &mats[i], &env).to_array();
+                            let want = shade(ps[i], ns[i], &ts[i], &env).to_array();
                             let got = out.lane(i).to_array();
                             for c in 0..3 {
                                 assert!((want[c] - got[c]).abs() < 2e-5, "lane {i}: {got:?} vs {want:?}");

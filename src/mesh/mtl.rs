@@ -2,7 +2,7 @@
 //! `Ke`, `Ns`). Texture maps and the other statements are skipped.
 
 use super::{MeshError, read::io_reason, text};
-use crate::lighting::{Color, MaterialPatch};
+use crate::lighting::{Color, MaterialPatch, Paint};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -49,7 +49,7 @@ pub(super) fn parse(path: &Path, bytes: &[u8]) -> Result<HashMap<String, Materia
         if rgb.iter().any(|&c| c < 0.0) {
             return Err(fail(format!("{op} components must be >= 0")));
         }
-        let color = Some(Color::new(rgb[0] as f32, rgb[1] as f32, rgb[2] as f32));
+        let color = Some(Paint::Rgb(Color::new(rgb[0] as f32, rgb[1] as f32, rgb[2] as f32)));
         match op {
             "Ka" => patch.ambient = color,
             "Kd" => patch.diffuse = color,
@@ -68,9 +68,9 @@ mod tests {
     fn reads_the_lighting_terms() {
         let lib =
             parse(Path::new("m.mtl"), b"newmtl a\nKa 0.1 0.2 0.3\nKd 0.5\nNs 10\nmap_Kd x.png\nnewmtl b\n").unwrap();
-        let a = lib["a"];
-        assert_eq!(a.ambient, Some(Color::new(0.1, 0.2, 0.3)));
-        assert_eq!(a.diffuse, Some(Color::new(0.5, 0.5, 0.5)));
+        let a = &lib["a"];
+        assert_eq!(a.ambient, Some(Paint::Rgb(Color::new(0.1, 0.2, 0.3))));
+        assert_eq!(a.diffuse, Some(Paint::Rgb(Color::new(0.5, 0.5, 0.5))));
         assert_eq!(a.shininess, Some(10.0));
         assert_eq!(lib["b"], MaterialPatch::default());
     }

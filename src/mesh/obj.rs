@@ -94,7 +94,7 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     }
 
     for name in &used {
-        let patch = library.get(name).copied().unwrap_or_else(|| {
+        let patch = library.get(name).cloned().unwrap_or_else(|| {
             warnings
                 .push(format!("{}: usemtl '{name}' is not defined in a .mtl file: using the defaults", path.display()));
             MaterialPatch::default()

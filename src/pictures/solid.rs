@@ -32,11 +32,11 @@
 
 use super::Meshes;
 use crate::color::{Hls, Hsv, Rgb};
-use crate::lighting::{Color, Light, LightKind, LightingModel, MaterialPatch};
+use crate::lighting::{Color, Light, LightKind, LightingModel, MaterialPatch, Paint};
 use crate::mesh::{FileNormals, Mesh, NO_MATERIAL, NormalWeighting};
 use crate::scene::{
-    CameraSettings, Cull, Gamma, ImageSettings, Interpolation, NormalsMode, Object, Projection, Scene, SceneLight,
-    Shading,
+    CameraSettings, ColorMode, Cull, Gamma, ImageSettings, Interpolation, NormalsMode, Object, Projection, Scene,
+    SceneLight, Shading,
 };
 use glam::{DMat4, DVec3, Vec3};
 use std::f64::consts::PI;
@@ -137,21 +137,21 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
         let mut key = Light::headlight(Vec3::ZERO);
         let dir = (-toward + DVec3::new(-0.4, -0.6, 0.0)).normalize();
         key.kind = LightKind::Directional { direction: dir.as_vec3() };
-        key.diffuse = Color::splat(0.85);
-        key.specular = Color::splat(0.35);
-        let lighting = LightingModel { global_ambient: Color::splat(0.3), ..LightingModel::default() };
+        key.diffuse = Paint::grey(0.85);
+        key.specular = Paint::grey(0.35);
+        let lighting = LightingModel { global_ambient: Paint::grey(0.3), ..LightingModel::default() };
         let material =
-            MaterialPatch { specular: Some(Color::splat(0.25)), shininess: Some(40.0), ..MaterialPatch::default() };
+            MaterialPatch { specular: Some(Paint::grey(0.25)), shininess: Some(40.0), ..MaterialPatch::default() };
         (lighting, vec![SceneLight { light: key, position: None }], material)
     } else {
         // Unlit: a_m · A_global with A_global white, and one light of no
         // color (so no headlight): each pixel is its vertex colors,
         // interpolated, exactly.
         let mut dark = Light::headlight(Vec3::NEG_Z);
-        (dark.diffuse, dark.specular) = (Color::BLACK, Color::BLACK);
-        let lighting = LightingModel { global_ambient: Color::WHITE, ..LightingModel::default() };
+        (dark.diffuse, dark.specular) = (Paint::BLACK, Paint::BLACK);
+        let lighting = LightingModel { global_ambient: Paint::WHITE, ..LightingModel::default() };
         let material =
-            MaterialPatch { specular: Some(Color::BLACK), emission: Some(Color::BLACK), ..MaterialPatch::default() };
+            MaterialPatch { specular: Some(Paint::BLACK), emission: Some(Paint::BLACK), ..MaterialPatch::default() };
         (lighting, vec![SceneLight { light: dark, position: None }], material)
     };
     let scene = Scene {
@@ -166,6 +166,7 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
         camera,
         normals: NormalsMode::Auto,
         normal_weighting: NormalWeighting::Area,
+        color: ColorMode::default(),
         lighting,
         lights,
         objects: vec![Object {

@@ -2,14 +2,15 @@
 //! space, with the object's materials resolved. This is what a GPU driver
 //! would upload once; the frame ([`crate::Frame`]) reads it.
 
-use crate::lighting::{Color, Material, MaterialPatch};
+use crate::lighting::{Color, Environment, Material, MaterialPatch, Spectra, Terms, VertexTerms};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
 use crate::scene::{Cull, Interpolation, NormalsMode, Object, Shading};
 use glam::{DMat3, DVec3, Vec3, Vec3A};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
-/// One object's geometry in world space.
+/// One object's geometry in world space, and its materials' terms once a
+/// frame has lit it ([`ObjectGeometry::light`]).
 #[derive(Clone, Debug)]
 pub struct ObjectGeometry {
     /// Per vertex: a unique (position, normal, material) of the mesh.
@@ -24,7 +25,14 @@ pub struct ObjectGeometry {
     pub colors: Vec<Color>,
     pub triangles: Vec<[u32; 3]>,
     pub triangle_materials: Vec<u32>,
+    /// The object's materials, as the scene and the mesh's files give them.
     pub materials: Vec<Material>,
+    /// Per material, its products with the frame's lights: what the
+    /// equation reads (filled by the frame, which knows the lights).
+    pub terms: Vec<Terms>,
+    /// Per vertex, its color's products with the frame's lights, where
+    /// `colors` is not empty (filled by the frame).
+    pub vertex_terms: VertexTerms,
     pub shading: Shading,
     pub interpolation: Interpolation,
     pub cull: Cull,
@@ -180,6 +188,8 @@ impl ObjectGeometry {
             triangles,
             triangle_materials: (0..mesh.triangles.len()).into_par_iter().map(material_of).collect(),
             materials,
+            terms: Vec::new(),
+            vertex_terms: VertexTerms::default(),
             shading: object.shading,
             interpolation: object.interpolation,
             cull: object.cull,
@@ -188,12 +198,25 @@ impl ObjectGeometry {
     }
 }
 
+impl ObjectGeometry {
+    /// Fills in what the equation reads for `env`'s lights, reduced as
+    /// `spectra` says: each material's terms, and each vertex color's.
+    pub fn light(&mut self, env: &Environment, spectra: &Spectra) {
+        self.terms = self.materials.iter().map(|m| Terms::for_env(m, env, spectra)).collect();
+        self.vertex_terms = if self.colors.is_empty() {
+            VertexTerms::default()
+        } else {
+            VertexTerms::new(&self.colors, &env.lights, &env.model.global_ambient, spectra)
+        };
+    }
+}
+
 /// The mesh's materials with the scene's override laid over each, and last
 /// the defaults with the override, for triangles without a material.
 fn object_materials(mesh: &[MaterialPatch], scene: &MaterialPatch) -> Vec<Material> {
     mesh.iter()
-        .map(|patch| scene.over(patch.over(Material::default())))
-        .chain([scene.over(Material::default())])
+        .map(|patch| scene.over(&patch.over(&Material::default())))
+        .chain([scene.over(&Material::default())])
         .collect()
 }
 

@@ -34,13 +34,15 @@ impl FragmentShader for Flat<'_> {
         let [a, b, c] = g.triangles[triangle].map(|i| g.positions[i as usize]);
         let centroid = (a + b + c) / 3.0;
         let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, self.env);
-        let mut material = g.materials[g.triangle_materials[triangle] as usize];
-        if !g.colors.is_empty() {
-            // The mean of the corners' colors, at the centroid.
-            let [p, q, r] = g.triangles[triangle].map(|i| g.colors[i as usize]);
-            material = material.with_color((p + q + r) * (1.0 / 3.0));
-        }
-        self.color = shade(centroid, normal, &material, self.env);
+        let terms = &g.terms[g.triangle_materials[triangle] as usize];
+        self.color = if g.colors.is_empty() {
+            shade(centroid, normal, terms, self.env)
+        } else {
+            // The mean of the corners' colors (their products), at the
+            // centroid.
+            let corners = g.triangles[triangle].map(|i| i as usize);
+            shade(centroid, normal, &terms.with_vertex(&g.vertex_terms.mean(corners)), self.env)
+        };
     }
 
     fn fragment(&self, _bary: Vec3) -> Color {
@@ -92,11 +94,14 @@ impl FragmentShader for Phong<'_> {
         let [i, j, k] = self.corners.map(|c| c as usize);
         let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
         let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
-        let mut material = g.materials[self.material];
-        if !g.colors.is_empty() {
-            // The color interpolated with the normal.
-            material = material.with_color(g.colors[i] * b.x + g.colors[j] * b.y + g.colors[k] * b.z);
+        let terms = &g.terms[self.material];
+        let n = facing_normal(n, self.front, self.env);
+        if g.colors.is_empty() {
+            shade(p, n, terms, self.env)
+        } else {
+            // The color (its products) interpolated with the normal.
+            let vertex = g.vertex_terms.blend([i, j, k], b.to_array());
+            shade(p, n, &terms.with_vertex(&vertex), self.env)
         }
-        shade(p, facing_normal(n, self.front, self.env), &material, self.env)
     }
 }

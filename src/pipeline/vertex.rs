@@ -6,7 +6,8 @@ use super::clip::Plane;
 use super::geometry::ObjectGeometry;
 use super::setup::{ONE, WinVertex};
 use crate::lighting::{
-    Color, ColorS, Environment, Material, MaterialLanes, MaterialS, OneMaterial, shade, shade_both_sides, shade_lanes,
+    Color, ColorS, ColoredLanes, Environment, MaterialLanes, MaterialS, OneMaterial, Terms, shade, shade_both_sides,
+    shade_lanes,
 };
 use crate::wide::{
     F32x8, F64x8, I32x8, LANES, M32s, Vec3s, Vec3x8, kernel, transpose_8x4, vec3_columns, write_color_pairs,
@@ -27,13 +28,16 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
         .into_par_iter()
         .map(|i| {
             let (p, n) = (g.positions[i], g.normals[i]);
-            let mut material = g.materials[g.vertex_materials[i] as usize];
-            if let Some(&c) = g.colors.get(i) {
-                material = material.with_color(c);
-            }
-            let material = &material;
-            let front = shade(p, n, material, env);
-            let back = if env.model.two_sided { shade(p, -n, material, env) } else { front };
+            let terms = &g.terms[g.vertex_materials[i] as usize];
+            let colored;
+            let terms = if g.colors.is_empty() {
+                terms
+            } else {
+                colored = terms.with_vertex(g.vertex_terms.of(i));
+                &colored
+            };
+            let front = shade(p, n, terms, env);
+            let back = if env.model.two_sided { shade(p, -n, terms, env) } else { front };
             [front, back]
         })
         .collect()
@@ -265,11 +269,11 @@ pub fn gouraud_colors_wide(g: &ObjectGeometry, env: &Environment, out: &mut Vec<
 #[allow(clippy::large_enum_variant)]
 enum BatchMaterials<'a> {
     /// One for all of them.
-    Shared(&'a Material),
+    Shared(&'a Terms),
     /// Each vertex's own.
-    Each([&'a Material; VERTEX_BATCH]),
-    /// Each vertex's own, with its color as ambient and diffuse.
-    Colored([Material; VERTEX_BATCH]),
+    Each([&'a Terms; VERTEX_BATCH]),
+    /// Each vertex's own, with its color's products.
+    Colored(ColoredLanes<'a, VERTEX_BATCH>),
 }
 
 /// The material of vertices `base..` (the last one repeated past the
@@ -279,26 +283,36 @@ enum BatchMaterials<'a> {
 fn vertex_materials(g: &ObjectGeometry, base: usize) -> BatchMaterials<'_> {
     // No closures here: they would not inherit the kernel's target features.
     let last = g.positions.len() - 1;
-    if !g.colors.is_empty() {
-        let mut each = [g.materials[0]; VERTEX_BATCH];
-        for (i, m) in each.iter_mut().enumerate() {
-            let v = (base + i).min(last);
-            *m = g.materials[g.vertex_materials[v] as usize].with_color(g.colors[v]);
-        }
-        return BatchMaterials::Colored(each);
-    }
-    if let [only] = &g.materials[..] {
+    if let ([only], true) = (&g.terms[..], g.colors.is_empty()) {
         return BatchMaterials::Shared(only);
     }
-    let mut material = [&g.materials[0]; VERTEX_BATCH];
-    for (i, m) in material.iter_mut().enumerate() {
-        *m = &g.materials[g.vertex_materials[(base + i).min(last)] as usize];
+    let mut terms = [&g.terms[0]; VERTEX_BATCH];
+    for (i, m) in terms.iter_mut().enumerate() {
+        *m = &g.terms[g.vertex_materials[(base + i).min(last)] as usize];
+    }
+    if !g.colors.is_empty() {
+        let materials = MaterialS::from_lanes(&terms);
+        let vt = &g.vertex_terms;
+        let mut unlit = [Color::BLACK; VERTEX_BATCH];
+        let mut reflected = vec![[ColorS::<VERTEX_BATCH>::splat(Color::BLACK); 2]; g.terms[0].lights.len()];
+        let (mut a, mut d) = ([Color::BLACK; VERTEX_BATCH], [Color::BLACK; VERTEX_BATCH]);
+        for (i, u) in unlit.iter_mut().enumerate() {
+            *u = terms[i].emission + vt.of((base + i).min(last))[0];
+        }
+        for (l, r) in reflected.iter_mut().enumerate() {
+            for i in 0..VERTEX_BATCH {
+                let v = vt.of((base + i).min(last));
+                (a[i], d[i]) = (v[1 + 2 * l], v[2 + 2 * l]);
+            }
+            *r = [ColorS::from_lanes(&a), ColorS::from_lanes(&d)];
+        }
+        return BatchMaterials::Colored(ColoredLanes { materials, unlit: ColorS::from_lanes(&unlit), reflected });
     }
     let mut same = true;
-    for m in &material {
-        same &= std::ptr::eq(*m, material[0]);
+    for m in &terms {
+        same &= std::ptr::eq(*m, terms[0]);
     }
-    if same { BatchMaterials::Shared(material[0]) } else { BatchMaterials::Each(material) }
+    if same { BatchMaterials::Shared(terms[0]) } else { BatchMaterials::Each(terms) }
 }
 
 /// Both sides of a batch of vertices lit (the front twice for a one-sided
@@ -350,13 +364,7 @@ kernel! { avx512;
         let [front, back] = match vertex_materials(g, base) {
             BatchMaterials::Shared(m) => light_sides(p, normal, &OneMaterial(m), env),
             BatchMaterials::Each(each) => light_sides(p, normal, &MaterialS::from_lanes(&each), env),
-            BatchMaterials::Colored(each) => {
-                let mut lanes = [&each[0]; VERTEX_BATCH];
-                for (lane, m) in lanes.iter_mut().zip(&each) {
-                    *lane = m;
-                }
-                light_sides(p, normal, &MaterialS::from_lanes(&lanes), env)
-            }
+            BatchMaterials::Colored(lanes) => light_sides(p, normal, &lanes, env),
         };
         // Written as rows, eight vertices at a time (lanes past the end of
         // the last batch one at a time).
@@ -425,14 +433,14 @@ mod tests {
     }
 
     fn vertex_colors_of(materials: u32, colored: bool) {
-        use crate::lighting::{Light, LightingModel, Material, Viewer};
+        use crate::lighting::{Light, LightingModel, Material, Paint, Viewer};
         let mut rng = crate::test_rng::XorShift(0x9e37_79b9_7f4a_7c15);
         let mut unit = || rng.below(2_000_001) as f32 / 1_000_000.0 - 1.0;
         let n = 77;
         let positions: Vec<Vec3> = (0..n).map(|_| Vec3::new(unit(), unit(), unit())).collect();
         let normals: Vec<Vec3> = (0..n).map(|_| Vec3::new(unit(), unit(), unit()).normalize_or_zero()).collect();
         let mut shiny = Material::default();
-        (shiny.diffuse, shiny.shininess) = (Color::new(0.2, 0.7, 0.4), 60.0);
+        (shiny.diffuse, shiny.shininess) = (Paint::Rgb(Color::new(0.2, 0.7, 0.4)), 60.0);
         let g = ObjectGeometry {
             positions,
             normals,
@@ -445,6 +453,8 @@ mod tests {
             cull: crate::scene::Cull::None,
             bounds: (glam::DVec3::ZERO, glam::DVec3::ZERO),
             surface: Vec::new(),
+            terms: Vec::new(),
+            vertex_terms: Default::default(),
             colors: if colored {
                 (0..n).map(|i| Color::new(i as f32 / 77.0, 0.5, 1.0 - i as f32 / 154.0)).collect()
             } else {
@@ -458,17 +468,19 @@ mod tests {
             lights: vec![Light::headlight(Vec3::new(-0.3, -0.5, -1.0).normalize()), point],
             viewer: Viewer::Local { eye: Vec3::new(0.0, 0.0, 3.0) },
         };
+        let mut g = g;
+        g.light(&env, &Default::default());
         let mut batched = Vec::new();
         gouraud_colors_wide(&g, &env, &mut batched);
         assert_eq!(batched.len(), n);
         let bits = |c: Color| [c.r, c.g, c.b].map(f32::to_bits);
         for (v, got) in batched.iter().enumerate() {
             let (p, normal) = (Vec3s::<VERTEX_BATCH>::splat(g.positions[v]), Vec3s::splat(g.normals[v]));
-            let mut material = g.materials[g.vertex_materials[v] as usize];
+            let mut terms = g.terms[g.vertex_materials[v] as usize].clone();
             if colored {
-                material = material.with_color(g.colors[v]);
+                terms = terms.with_vertex(g.vertex_terms.of(v));
             }
-            let [front, back] = shade_both_sides(p, normal, &MaterialS::splat(&material), &env);
+            let [front, back] = shade_both_sides(p, normal, &MaterialS::splat(&terms), &env);
             assert_eq!(got.map(bits), [front.lane(0), back.lane(0)].map(bits), "vertex {v}");
         }
     }

@@ -5,6 +5,7 @@
 
 mod camera;
 mod error;
+mod paint;
 mod raw;
 mod validate;
 
@@ -12,7 +13,7 @@ pub use camera::{Camera, Projection};
 pub use error::SceneError;
 pub use validate::parse_scene;
 
-use crate::lighting::{Color, Light, LightingModel, MaterialPatch};
+use crate::lighting::{Color, Light, LightingModel, MaterialPatch, Paint, Spectra};
 use crate::mesh::{MeshError, Meshes, NormalWeighting, Surface};
 use glam::{DMat4, DVec3};
 use std::path::{Path, PathBuf};
@@ -36,6 +37,8 @@ pub struct Scene {
     /// `[render] normal_weighting`: how computed vertex normals average the
     /// faces around a vertex.
     pub normal_weighting: NormalWeighting,
+    /// `[render] color` and `wavelengths`: how colors are evaluated.
+    pub color: ColorMode,
     /// The `[lighting]` table.
     pub lighting: LightingModel,
     /// The scene's lights; empty means the default headlight.
@@ -64,6 +67,32 @@ pub struct ImageSettings {
 impl Default for ImageSettings {
     fn default() -> Self {
         ImageSettings { width: 640, height: 480, background: Color::BLACK, gamma: Gamma::Linear, samples: 1 }
+    }
+}
+
+/// `[render] color`: the lighting equation per channel of RGB, or per
+/// wavelength, on the grid `wavelengths` (nm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColorMode {
+    /// `color = "spectral"`.
+    pub spectral: bool,
+    /// `[start, end, step]` in nm: 360..=830, step 1..=10. Spectra are
+    /// reduced on this grid in either mode.
+    pub wavelengths: [f64; 3],
+}
+
+impl Default for ColorMode {
+    fn default() -> Self {
+        ColorMode { spectral: false, wavelengths: [360.0, 830.0, 5.0] }
+    }
+}
+
+impl ColorMode {
+    /// The frame's reduction of colors: the observer on the grid, and the
+    /// mode.
+    pub fn spectra(&self) -> Spectra {
+        let [start, end, step] = self.wavelengths;
+        Spectra { observer: crate::color::spectrum::Observer::new(start, end, step), spectral: self.spectral }
     }
 }
 
@@ -193,7 +222,7 @@ pub enum NormalsMode {
 
 /// A `[[light]]`: the light, with the position of a point or spot light
 /// kept in f64 until the frame places it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SceneLight {
     /// The light. A point or spot light's position in it is [`position`](Self::position)
     /// in f32, until [`SceneLight::placed`] measures it from the frame's origin.
@@ -222,7 +251,7 @@ impl SceneLight {
 
     /// The light with its position measured from `origin`.
     pub fn placed(&self, origin: DVec3) -> Light {
-        let mut light = self.light;
+        let mut light = self.light.clone();
         if let Some(p) = self.position {
             let relative = (p - origin).as_vec3();
             match &mut light.kind {
@@ -281,6 +310,7 @@ impl Scene {
             camera: CameraSettings::default(),
             normals: NormalsMode::Auto,
             normal_weighting: NormalWeighting::Area,
+            color: ColorMode::default(),
             lighting: LightingModel::default(),
             lights: vec![],
             objects: vec![Object {

@@ -51,12 +51,15 @@ pub(super) struct RawRender {
     pub cull: Field<String>,
     pub normals: Field<String>,
     pub normal_weighting: Field<String>,
+    pub color: Field<String>,
+    pub wavelengths: Field<Vec<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawLighting {
-    pub global_ambient: Field<Vec<f64>>,
+    /// RGB or a spectrum: read in validation.
+    pub global_ambient: Field<toml::Value>,
     pub specular: Field<String>,
     pub local_viewer: Field<bool>,
     pub two_sided: Field<bool>,
@@ -70,9 +73,9 @@ pub(super) struct RawLight {
     pub kind: Field<String>,
     pub direction: Field<Vec<f64>>,
     pub position: Field<Vec<f64>>,
-    pub ambient: Field<Vec<f64>>,
-    pub diffuse: Field<Vec<f64>>,
-    pub specular: Field<Vec<f64>>,
+    pub ambient: Field<toml::Value>,
+    pub diffuse: Field<toml::Value>,
+    pub specular: Field<toml::Value>,
     pub attenuation: Field<Vec<f64>>,
     pub cutoff: Field<f64>,
     pub exponent: Field<f64>,
@@ -114,11 +117,12 @@ pub(super) struct RawSurface {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawMaterial {
-    pub emission: Field<Vec<f64>>,
-    pub ambient: Field<Vec<f64>>,
-    pub diffuse: Field<Vec<f64>>,
-    pub specular: Field<Vec<f64>>,
+    pub emission: Field<toml::Value>,
+    pub ambient: Field<toml::Value>,
+    pub diffuse: Field<toml::Value>,
+    pub specular: Field<toml::Value>,
     pub shininess: Field<f64>,
+    pub specular_reflectance: Field<toml::Value>,
     /// `"vertex"`: the mesh's vertex colors as ambient and diffuse.
     pub color: Field<String>,
 }

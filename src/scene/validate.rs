@@ -1,6 +1,7 @@
 //! Raw serde structs → a checked [`Scene`]: defaults, ranges, and messages
 //! that name the file, line and key.
 
+use super::paint::{Reader, Use};
 use super::raw::{
     Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene, RawSurface,
 };
@@ -22,14 +23,15 @@ pub fn parse_scene(path: &Path, text: &str) -> Result<Scene, SceneError> {
     let render = render.unwrap_or(&default_render);
     let defaults = ctx.object_defaults(render)?;
     let (normals, normal_weighting) = (defaults.normals, defaults.normal_weighting);
-    let lighting = ctx.lighting(raw.lighting.as_ref().map(|s| s.get_ref()).unwrap_or(&RawLighting::default()))?;
+    let color = ctx.color_mode(render)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let lighting = ctx.lighting(raw.lighting.as_ref().map(|s| s.get_ref()).unwrap_or(&RawLighting::default()), dir)?;
     let lights = raw
         .light
         .iter()
         .enumerate()
-        .map(|(i, l)| ctx.light(l, &format!("[[light]] #{}", i + 1), &mut warnings))
+        .map(|(i, l)| ctx.light(l, &format!("[[light]] #{}", i + 1), &mut warnings, dir))
         .collect::<Result<Vec<_>, _>>()?;
-    let dir = path.parent().unwrap_or(Path::new(""));
     let objects = raw
         .object
         .iter()
@@ -45,6 +47,7 @@ pub fn parse_scene(path: &Path, text: &str) -> Result<Scene, SceneError> {
         camera,
         normals,
         normal_weighting,
+        color,
         lighting,
         lights,
         objects,
@@ -215,11 +218,53 @@ impl Ctx<'_> {
         })
     }
 
-    fn lighting(&self, r: &RawLighting) -> Result<LightingModel, SceneError> {
+    /// Reads the colors (RGB or spectra) of the scene.
+    fn paints<'a>(&'a self, dir: &'a Path, fail: &'a dyn Fn(&Range<usize>, &str, String) -> SceneError) -> Reader<'a> {
+        Reader { fail, dir }
+    }
+
+    /// A color key that may be a spectrum, used as `usage` says.
+    fn paint(&self, f: &Field<toml::Value>, key: &str, usage: Use, dir: &Path) -> Result<Option<Paint>, SceneError> {
+        let Some(v) = f else { return Ok(None) };
+        let fail = |span: &Range<usize>, key: &str, reason: String| self.error(Some(span.clone()), Some(key), reason);
+        self.paints(dir, &fail).paint(v, key, usage).map(Some)
+    }
+
+    fn color_mode(&self, r: &RawRender) -> Result<ColorMode, SceneError> {
+        let d = ColorMode::default();
+        let spectral =
+            self.choice(&r.color, "[render] color", &[("rgb", false), ("spectral", true)])?.unwrap_or(d.spectral);
+        let wavelengths = match self.array::<3>(&r.wavelengths, "[render] wavelengths")? {
+            None => d.wavelengths,
+            Some([start, end, step]) => {
+                let field = r.wavelengths.as_ref().expect("present");
+                let key = "[render] wavelengths";
+                if !(1.0..=10.0).contains(&step) {
+                    return Err(self.fail(field, key, format!("the step must be in 1..=10 nm, got {step}")));
+                }
+                if !(360.0 <= start && start < end && end <= 830.0 && end - start >= step) {
+                    return Err(self.fail(
+                        field,
+                        key,
+                        format!(
+                            "[start, end, step] must lie in 360..=830 nm with start + step <= end, got {:?}",
+                            [start, end, step]
+                        ),
+                    ));
+                }
+                [start, end, step]
+            }
+        };
+        Ok(ColorMode { spectral, wavelengths })
+    }
+
+    fn lighting(&self, r: &RawLighting, dir: &Path) -> Result<LightingModel, SceneError> {
         let d = LightingModel::default();
         let flag = |f: &Field<bool>, default: bool| f.as_ref().map_or(default, |v| *v.get_ref());
         Ok(LightingModel {
-            global_ambient: self.color(&r.global_ambient, "[lighting] global_ambient")?.unwrap_or(d.global_ambient),
+            global_ambient: self
+                .paint(&r.global_ambient, "[lighting] global_ambient", Use::Light, dir)?
+                .unwrap_or(d.global_ambient),
             specular: self
                 .choice(
                     &r.specular,
@@ -238,6 +283,7 @@ impl Ctx<'_> {
         spanned: &Spanned<RawLight>,
         label: &str,
         warnings: &mut Vec<String>,
+        dir: &Path,
     ) -> Result<SceneLight, SceneError> {
         let r = spanned.get_ref();
         let key = |k: &str| format!("{label} {k}");
@@ -301,9 +347,9 @@ impl Ctx<'_> {
         }
         let light = Light {
             kind: light_kind,
-            ambient: self.color(&r.ambient, &key("ambient"))?.unwrap_or(Color::BLACK),
-            diffuse: self.color(&r.diffuse, &key("diffuse"))?.unwrap_or(Color::WHITE),
-            specular: self.color(&r.specular, &key("specular"))?.unwrap_or(Color::WHITE),
+            ambient: self.paint(&r.ambient, &key("ambient"), Use::Light, dir)?.unwrap_or(Paint::BLACK),
+            diffuse: self.paint(&r.diffuse, &key("diffuse"), Use::Light, dir)?.unwrap_or(Paint::WHITE),
+            specular: self.paint(&r.specular, &key("specular"), Use::Light, dir)?.unwrap_or(Paint::WHITE),
             attenuation,
         };
         let position = if kind == 0 { None } else { self.vec3(&r.position, &key("position"))? };
@@ -398,7 +444,7 @@ impl Ctx<'_> {
             normal_weighting: self
                 .choice(&r.normal_weighting, &key("normal_weighting"), WEIGHTINGS)?
                 .unwrap_or(defaults.normal_weighting),
-            material: self.material(material, &key("material"))?,
+            material: self.material(material, &key("material"), dir)?,
             vertex_colors,
             line: self.line(&spanned.span()),
         })
@@ -510,16 +556,26 @@ impl Ctx<'_> {
         })
     }
 
-    fn material(&self, r: &RawMaterial, label: &str) -> Result<MaterialPatch, SceneError> {
+    fn material(&self, r: &RawMaterial, label: &str, dir: &Path) -> Result<MaterialPatch, SceneError> {
         let key = |k: &str| format!("{label} {k}");
+        let fresnel = match &r.specular_reflectance {
+            None => None,
+            Some(v) => {
+                let fail =
+                    |span: &Range<usize>, key: &str, reason: String| self.error(Some(span.clone()), Some(key), reason);
+                Some(self.paints(dir, &fail).fresnel(v, &key("specular_reflectance"))?)
+            }
+        };
         Ok(MaterialPatch {
-            emission: self.color(&r.emission, &key("emission"))?,
-            ambient: self.color(&r.ambient, &key("ambient"))?,
-            diffuse: self.color(&r.diffuse, &key("diffuse"))?,
-            specular: self.color(&r.specular, &key("specular"))?,
+            // Emission is light given off: a spectrum there is a light's.
+            emission: self.paint(&r.emission, &key("emission"), Use::Light, dir)?,
+            ambient: self.paint(&r.ambient, &key("ambient"), Use::Reflectance, dir)?,
+            diffuse: self.paint(&r.diffuse, &key("diffuse"), Use::Reflectance, dir)?,
+            specular: self.paint(&r.specular, &key("specular"), Use::Reflectance, dir)?,
             shininess: self
                 .num(&r.shininess, &key("shininess"), |x| (0.0..=1000.0).contains(&x), "0..=1000")?
                 .map(|s| s as f32),
+            fresnel,
         })
     }
 }

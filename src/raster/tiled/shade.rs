@@ -17,12 +17,12 @@ use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
 use crate::framebuffer::{Encoder, encode_sample};
-use crate::lighting::{Color, Environment, Material, MaterialS, OneMaterial, shade_lanes};
+use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
 use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 #[cfg(target_arch = "x86_64")]
 use crate::wide::{has_avx2, has_avx512};
-use glam::{Vec3, Vec3A};
+use glam::Vec3A;
 
 /// Everything shading a tile reads.
 pub(super) struct TileJob<'a> {
@@ -285,30 +285,32 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
     }
 }
 
-/// A visible triangle's vertex colors, for an object that takes them and
-/// is not Gouraud-shaded (whose vertices were lit with them): Phong's
-/// corners (a clipped piece's interpolated in the mesh triangle), flat's
-/// mean in the first, as the reference's `(p + q + r) * (1 / 3)`. Apart
-/// from [`resolve`], so that the objects without colors pay nothing for
-/// them.
-#[inline(always)]
-fn vertex_colors(visible: &Visible) -> [Vec3A; 3] {
+/// A visible triangle's corners' vertex-color products (an object's
+/// [`VertexTerms`](crate::lighting::VertexTerms), for one not
+/// Gouraud-shaded, whose vertices were lit with them): entry k of the
+/// products at the three corners, a clipped piece's interpolated in the
+/// mesh triangle; flat's mean in the first corner, as the reference's
+/// `(a + b + c) · ⅓`. Apart from [`resolve`], so that the objects without
+/// colors pay nothing for them.
+fn vertex_products(visible: &Visible, out: &mut Vec<[Vec3A; 3]>) {
     let Visible { obj, chunk, key: tri, .. } = *visible;
     let g = obj.geometry;
-    let mut c = [Vec3A::ZERO; 3];
-    for (c, &v) in c.iter_mut().zip(&tri.vertices) {
-        *c = Vec3A::from_array(g.colors[v as usize].to_array());
-    }
-    if g.shading == Shading::Flat {
-        c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
-    } else if tri.piece != super::triangle::NO_INDEX {
-        let corners = &chunk.pieces[tri.piece as usize];
-        let mesh = c;
-        for k in 0..3 {
-            c[k] = blend(&mesh, corners[k].to_array());
+    let vt = &g.vertex_terms;
+    let corners = tri.vertices.map(|v| vt.of(v as usize));
+    out.clear();
+    for k in 0..vt.stride {
+        let mut c = corners.map(|v| Vec3A::from_array(v[k].to_array()));
+        if g.shading == Shading::Flat {
+            c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
+        } else if tri.piece != super::triangle::NO_INDEX {
+            let pieces = &chunk.pieces[tri.piece as usize];
+            let mesh = c;
+            for (c, w) in c.iter_mut().zip(pieces) {
+                *c = blend(&mesh, w.to_array());
+            }
         }
+        out.push(c);
     }
-    c
 }
 
 /// Samples waiting to be lit together, with normals not yet normalized,
@@ -321,9 +323,10 @@ fn vertex_colors(visible: &Visible) -> [Vec3A; 3] {
 /// 32 lanes 38.7, 64 lanes 37.9, the bunny's frame, whose tiles end in more
 /// part-filled batches, 2.12 ms at 16 lanes, 2.18 at 32, 2.24 at 64).
 ///
-/// `COLORED`: every lane carries a vertex color, its material's ambient and
-/// diffuse there. The objects with vertex colors go into a batch of their
-/// own, so that the others' batch is the same as without them.
+/// `COLORED`: every lane carries its vertex color's products with the
+/// lights (its material's ambient and diffuse there). The objects with
+/// vertex colors go into a batch of their own, so that the others' batch is
+/// the same as without them.
 struct Batch<'a, const COLORED: bool> {
     count: usize,
     /// Eight lanes more than a batch: a triangle's samples are appended
@@ -331,29 +334,40 @@ struct Batch<'a, const COLORED: bool> {
     target: [u16; BATCH + LANES],
     p: [[f32; BATCH + LANES]; 3],
     n: [[f32; BATCH + LANES]; 3],
-    material: [&'a Material; BATCH + LANES],
-    /// `COLORED` only: each lane's vertex color.
-    color: [[f32; BATCH + LANES]; 3],
+    material: [&'a Terms; BATCH + LANES],
+    /// `COLORED` only: each lane's vertex-color products, one row of
+    /// channels per entry of [`VertexTerms`](crate::lighting::VertexTerms).
+    products: Vec<[[f32; BATCH + LANES]; 3]>,
 }
 
 /// Samples lit at once.
 const BATCH: usize = 8 * LANES;
 
+/// Eight samples' vertex-color products, for a `COLORED` batch: the
+/// corners' ([`vertex_products`]) blended with the samples' weights, or
+/// (flat) the first corner's.
+#[derive(Clone, Copy)]
+struct Products<'r> {
+    corners: &'r [[Vec3A; 3]],
+    weights: Option<[F32x8; 3]>,
+}
+
 impl<'a, const COLORED: bool> Batch<'a, COLORED> {
-    /// An empty batch; `placeholder` fills the material slots.
-    fn new(placeholder: &'a Material) -> Self {
+    /// An empty batch; `placeholder` fills the material slots, and a
+    /// `COLORED` one has `stride` rows of products per lane.
+    fn new(placeholder: &'a Terms, stride: usize) -> Self {
         Batch {
             count: 0,
             target: [0; BATCH + LANES],
             p: [[0.0; BATCH + LANES]; 3],
             n: [[0.0; BATCH + LANES]; 3],
             material: [placeholder; BATCH + LANES],
-            color: [[0.0; BATCH + LANES]; 3],
+            products: if COLORED { vec![[[0.0; BATCH + LANES]; 3]; stride] } else { Vec::new() },
         }
     }
 
     /// Appends the first `count` of eight samples of one material, with
-    /// their vertex colors `vertex_color` where `COLORED`.
+    /// their vertex-color products `products` where `COLORED`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn push(
@@ -362,8 +376,8 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
         target: &[u16; LANES],
         p: Vec3x8,
         n: Vec3x8,
-        material: &'a Material,
-        vertex_color: Vec3x8,
+        material: &'a Terms,
+        products: Products,
         env: &Environment,
         color: &mut TileColors,
     ) {
@@ -375,8 +389,14 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
         }
         self.material[k..k + LANES].fill(material);
         if COLORED {
-            for (c, v) in [vertex_color.x, vertex_color.y, vertex_color.z].iter().enumerate() {
-                self.color[c][k..k + LANES].copy_from_slice(&v.0);
+            for (row, corners) in self.products.iter_mut().zip(products.corners) {
+                let v = match products.weights {
+                    None => Vec3x8::splat(corners[0].into()),
+                    Some(w) => blend_lanes(corners, w),
+                };
+                for (c, v) in [v.x, v.y, v.z].iter().enumerate() {
+                    row[c][k..k + LANES].copy_from_slice(&v.0);
+                }
             }
         }
         self.count += count;
@@ -388,8 +408,8 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
             for c in 0..3 {
                 self.p[c].copy_within(BATCH..BATCH + LANES, 0);
                 self.n[c].copy_within(BATCH..BATCH + LANES, 0);
-                if COLORED {
-                    self.color[c].copy_within(BATCH..BATCH + LANES, 0);
+                for row in &mut self.products {
+                    row[c].copy_within(BATCH..BATCH + LANES, 0);
                 }
             }
             self.material.copy_within(BATCH..BATCH + LANES, 0);
@@ -408,8 +428,8 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
         for i in self.count..BATCH {
             for c in 0..3 {
                 (self.p[c][i], self.n[c][i]) = (self.p[c][0], self.n[c][0]);
-                if COLORED {
-                    self.color[c][i] = self.color[c][0];
+                for row in &mut self.products {
+                    row[c][i] = row[c][0];
                 }
             }
             self.material[i] = self.material[0];
@@ -491,7 +511,7 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
     #[cfg_attr(not(debug_assertions), inline(always))]
     fn light_lanes<const L: usize, const AVX2: bool>(&self, start: usize, env: &Environment, color: &mut TileColors) {
         // No closures here: they would not inherit the kernel's target features.
-        let material: &[&Material; L] = self.material[start..start + L].try_into().expect("a run");
+        let material: &[&Terms; L] = self.material[start..start + L].try_into().expect("a run");
         let mut same = true;
         for m in material {
             same &= std::ptr::eq(*m, material[0]);
@@ -505,7 +525,7 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
         // One material for the run (most runs): its products with the
         // lights' colors once, not per lane.
         let lit = if COLORED {
-            shade_lanes(p, n, &self.colored_materials::<L>(start, material), env)
+            shade_lanes(p, n, &self.colored_lanes::<L>(start, material), env)
         } else if same {
             shade_lanes(p, n, &OneMaterial(material[0]), env)
         } else {
@@ -526,18 +546,28 @@ impl<'a, const COLORED: bool> Batch<'a, COLORED> {
     }
 }
 
-impl<const COLORED: bool> Batch<'_, COLORED> {
-    /// The materials of lanes `start..start + L`, each with its lane's
-    /// vertex color as ambient and diffuse (as [`Material::with_color`],
-    /// lane by lane).
+impl<'a, const COLORED: bool> Batch<'a, COLORED> {
+    /// Lanes `start..start + L` as lanes of vertex-color products: each
+    /// lane's emission plus its `a_v · A_global`, its `a_v · a_i` and
+    /// `d_v · d_i`, and its material's specular product and shininess.
     #[inline(always)]
-    fn colored_materials<const L: usize>(&self, start: usize, material: &[&Material; L]) -> MaterialS<L> {
-        let mut m = MaterialS::<L>::from_lanes(material);
-        m.ambient.r.0.copy_from_slice(&self.color[0][start..start + L]);
-        m.ambient.g.0.copy_from_slice(&self.color[1][start..start + L]);
-        m.ambient.b.0.copy_from_slice(&self.color[2][start..start + L]);
-        m.diffuse = m.ambient;
-        m
+    #[allow(clippy::needless_range_loop)]
+    fn colored_lanes<const L: usize>(&self, start: usize, material: &[&'a Terms; L]) -> ColoredLanes<'a, L> {
+        let materials = MaterialS::<L>::from_lanes(material);
+        let row = |k: usize| {
+            let [r, g, b] = &self.products[k];
+            ColorS { r: run_lanes(r, start), g: run_lanes(g, start), b: run_lanes(b, start) }
+        };
+        let global = row(0);
+        let mut unlit = global;
+        for i in 0..L {
+            let e = material[i].emission;
+            (unlit.r.0[i], unlit.g.0[i], unlit.b.0[i]) =
+                (e.r + global.r.0[i], e.g + global.g.0[i], e.b + global.b.0[i]);
+        }
+        let lights = (self.products.len() - 1) / 2;
+        let reflected = (0..lights).map(|l| [row(1 + 2 * l), row(2 + 2 * l)]).collect();
+        ColoredLanes { materials, unlit, reflected }
     }
 }
 
@@ -659,10 +689,10 @@ fn group_samples(scratch: &Scratch, shade: &mut ShadeScratch) {
 /// One resolved triangle's samples, shaded eight at a time.
 struct Group<'r, 'a> {
     resolved: &'r Resolved,
-    material: &'a Material,
-    /// Its vertex colors ([`vertex_colors`]), where it takes them (read by
-    /// a `COLORED` batch only).
-    colors: &'r [Vec3A; 3],
+    material: &'a Terms,
+    /// Its corners' vertex-color products ([`vertex_products`]), where it
+    /// takes them (read by a `COLORED` batch only).
+    products: &'r [[Vec3A; 3]],
     /// The tile's grouped samples; this triangle's end at `end`.
     grouped: &'r [u16],
     end: usize,
@@ -683,7 +713,7 @@ impl<'a> Group<'_, 'a> {
         env: &Environment,
         local: &mut TileColors,
     ) {
-        let Group { resolved, material, colors, grouped, end, column, row } = *self;
+        let Group { resolved, material, products, grouped, end, column, row } = *self;
         // Eight samples' positions; lanes past the triangle's samples take
         // the next ones' (`grouped` has eight more) and are not written.
         let count = (end - start).min(LANES);
@@ -696,8 +726,7 @@ impl<'a> Group<'_, 'a> {
         match resolved.shading {
             Shading::Flat => {
                 let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
-                let c = if COLORED { Vec3x8::splat(colors[0].into()) } else { Vec3x8::splat(Vec3::ZERO) };
-                batch.push(count, target, p, n, material, c, env, local);
+                batch.push(count, target, p, n, material, Products { corners: products, weights: None }, env, local);
             }
             Shading::Gouraud => {
                 let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
@@ -708,8 +737,8 @@ impl<'a> Group<'_, 'a> {
             Shading::Phong => {
                 let w = resolved.weights(dx, dy);
                 let (p, n) = (blend_lanes(&resolved.a, w), blend_lanes(&resolved.b, w));
-                let c = if COLORED { blend_lanes(colors, w) } else { Vec3x8::splat(Vec3::ZERO) };
-                batch.push(count, target, p, n, material, c, env, local);
+                let products = Products { corners: products, weights: Some(w) };
+                batch.push(count, target, p, n, material, products, env, local);
             }
         }
     }
@@ -788,22 +817,23 @@ fn shade_visible<const AVX2: bool, const ANY_COLORED: bool>(
     local: &mut TileColors,
 ) {
     let (env, t) = (job.env, job.tile);
-    let placeholder = Material::default();
-    let mut batch = Batch::<false>::new(&placeholder);
+    let placeholder = Terms { emission: Color::BLACK, global: Color::BLACK, lights: Vec::new(), shininess: 0.0 };
+    let mut batch = Batch::<false>::new(&placeholder, 0);
     // Made for the first triangle with vertex colors.
     let mut colored_batch: Option<Batch<true>> = None;
+    let mut products = Vec::new();
     for (r, v) in visible.iter().enumerate() {
         prefetch_ahead(visible, r);
         let resolved = &resolve::<AVX2>(job, v);
-        let material = &v.obj.geometry.materials[resolved.material as usize];
+        let material = &v.obj.geometry.terms[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         if ANY_COLORED && v.obj.colored {
-            let colors = &vertex_colors(v);
+            vertex_products(v, &mut products);
             if colored_batch.is_none() {
-                colored_batch = Some(Batch::new(&placeholder));
+                colored_batch = Some(Batch::new(&placeholder, products.len()));
             }
             let colored = colored_batch.as_mut().expect("made");
-            let group = Group { resolved, material, colors, grouped, end, column, row };
+            let group = Group { resolved, material, products: &products, grouped, end, column, row };
             for start in (first[r] as usize..end).step_by(LANES) {
                 group.shade(start, colored, env, local);
             }
@@ -812,7 +842,7 @@ fn shade_visible<const AVX2: bool, const ANY_COLORED: bool>(
         // A triangle of one group apart from the loop (most are): in the
         // loop, the compiler splats the triangle's planes and corners ahead
         // of it and spills them to the stack, for every triangle.
-        let group = Group { resolved, material, colors: &[Vec3A::ZERO; 3], grouped, end, column, row };
+        let group = Group { resolved, material, products: &[], grouped, end, column, row };
         if end - first[r] as usize <= LANES {
             group.shade(first[r] as usize, &mut batch, env, local);
         } else {
