@@ -200,6 +200,106 @@ fn bad_inputs_exit_2_and_write_nothing() {
             "parallel to the view direction",
         ),
         (
+            "unknown illuminant",
+            vec![
+                (
+                    "scene.toml",
+                    scene("[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\ndiffuse = \"D66\"", "s.obj"),
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "scene.toml:7: [[light]] #1 diffuse: unknown illuminant 'D66' (expected one of D65, D50, A, E, F2, F7, F11)",
+        ),
+        (
+            "table not increasing",
+            vec![
+                (
+                    "scene.toml",
+                    scene(LIGHT, "s.obj") + "material = { diffuse = { table = [[500, 0.5], [400, 0.5]] } }\n",
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "material diffuse: wavelengths must increase: 400 nm follows 500 nm",
+        ),
+        (
+            "negative spectrum value",
+            vec![
+                (
+                    "scene.toml",
+                    scene(LIGHT, "s.obj") + "material = { diffuse = { table = [[400, 0.5], [500, -0.1]] } }\n",
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "material diffuse: sample 2 (500 nm, -0.1): wavelengths and values must be finite and >= 0",
+        ),
+        (
+            "blackbody at 0 K",
+            vec![
+                (
+                    "scene.toml",
+                    scene(
+                        "[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\ndiffuse = { blackbody = 0 }",
+                        "s.obj",
+                    ),
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "[[light]] #1 diffuse: blackbody must be a temperature > 0 K, got 0",
+        ),
+        (
+            "wavelength step outside 1..10",
+            vec![
+                ("scene.toml", scene("[render]\ncolor = \"spectral\"\nwavelengths = [360, 830, 20]", "s.obj")),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "scene.toml:6: [render] wavelengths: the step must be in 1..=10 nm, got 20",
+        ),
+        (
+            "conductor not shipped",
+            vec![
+                (
+                    "scene.toml",
+                    scene(LIGHT, "s.obj") + "material = { specular_reflectance = { conductor = \"tin\" } }\n",
+                ),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "material specular_reflectance: unknown conductor 'tin' (shipped: gold, copper, silver)",
+        ),
+        (
+            "illuminant as a reflectance",
+            vec![
+                ("scene.toml", scene(LIGHT, "s.obj") + "material = { diffuse = \"D65\" }\n"),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "an illuminant is a light's spectrum",
+        ),
+        (
+            "spectrum csv with a bad line",
+            vec![
+                ("scene.toml", scene(LIGHT, "s.obj") + "material = { diffuse = { csv = \"r.csv\" } }\n"),
+                ("s.obj", sphere.clone()),
+                ("r.csv", "nm,value\n400,0.5\n500,half\n".into()),
+            ],
+            vec![],
+            "r.csv:3: expected two numbers 'nm, value', got '500,half'",
+        ),
+        (
+            "unknown spectrum key",
+            vec![
+                ("scene.toml", scene(LIGHT, "s.obj") + "material = { diffuse = { tabel = [[400, 1], [500, 1]] } }\n"),
+                ("s.obj", sphere.clone()),
+            ],
+            vec![],
+            "unknown key 'tabel' in a spectrum",
+        ),
+        (
             "surface segments 0",
             vec![("scene.toml", surface("type = \"sphere\", segments = [0, 8]"))],
             vec![],

@@ -30,6 +30,10 @@ pub(super) struct RenderArgs {
     /// Override the output encoding.
     #[arg(long, value_enum)]
     gamma: Option<GammaArg>,
+    /// Override how colors are evaluated: per channel (rgb) or per
+    /// wavelength (spectral).
+    #[arg(long, value_enum)]
+    color: Option<ColorArg>,
     /// Time N frames after one warm-up (loading excluded) and print
     /// `frame_ms median=… min=… max=… triangles=… pixels=…`.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
@@ -71,6 +75,12 @@ impl From<RasterizerArg> for Rasterizer {
             RasterizerArg::Reference => Rasterizer::Reference,
         }
     }
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ColorArg {
+    Rgb,
+    Spectral,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -201,6 +211,9 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
             GammaArg::Linear => Gamma::Linear,
             GammaArg::Srgb => Gamma::Srgb,
         };
+    }
+    if let Some(c) = args.color {
+        scene.color.spectral = matches!(c, ColorArg::Spectral);
     }
     if let Some(s) = args.shading {
         let shading = match s {
