@@ -47,6 +47,14 @@ for m in rgb cmy hsv hls; do
     "$lumina" color solid "$m" -o "$out/solid_${m}_cut.png" --size 300x300 --cut --lit
 done
 
+# Light per wavelength: a metameric pair under D65, A and F11; metals with a constant
+# ks against their Fresnel reflectance; the illuminants and the observer.
+"$lumina" compare examples/metamers.toml -o "$out/metamers_compare.png" --models phong \
+    --illuminants D65,A,F11 --size 360x180
+"$lumina" render examples/metals.toml -o "$out/metals.png"
+"$lumina" color spectrum D65 A F11 E --observer -o "$out/spectra.png"
+"$lumina" color spectrum D65 A F11 E --observer -o "$out/spectra.svg"
+
 # The lecture's red to green, in every model.
 "$lumina" color ramp rgb:1,0,0 rgb:0,1,0 -o "$out/ramp_red_green.png" --width 360
 "$lumina" color ramp '#2040ff' '#ffd020' -o "$out/ramp_blue_gold.png" --width 360 --hue shorter

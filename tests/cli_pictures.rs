@@ -288,3 +288,102 @@ fn ctrl_c_leaves_only_complete_frames() {
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(left, vec![std::ffi::OsString::from("frames")]);
 }
+
+/// The mean color of a 5 × 5 block of a sheet.
+fn mean(img: &(u32, u32, Vec<u8>), x: u32, y: u32) -> [f64; 3] {
+    let mut m = [0.0; 3];
+    for dy in 0..5 {
+        for dx in 0..5 {
+            let p = px(img, x + dx - 2, y + dy - 2);
+            (0..3).for_each(|c| m[c] += p[c] as f64 / 25.0);
+        }
+    }
+    m
+}
+
+#[test]
+fn compare_illuminants_shows_a_metameric_pair_split_under_a() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "sheet.png");
+    let size = ["--size", "160x80"];
+    let r = lumina(&[
+        "compare",
+        &example("metamers.toml"),
+        "-o",
+        out.to_str().unwrap(),
+        size[0],
+        size[1],
+        "--models",
+        "phong",
+        "--illuminants",
+        "D65,A",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let sheet = read_png(&out);
+    // One model, two illuminants: a column of two panels.
+    assert_eq!((sheet.0, sheet.1), (160 + 16, 2 * (80 + 28 + 8) + 8));
+    // The scene's lights are D65 already: its row is the plain render.
+    let single = path_in(&dir, "plain.png");
+    let r = lumina(&["render", &example("metamers.toml"), "-o", single.to_str().unwrap(), size[0], size[1]]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let plain = read_png(&single);
+    for (x, y) in [(50, 40), (110, 40), (5, 5), (80, 60)] {
+        assert_eq!(px(&sheet, 8 + x, 36 + y), px(&plain, x, y), "D65 panel at ({x}, {y})");
+    }
+    // Where the spheres face the viewer ((±1.2, 0, 1) in the scene, the
+    // same normal on both): one color under D65, two under A.
+    let gap = |row: u32| {
+        let oy = 36 + row * (80 + 28 + 8);
+        let (a, b) = (mean(&sheet, 8 + 44, oy + 42), mean(&sheet, 8 + 116, oy + 42));
+        assert!(a.iter().sum::<f64>() > 60.0, "sphere lit in row {row}: {a:?}");
+        (0..3).map(|c| (a[c] - b[c]).abs()).fold(0.0f64, f64::max)
+    };
+    let (d65, a) = (gap(0), gap(1));
+    assert!(d65 <= 3.0, "the pair under D65 differs by {d65}");
+    assert!(a >= 12.0, "the pair under A differs by only {a}");
+}
+
+#[test]
+fn spectrum_chart_draws_each_spectrum_named() {
+    let dir = folder(&[]);
+    let svg = path_in(&dir, "chart.svg");
+    let csv = example("metamer1.csv");
+    let r = lumina(&["color", "spectrum", "D65", "A", "2856K", &csv, "--observer", "-o", svg.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg"), "{}", &text[..text.len().min(80)]);
+    for name in ["D65", "A", "2856K", "metamer1.csv", "x-bar", "y-bar", "z-bar"] {
+        assert!(text.contains(name), "{name} missing from the chart");
+    }
+    // Four spectra and three observer curves.
+    assert_eq!(text.matches("<polyline").count(), 7);
+    let png = path_in(&dir, "chart.png");
+    let r = lumina(&["color", "spectrum", "D65", "-o", png.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let img = read_png(&png);
+    assert!(img.0 >= 400 && img.1 >= 200, "{}x{}", img.0, img.1);
+}
+
+#[test]
+fn bad_spectrum_and_illuminant_arguments_exit_2() {
+    let dir = folder(&[("bad.csv", "400,0.5\n380,0.4\n")]);
+    let out = path_in(&dir, "x.svg");
+    let o = out.to_str().unwrap();
+    let bad = dir.path().join("bad.csv");
+    let metamers = example("metamers.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["color", "spectrum", "D66", "-o", o], "not a spectrum"),
+        (vec!["color", "spectrum", "0K", "-o", o], "> 0 K"),
+        (vec!["color", "spectrum", "-o", o], "at least one spectrum"),
+        (vec!["color", "spectrum", "D65", "-o", "chart.jpg"], ".svg or .png"),
+        (vec!["color", "spectrum", "D65", "-o", "/no/such/dir/c.svg"], "output folder does not exist"),
+        (vec!["color", "spectrum", bad.to_str().unwrap(), "-o", o], "bad.csv:2: wavelengths must increase"),
+        (vec!["compare", &metamers, "-o", o, "--illuminants", "D65,sun"], "not a named illuminant"),
+    ];
+    for (args, needle) in cases {
+        let r = lumina(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: want {needle:?} in {}", r.stderr);
+        assert!(!out.exists(), "{args:?} wrote a file");
+    }
+}

@@ -26,6 +26,22 @@ pub(super) enum ColorCommand {
     /// A color model drawn as a solid: the RGB or CMY cube, the HSV
     /// hexcone, the HLS double hexcone, each point in its own color.
     Solid(SolidArgs),
+    /// A chart of spectra over 360-830 nm, each with a swatch of its color.
+    Spectrum(SpectrumArgs),
+}
+
+#[derive(Debug, Args)]
+pub(super) struct SpectrumArgs {
+    /// Spectra: a named illuminant (D65, D50, A, E, F2, F7, F11), a
+    /// blackbody (2856K), or a CSV file of two columns (nm, value).
+    #[arg(value_name = "SPECTRUM")]
+    spectra: Vec<String>,
+    /// The chart to write: .svg or .png.
+    #[arg(short, long, value_name = "OUT.svg|png")]
+    output: std::path::PathBuf,
+    /// Also plot the CIE 1931 observer's x̄, ȳ, z̄.
+    #[arg(long)]
+    observer: bool,
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -136,6 +152,7 @@ pub(super) fn run(cmd: ColorCommand) -> Result<(), CliError> {
         ColorCommand::Mix(args) => mix_cmd(args),
         ColorCommand::Complement(args) => complement_cmd(args),
         ColorCommand::Solid(args) => solid(args),
+        ColorCommand::Spectrum(args) => spectrum_chart(args),
         ColorCommand::Ramp(args) => ramp(args),
     }
 }
@@ -265,6 +282,49 @@ fn solid(args: SolidArgs) -> Result<(), CliError> {
     let (scene, meshes) = scene(solid, view);
     let image = crate::frame::Frame::new(&scene, &meshes)?.render()?;
     crate::output::write_png(&args.output, &image)?;
+    Ok(())
+}
+
+fn spectrum_chart(args: SpectrumArgs) -> Result<(), CliError> {
+    use crate::color::spectrum::Spectrum;
+    let svg = match args.output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg") => true,
+        Some("png") => false,
+        _ => return Err(CliError::msg(format!("{}: the chart must be .svg or .png", args.output.display()))),
+    };
+    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(CliError::msg(format!("{}: the output folder does not exist", args.output.display())));
+    }
+    if args.spectra.is_empty() && !args.observer {
+        return Err(CliError::msg("give at least one spectrum, or --observer"));
+    }
+    let mut spectra = Vec::new();
+    for arg in &args.spectra {
+        let s = if let Some(s) = Spectrum::illuminant(arg) {
+            s
+        } else if let Some(k) = arg.strip_suffix(['K', 'k']).and_then(|k| k.parse::<f64>().ok()) {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(CliError::msg(format!("'{arg}': a blackbody needs a temperature > 0 K")));
+            }
+            Spectrum::Blackbody(k)
+        } else if arg.to_ascii_lowercase().ends_with(".csv") {
+            crate::scene::read_spectrum_csv(std::path::Path::new(arg)).map_err(CliError::msg)?
+        } else {
+            return Err(CliError::msg(format!(
+                "'{arg}' is not a spectrum: give a named illuminant ({}), a blackbody (2856K) or a .csv file",
+                Spectrum::ILLUMINANTS.join(", ")
+            )));
+        };
+        spectra.push((arg.clone(), s));
+    }
+    let chart = crate::pictures::spectra::chart(&spectra, args.observer);
+    if svg {
+        let text = chart.to_svg();
+        crate::output::write_file(&args.output, "SVG", |w| w.write_all(text.as_bytes()).map_err(|e| e.to_string()))?;
+    } else {
+        crate::output::write_png(&args.output, &chart.to_image())?;
+    }
     Ok(())
 }
 

@@ -61,6 +61,11 @@ pub(super) struct CompareArgs {
     /// faces so weighted). Default: each object's own.
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_normals)]
     normals: Vec<NormalSource>,
+    /// Named illuminants (D65, D50, A, E, F2, F7, F11), a row of panels
+    /// each: every light's spectrum becomes the illuminant, keeping its
+    /// luminance, drawn in spectral mode.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_illuminant)]
+    illuminants: Vec<&'static str>,
     /// Outline this region (pixels of a panel) and show it magnified in
     /// every panel.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
@@ -162,8 +167,22 @@ fn parse_normals(s: &str) -> Result<NormalSource, String> {
         .ok_or_else(|| format!("'{s}' is not a source of normals (analytic, area, mean or angle)"))
 }
 
-/// The panels: each interpolation, each source of normals, each model.
-fn variants(models: &[ModelArg], interpolation: InterpolationArg, normals: &[NormalSource]) -> Vec<Variant> {
+fn parse_illuminant(s: &str) -> Result<&'static str, String> {
+    use crate::color::spectrum::Spectrum;
+    Spectrum::ILLUMINANTS
+        .into_iter()
+        .find(|n| *n == s)
+        .ok_or_else(|| format!("'{s}' is not a named illuminant ({})", Spectrum::ILLUMINANTS.join(", ")))
+}
+
+/// The panels: each interpolation, each source of normals, each
+/// illuminant, each model.
+fn variants(
+    models: &[ModelArg],
+    interpolation: InterpolationArg,
+    normals: &[NormalSource],
+    illuminants: &[&'static str],
+) -> Vec<Variant> {
     let interps: Vec<Option<Interpolation>> = match interpolation {
         InterpolationArg::Scene => vec![None],
         InterpolationArg::Perspective => vec![Some(Interpolation::Perspective)],
@@ -172,11 +191,15 @@ fn variants(models: &[ModelArg], interpolation: InterpolationArg, normals: &[Nor
     };
     let normals: Vec<Option<NormalSource>> =
         if normals.is_empty() { vec![None] } else { normals.iter().copied().map(Some).collect() };
+    let illuminants: Vec<Option<&'static str>> =
+        if illuminants.is_empty() { vec![None] } else { illuminants.iter().copied().map(Some).collect() };
     let mut out = Vec::new();
     for &interpolation in &interps {
         for &n in &normals {
-            for &m in models {
-                out.push(Variant { shading: m.into(), interpolation, normals: n });
+            for &illuminant in &illuminants {
+                for &m in models {
+                    out.push(Variant { shading: m.into(), interpolation, normals: n, illuminant });
+                }
             }
         }
     }
@@ -202,7 +225,7 @@ pub(super) fn compare(args: CompareArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let vs = variants(&args.models, args.interpolation, &args.normals);
+    let vs = variants(&args.models, args.interpolation, &args.normals, &args.illuminants);
     let sheet = comparison_sheet(&scene, &meshes, &vs, args.models.len(), args.zoom)?;
     output::write_png(&args.output, &sheet.into_image())?;
     Ok(())
@@ -227,7 +250,7 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
     if args.row >= scene.image.height {
         return Err(CliError::msg(format!("--row {} is outside the image (rows 0..{})", args.row, scene.image.height)));
     }
-    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene, &[]), args.row)?;
+    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene, &[], &[]), args.row)?;
     if args.csv {
         std::io::stdout().lock().write_all(p.csv().as_bytes())?;
     }

@@ -247,6 +247,11 @@ impl Observer {
         if y > 0.0 { v.iter().map(|x| x / y).collect() } else { vec![0.0; v.len()] }
     }
 
+    /// x̄, ȳ, z̄ at each wavelength.
+    pub fn cmf(&self) -> &[[f64; 3]] {
+        &self.cmf
+    }
+
     /// D65 normalized, at each wavelength.
     pub fn d65(&self) -> &[f64] {
         &self.d65

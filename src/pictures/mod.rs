@@ -8,14 +8,18 @@ pub mod compare;
 pub mod profile;
 pub mod ramp;
 pub mod solid;
+pub mod spectra;
 pub mod turntable;
 
 use crate::Error;
+use crate::color::spectrum::Spectrum;
 use crate::frame::Frame;
 use crate::framebuffer::Image;
+use crate::lighting::Paint;
 use crate::mesh::Meshes;
 use crate::mesh::NormalWeighting;
 use crate::scene::{Interpolation, NormalsMode, Scene, Shading};
+use std::sync::Arc;
 
 /// One way of shading a scene: every object with this model (and, if
 /// given, this interpolation and these normals).
@@ -28,6 +32,10 @@ pub struct Variant {
     /// Where every object's vertex normals come from; `None` keeps each
     /// object's own.
     pub normals: Option<NormalSource>,
+    /// A named illuminant ([`Spectrum::ILLUMINANTS`]) that every light's
+    /// spectrum becomes, each keeping its luminance, drawn in spectral
+    /// mode; `None` keeps the lights.
+    pub illuminant: Option<&'static str>,
 }
 
 /// Where vertex normals come from, for a comparison of them.
@@ -73,6 +81,9 @@ impl Variant {
         if let Some(n) = self.normals {
             label += &format!(" / {} normals", n.name());
         }
+        if let Some(i) = self.illuminant {
+            label += &format!(" / {i}");
+        }
         label
     }
 
@@ -90,7 +101,27 @@ impl Variant {
                 Some(NormalSource::Computed(w)) => (o.normals, o.normal_weighting) = (NormalsMode::Computed, w),
             }
         }
+        if let Some(name) = self.illuminant {
+            let spectrum = Arc::new(Spectrum::illuminant(name).expect("a named illuminant"));
+            let relit = |p: &mut Paint| *p = Paint::Spectrum(spectrum.clone(), luminance_of(p));
+            relit(&mut s.lighting.global_ambient);
+            for l in &mut s.lights {
+                relit(&mut l.light.ambient);
+                relit(&mut l.light.diffuse);
+                relit(&mut l.light.specular);
+            }
+            s.color.spectral = true;
+        }
         s
+    }
+}
+
+/// A light's luminance Y: a spectrum's scale (a light's spectrum has
+/// luminance 1 before its scale), an RGB color's Rec. 709 luminance.
+fn luminance_of(p: &Paint) -> f64 {
+    match p {
+        Paint::Rgb(c) => 0.2126 * f64::from(c.r) + 0.7152 * f64::from(c.g) + 0.0722 * f64::from(c.b),
+        Paint::Spectrum(_, scale) => *scale,
     }
 }
 

@@ -96,6 +96,13 @@ impl ColorMode {
     }
 }
 
+/// A spectrum from a CSV file of two columns, nm and value (as a scene's
+/// `{ csv = … }` reads it); errors name the file and line.
+pub fn read_spectrum_csv(path: &Path) -> Result<crate::color::spectrum::Spectrum, String> {
+    let samples = paint::read_csv(path)?;
+    crate::color::spectrum::Spectrum::table(samples).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// How lit values are encoded in the 8-bit output.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Gamma {

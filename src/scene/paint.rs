@@ -206,7 +206,7 @@ fn numbers(v: &Value) -> Option<Vec<f64>> {
 /// A CSV file of two columns, nm and value (commas or spaces between them):
 /// `#` comments and blank lines skipped, and a first line that is not
 /// numbers taken as a header. Errors name the file and line.
-fn read_csv(path: &Path) -> Result<Vec<(f64, f64)>, String> {
+pub(crate) fn read_csv(path: &Path) -> Result<Vec<(f64, f64)>, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{}: cannot read: {}", path.display(), crate::mesh::io_reason(&e)))?;
     let mut samples = Vec::new();
@@ -219,7 +219,18 @@ fn read_csv(path: &Path) -> Result<Vec<(f64, f64)>, String> {
         let fields: Vec<&str> = line.split(|c: char| c == ',' || c.is_whitespace()).filter(|f| !f.is_empty()).collect();
         let parsed: Option<Vec<f64>> = fields.iter().map(|f| f.parse().ok()).collect();
         match parsed.as_deref() {
-            Some(&[nm, v]) => samples.push((nm, v)),
+            Some(&[nm, v]) => {
+                if let Some(&(last, _)) = samples.last()
+                    && nm <= last
+                {
+                    return Err(format!(
+                        "{}:{}: wavelengths must increase: {nm} nm follows {last} nm",
+                        path.display(),
+                        i + 1
+                    ));
+                }
+                samples.push((nm, v))
+            }
             None if first => {}
             _ => return Err(format!("{}:{}: expected two numbers 'nm, value', got '{line}'", path.display(), i + 1)),
         }
