@@ -48,10 +48,13 @@ for m in rgb cmy hsv hls; do
 done
 
 # Light per wavelength: a metameric pair under D65, A and F11; metals with a constant
-# ks against their Fresnel reflectance; the illuminants and the observer.
+# ks against their Fresnel reflectance; colored lights on colored materials per channel
+# and per wavelength; the illuminants and the observer.
 "$lumina" compare examples/metamers.toml -o "$out/metamers_compare.png" --models phong \
     --illuminants D65,A,F11 --size 360x180
 "$lumina" render examples/metals.toml -o "$out/metals.png"
+"$lumina" compare examples/colored_lights.toml -o "$out/rgb_spectral.png" --models phong \
+    --color rgb,spectral --zoom 380,240,60,45
 "$lumina" color spectrum D65 A F11 E --observer -o "$out/spectra.png"
 "$lumina" color spectrum D65 A F11 E --observer -o "$out/spectra.svg"
 

@@ -379,6 +379,11 @@ fn bad_spectrum_and_illuminant_arguments_exit_2() {
         (vec!["color", "spectrum", "D65", "-o", "/no/such/dir/c.svg"], "output folder does not exist"),
         (vec!["color", "spectrum", bad.to_str().unwrap(), "-o", o], "bad.csv:2: wavelengths must increase"),
         (vec!["compare", &metamers, "-o", o, "--illuminants", "D65,sun"], "not a named illuminant"),
+        (vec!["compare", &metamers, "-o", o, "--color", "rgb,cmyk"], "not a color mode"),
+        (
+            vec!["compare", &metamers, "-o", o, "--illuminants", "A", "--color", "rgb"],
+            "cannot be shown with --color rgb",
+        ),
     ];
     for (args, needle) in cases {
         let r = lumina(&args);
@@ -386,4 +391,55 @@ fn bad_spectrum_and_illuminant_arguments_exit_2() {
         assert!(r.stderr.contains(needle), "{args:?}: want {needle:?} in {}", r.stderr);
         assert!(!out.exists(), "{args:?} wrote a file");
     }
+}
+
+#[test]
+fn compare_color_modes_gives_a_row_each() {
+    let dir = folder(&[]);
+    let out = path_in(&dir, "sheet.png");
+    let size = ["--size", "160x120"];
+    let scene = example("colored_lights.toml");
+    let r = lumina(&[
+        "compare",
+        &scene,
+        "-o",
+        out.to_str().unwrap(),
+        size[0],
+        size[1],
+        "--models",
+        "phong",
+        "--color",
+        "rgb,spectral",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let sheet = read_png(&out);
+    assert_eq!((sheet.0, sheet.1), (160 + 16, 2 * (120 + 28 + 8) + 8));
+    let mut renders = Vec::new();
+    for (row, mode) in ["rgb", "spectral"].iter().enumerate() {
+        let single = path_in(&dir, &format!("{mode}.png"));
+        let r = lumina(&[
+            "render",
+            &scene,
+            "-o",
+            single.to_str().unwrap(),
+            size[0],
+            size[1],
+            "--color",
+            mode,
+            "--shading",
+            "phong",
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let render = read_png(&single);
+        let oy = 36 + row as u32 * (120 + 28 + 8);
+        for y in 0..120 {
+            for x in 0..160 {
+                assert_eq!(px(&sheet, 8 + x, oy + y), px(&render, x, y), "{mode} panel at ({x}, {y})");
+            }
+        }
+        renders.push(render);
+    }
+    // Colored lights on colored materials: the modes differ, and the sheet shows it.
+    let most = renders[0].2.iter().zip(&renders[1].2).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
+    assert!(most >= 8, "rgb and spectral differ by at most {most}");
 }

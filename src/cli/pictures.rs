@@ -66,6 +66,10 @@ pub(super) struct CompareArgs {
     /// luminance, drawn in spectral mode.
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_illuminant)]
     illuminants: Vec<&'static str>,
+    /// Color modes, a row of panels each: `rgb` (per channel) and
+    /// `spectral` (per wavelength), to show where they differ.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_color_mode)]
+    color: Vec<bool>,
     /// Outline this region (pixels of a panel) and show it magnified in
     /// every panel.
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
@@ -175,30 +179,45 @@ fn parse_illuminant(s: &str) -> Result<&'static str, String> {
         .ok_or_else(|| format!("'{s}' is not a named illuminant ({})", Spectrum::ILLUMINANTS.join(", ")))
 }
 
+fn parse_color_mode(s: &str) -> Result<bool, String> {
+    match s {
+        "rgb" => Ok(false),
+        "spectral" => Ok(true),
+        _ => Err(format!("'{s}' is not a color mode (rgb or spectral)")),
+    }
+}
+
+/// The rows of a sheet besides its models: the interpolations, sources of
+/// normals, illuminants and color modes asked for (empty: the scene's).
+#[derive(Default)]
+struct Axes<'a> {
+    normals: &'a [NormalSource],
+    illuminants: &'a [&'static str],
+    spectral: &'a [bool],
+}
+
+/// `values` as options, or one `None` where there are none.
+fn or_scene<T: Copy>(values: &[T]) -> Vec<Option<T>> {
+    if values.is_empty() { vec![None] } else { values.iter().copied().map(Some).collect() }
+}
+
 /// The panels: each interpolation, each source of normals, each
-/// illuminant, each model.
-fn variants(
-    models: &[ModelArg],
-    interpolation: InterpolationArg,
-    normals: &[NormalSource],
-    illuminants: &[&'static str],
-) -> Vec<Variant> {
+/// illuminant, each color mode, each model.
+fn variants(models: &[ModelArg], interpolation: InterpolationArg, axes: Axes) -> Vec<Variant> {
     let interps: Vec<Option<Interpolation>> = match interpolation {
         InterpolationArg::Scene => vec![None],
         InterpolationArg::Perspective => vec![Some(Interpolation::Perspective)],
         InterpolationArg::Screen => vec![Some(Interpolation::Screen)],
         InterpolationArg::Both => vec![Some(Interpolation::Perspective), Some(Interpolation::Screen)],
     };
-    let normals: Vec<Option<NormalSource>> =
-        if normals.is_empty() { vec![None] } else { normals.iter().copied().map(Some).collect() };
-    let illuminants: Vec<Option<&'static str>> =
-        if illuminants.is_empty() { vec![None] } else { illuminants.iter().copied().map(Some).collect() };
     let mut out = Vec::new();
     for &interpolation in &interps {
-        for &n in &normals {
-            for &illuminant in &illuminants {
-                for &m in models {
-                    out.push(Variant { shading: m.into(), interpolation, normals: n, illuminant });
+        for n in or_scene(axes.normals) {
+            for illuminant in or_scene(axes.illuminants) {
+                for spectral in or_scene(axes.spectral) {
+                    for &m in models {
+                        out.push(Variant { shading: m.into(), interpolation, normals: n, illuminant, spectral });
+                    }
                 }
             }
         }
@@ -225,7 +244,11 @@ pub(super) fn compare(args: CompareArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let vs = variants(&args.models, args.interpolation, &args.normals, &args.illuminants);
+    if !args.illuminants.is_empty() && args.color.contains(&false) {
+        return Err(CliError::msg("--illuminants draws in spectral mode: it cannot be shown with --color rgb"));
+    }
+    let axes = Axes { normals: &args.normals, illuminants: &args.illuminants, spectral: &args.color };
+    let vs = variants(&args.models, args.interpolation, axes);
     let sheet = comparison_sheet(&scene, &meshes, &vs, args.models.len(), args.zoom)?;
     output::write_png(&args.output, &sheet.into_image())?;
     Ok(())
@@ -250,7 +273,7 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
     if args.row >= scene.image.height {
         return Err(CliError::msg(format!("--row {} is outside the image (rows 0..{})", args.row, scene.image.height)));
     }
-    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene, &[], &[]), args.row)?;
+    let p = profile(&scene, &meshes, &variants(&args.models, InterpolationArg::Scene, Axes::default()), args.row)?;
     if args.csv {
         std::io::stdout().lock().write_all(p.csv().as_bytes())?;
     }

@@ -36,6 +36,9 @@ pub struct Variant {
     /// spectrum becomes, each keeping its luminance, drawn in spectral
     /// mode; `None` keeps the lights.
     pub illuminant: Option<&'static str>,
+    /// Spectral (`true`) or rgb mode; `None` keeps the scene's (an
+    /// illuminant always draws in spectral mode).
+    pub spectral: Option<bool>,
 }
 
 /// Where vertex normals come from, for a comparison of them.
@@ -69,8 +72,9 @@ impl NormalSource {
 }
 
 impl Variant {
-    /// A caption: the shading model's name, then the interpolation and the
-    /// normals where they are set (`gouraud / screen / mean normals`).
+    /// A caption: the shading model's name, then the interpolation, the
+    /// normals, the illuminant and the color mode where they are set
+    /// (`gouraud / screen / mean normals`).
     pub fn label(&self) -> String {
         let mut label = self.shading.name().to_string();
         match self.interpolation {
@@ -83,6 +87,12 @@ impl Variant {
         }
         if let Some(i) = self.illuminant {
             label += &format!(" / {i}");
+        }
+        match self.spectral {
+            _ if self.illuminant.is_some() => {}
+            None => {}
+            Some(true) => label += " / spectral",
+            Some(false) => label += " / rgb",
         }
         label
     }
@@ -100,6 +110,9 @@ impl Variant {
                 Some(NormalSource::Analytic) => o.normals = NormalsMode::Auto,
                 Some(NormalSource::Computed(w)) => (o.normals, o.normal_weighting) = (NormalsMode::Computed, w),
             }
+        }
+        if let Some(spectral) = self.spectral {
+            s.color.spectral = spectral;
         }
         if let Some(name) = self.illuminant {
             let spectrum = Arc::new(Spectrum::illuminant(name).expect("a named illuminant"));
