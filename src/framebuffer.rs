@@ -71,30 +71,37 @@ impl Framebuffer {
     /// The image: each pixel the average of its `samples × samples` clamped
     /// linear samples, encoded and rounded to 8 bits (`floor(255 v + 0.5)`).
     pub fn resolve(&self, samples: u32, gamma: Gamma) -> Image {
-        let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
-        let mut rgb = vec![0u8; w as usize * h as usize * 3];
-        let scale = 1.0 / (s * s) as f64;
-        let encoder = Encoder::new(gamma);
-        // Rows in parallel: each pixel depends on its own samples only.
-        rgb.par_chunks_mut(w as usize * 3).enumerate().for_each(|(y, out)| {
-            for (x, pixel) in out.chunks_exact_mut(3).enumerate() {
-                let mut sum = [0.0f64; 3];
-                for sy in 0..s {
-                    let row = (y * s + sy) * self.width as usize;
-                    for sx in 0..s {
-                        let c = self.color[row + x * s + sx].clamp01();
-                        sum[0] += f64::from(c.r);
-                        sum[1] += f64::from(c.g);
-                        sum[2] += f64::from(c.b);
-                    }
-                }
-                for (p, v) in pixel.iter_mut().zip(sum) {
-                    *p = encoder.encode(v * scale);
+        resolve(&self.color, self.width, self.height, samples, gamma)
+    }
+}
+
+/// [`Framebuffer::resolve`] of the colors `color` of a `width × height`
+/// sample grid (row-major, row 0 at the top), wherever they were drawn.
+pub fn resolve(color: &[Color], width: u32, height: u32, samples: u32, gamma: Gamma) -> Image {
+    assert_eq!(color.len(), width as usize * height as usize, "a {width}×{height} grid");
+    let (w, h, s) = (width / samples, height / samples, samples as usize);
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    let scale = 1.0 / (s * s) as f64;
+    let encoder = Encoder::new(gamma);
+    // Rows in parallel: each pixel depends on its own samples only.
+    rgb.par_chunks_mut(w as usize * 3).enumerate().for_each(|(y, out)| {
+        for (x, pixel) in out.chunks_exact_mut(3).enumerate() {
+            let mut sum = [0.0f64; 3];
+            for sy in 0..s {
+                let row = (y * s + sy) * width as usize;
+                for sx in 0..s {
+                    let c = color[row + x * s + sx].clamp01();
+                    sum[0] += f64::from(c.r);
+                    sum[1] += f64::from(c.g);
+                    sum[2] += f64::from(c.b);
                 }
             }
-        });
-        Image { width: w, height: h, rgb }
-    }
+            for (p, v) in pixel.iter_mut().zip(sum) {
+                *p = encoder.encode(v * scale);
+            }
+        }
+    });
+    Image { width: w, height: h, rgb }
 }
 
 /// One sample as a pixel of an image without supersampling: what

@@ -32,6 +32,8 @@
 //!   lecture's scanline algorithm ([`Rasterizer::Reference`]), or the fast
 //!   tiled path, which gives the same coverage and depth, bit for bit.
 //! - [`framebuffer`]: samples, resolved to an image; [`output`]: PNG files.
+//! - `gpu` (cargo feature `gpu`): the same frame drawn through wgpu, the
+//!   equation in WGSL shaders.
 //! - [`pictures`]: the images that explain: shading models side by side,
 //!   profiles, ramps, turntables.
 //! - [`color`] stands apart: the color models (RGB, CMY, YIQ, HSV, HLS and
@@ -42,6 +44,8 @@
 pub mod color;
 pub mod frame;
 pub mod framebuffer;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod lighting;
 pub mod mesh;
 pub mod output;
@@ -89,4 +93,8 @@ pub enum Error {
     /// The output file cannot be written.
     #[error("{0}")]
     Output(String),
+    /// The GPU backend cannot draw: no adapter, a device lost, a resource
+    /// the device cannot hold.
+    #[error("{0}")]
+    Gpu(String),
 }

@@ -423,6 +423,30 @@ fn bpt() -> String {
 }
 
 #[test]
+fn the_gpu_backend_refuses_what_it_cannot_do() {
+    let dir = folder(&[("scene.toml", &scene(LIGHT, "s.obj")), ("s.obj", &sphere_obj(8, 12))]);
+    render(dir.path(), &["--backend", "gpu", "--rasterizer", "reference"])
+        .assert_error("--rasterizer reference draws on the CPU: it cannot go with --backend gpu");
+    assert_nothing_written(dir.path(), &["scene.toml", "s.obj"]);
+    if !cfg!(feature = "gpu") {
+        render(dir.path(), &["--backend", "gpu"]).assert_error(
+            "this lumina was built without the GPU backend: build it with `cargo build --release --features gpu`",
+        );
+        assert_nothing_written(dir.path(), &["scene.toml", "s.obj"]);
+    }
+}
+
+#[test]
+fn info_names_the_version_the_cpu_and_the_gpu_build() {
+    let r = lumina(&["info"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.starts_with(&format!("lumina {}\n", env!("CARGO_PKG_VERSION"))), "{}", r.stdout);
+    assert!(r.stdout.contains(" kernels\n"), "{}", r.stdout);
+    let gpu_line = if cfg!(feature = "gpu") { "gpu adapters:" } else { "gpu: not built" };
+    assert!(r.stdout.contains(gpu_line), "{}", r.stdout);
+}
+
+#[test]
 fn missing_output_folder_is_an_error() {
     let dir = folder(&[("scene.toml", &scene(LIGHT, "s.obj")), ("s.obj", &sphere_obj(6, 8))]);
     let scene = dir.path().join("scene.toml");

@@ -20,7 +20,7 @@ const LAYERS: &[&[&str]] = &[
     &["pipeline", "framebuffer"],
     &["raster"],
     &["frame"],
-    &["output"],
+    &["output", "gpu"],
     &["pictures"],
     &["fuzzing", "cli"],
 ];

@@ -5,8 +5,11 @@
 mod color;
 mod explain;
 mod export;
+#[cfg(feature = "gpu")]
+mod gpu;
 mod pictures;
 mod render;
+mod timing;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -37,6 +40,9 @@ enum Command {
     /// Write a scene's surfaces as OBJ meshes and the scene naming them, to
     /// render with lumina or any other renderer.
     Export(export::ExportArgs),
+    /// What this lumina can draw with: its CPU kernels, and the GPU
+    /// adapters it finds.
+    Info,
 }
 
 /// A failure that ends the command: printed as `lumina: error: …`.
@@ -75,6 +81,31 @@ impl From<crate::color::LiteralError> for CliError {
     }
 }
 
+/// `lumina info`.
+fn info() -> Result<(), CliError> {
+    let mut out = format!("lumina {}\n", env!("CARGO_PKG_VERSION"));
+    let kernels = if crate::wide::has_avx512_kernels() {
+        "AVX-512 and AVX2"
+    } else if crate::wide::has_avx2() {
+        "AVX2"
+    } else {
+        "baseline (no AVX2)"
+    };
+    out +=
+        &format!("cpu: {} threads, {kernels} kernels\n", std::thread::available_parallelism().map_or(1, |n| n.get()));
+    #[cfg(feature = "gpu")]
+    {
+        out += "gpu adapters:\n";
+        out += &gpu::adapters();
+    }
+    #[cfg(not(feature = "gpu"))]
+    {
+        out += "gpu: not built (cargo build --release --features gpu)\n";
+    }
+    io::stdout().lock().write_all(out.as_bytes())?;
+    Ok(())
+}
+
 /// Prints a warning: something the user should know that does not stop the
 /// command.
 pub(crate) fn warn(msg: impl fmt::Display) {
@@ -91,6 +122,11 @@ pub(crate) static STOPS_ON_INTERRUPT: AtomicBool = AtomicBool::new(false);
 pub(crate) const INTERRUPTED_EXIT: u8 = 130;
 
 pub fn main() -> ExitCode {
+    // SAFETY: no other thread exists yet.
+    #[cfg(feature = "gpu")]
+    unsafe {
+        crate::gpu::quiet_loader()
+    };
     let cli = Cli::parse();
     let _ = ctrlc::set_handler(|| {
         INTERRUPTED.store(true, Ordering::SeqCst);
@@ -108,6 +144,7 @@ pub fn main() -> ExitCode {
         Command::Profile(args) => pictures::profile_cmd(args),
         Command::Turntable(args) => pictures::turntable(args),
         Command::Export(args) => export::run(args),
+        Command::Info => info(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

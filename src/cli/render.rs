@@ -1,5 +1,6 @@
 //! `lumina render SCENE.toml|MESH -o OUT.png`.
 
+use super::timing::{Stopwatch, median};
 use super::{CliError, warn};
 use crate::frame::Frame;
 use crate::mesh::{self, Meshes};
@@ -42,6 +43,11 @@ pub(super) struct RenderArgs {
     /// scanline rasterizer (the lecture's algorithm, one thread).
     #[arg(long, value_enum, default_value = "tiled")]
     rasterizer: RasterizerArg,
+    /// Where the frame is drawn: on the CPU, or on a GPU through wgpu
+    /// (needs a build with `--features gpu` and a Vulkan, Metal or
+    /// Direct3D 12 driver).
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: BackendArg,
     /// Explain one pixel: which triangle it shows, and every term of the
     /// lighting equation there (printed to stdout).
     #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
@@ -75,6 +81,12 @@ impl From<RasterizerArg> for Rasterizer {
             RasterizerArg::Reference => Rasterizer::Reference,
         }
     }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum BackendArg {
+    Cpu,
+    Gpu,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -118,6 +130,15 @@ pub(super) fn run(args: RenderArgs) -> Result<(), CliError> {
 }
 
 fn render(args: &RenderArgs) -> Result<(), CliError> {
+    if args.backend == BackendArg::Gpu && args.rasterizer == RasterizerArg::Reference {
+        return Err(CliError::msg("--rasterizer reference draws on the CPU: it cannot go with --backend gpu"));
+    }
+    if args.backend == BackendArg::Gpu && !cfg!(feature = "gpu") {
+        return Err(CliError::msg(
+            "this lumina was built without the GPU backend: build it with `cargo build --release --features gpu`, \
+             or use --backend cpu",
+        ));
+    }
     let mut scene = load_scene(&args.input)?;
     apply_overrides(&mut scene, args);
     let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -147,6 +168,10 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         }
         print!("{}", super::explain::debug_pixel(&frame, &scene, x, y));
     }
+    #[cfg(feature = "gpu")]
+    if args.backend == BackendArg::Gpu {
+        return super::gpu::render(&frame, args.bench, &args.output, clock);
+    }
     if let Some(n) = args.bench {
         bench(&frame, n, args.rasterizer.into(), args.timings)?;
         clock.lap("bench");
@@ -160,25 +185,6 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     output::write_png(&args.output, &image)?;
     clock.lap("write PNG");
     Ok(())
-}
-
-/// Stage timings for `--timings`.
-struct Stopwatch {
-    on: bool,
-    last: Instant,
-}
-
-impl Stopwatch {
-    fn new(on: bool) -> Self {
-        Stopwatch { on, last: Instant::now() }
-    }
-
-    fn lap(&mut self, stage: &str) {
-        if self.on {
-            eprintln!("lumina: {stage}: {:.1} ms", self.last.elapsed().as_secs_f64() * 1000.0);
-        }
-        self.last = Instant::now();
-    }
 }
 
 pub(super) fn load_scene(input: &Path) -> Result<Scene, CliError> {
@@ -279,8 +285,7 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result
         ms.push(t0.elapsed().as_secs_f64() * 1000.0);
         stages.extend(target.stages());
     }
-    ms.sort_by(f64::total_cmp);
-    let median = if ms.len() % 2 == 1 { ms[ms.len() / 2] } else { (ms[ms.len() / 2 - 1] + ms[ms.len() / 2]) / 2.0 };
+    let median = median(&mut ms);
     let (w, h) = frame.sample_grid();
     println!(
         "frame_ms median={median:.3} min={:.3} max={:.3} threads={} triangles={} pixels={}",

@@ -157,7 +157,7 @@ impl Default for CameraSettings {
 }
 
 /// Where the lighting equation is evaluated.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Shading {
     /// Once per triangle, at its centroid, with its geometric normal.
     Flat,
@@ -193,7 +193,7 @@ pub enum Interpolation {
 }
 
 /// Which faces are not drawn. Front faces wind counter-clockwise on screen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Cull {
     /// Every triangle is drawn.
     #[default]

@@ -15,8 +15,15 @@ pub fn lumina(args: &[&str]) -> Run {
 }
 
 pub fn lumina_with_stdin(args: &[&str], stdin: &str) -> Run {
+    lumina_with(args, stdin, &[])
+}
+
+/// `lumina args` with `stdin` on its standard input and the variables
+/// `env` set.
+pub fn lumina_with(args: &[&str], stdin: &str, env: &[(&str, &str)]) -> Run {
     let mut child = Command::new(env!("CARGO_BIN_EXE_lumina"))
         .args(args)
+        .envs(env.iter().copied())
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
