@@ -11,6 +11,10 @@ run on the same scenes, and the ratio is printed.
 --spectral R: R interleaved rounds on the 1920×1080 phong dragon of rgb mode, spectral mode,
 and spectral mode with gold's exact Fresnel reflectance as w(i, λ); prints each round's times
 and the median ratios to rgb.
+--gpu R: R interleaved rounds on the 1920×1080 dragon (phong, then gouraud) of lumina's CPU
+path, its GPU backend (`--backend gpu`: a build with --features gpu; the frame, the device's
+render pass where it has timestamps, and the readback apart) and, with --oracle, llvmpipe
+through GL; 2 threads each (LP_NUM_THREADS=2 for lavapipe).
 --rounds: with --oracle, R more rounds on the 1920×1080 dragon (phong, then gouraud), each
 lumina then llvmpipe back to back, so that a shared machine's drift over the run, which a
 table row taken once cannot tell from a speed-up, hits both sides of each ratio alike;
@@ -137,6 +141,7 @@ def main():
     ap.add_argument("--frames", type=int, default=10)
     ap.add_argument("--rounds", type=int, default=0)
     ap.add_argument("--spectral", type=int, default=0)
+    ap.add_argument("--gpu", type=int, default=0)
     ap.add_argument("--svg")
     ap.add_argument("--lumina", help="a lumina binary to time instead of building target/release/lumina")
     args = ap.parse_args()
@@ -152,6 +157,10 @@ def main():
         if args.spectral > 0:
             paths = [scene(tmp, full, 1920, 1080, "phong", v) for v in ["", "spectral", "gold"]]
             spectral_rounds(paths, n, args.spectral)
+            return
+        if args.gpu > 0:
+            for shading in ["phong", "gouraud"]:
+                gpu_rounds(args.oracle, scene(tmp, full, 1920, 1080, shading), shading, n, args.gpu)
             return
         print("| scene | triangles | pixels | lumina 1 thread ms | lumina 2 threads ms |"
               + (" llvmpipe 2 threads ms | speed-up |" if args.oracle else ""))
@@ -214,6 +223,42 @@ def spectral_rounds(paths, frames, rounds):
         mid = len(ratios) // 2
         median = ratios[mid] if len(ratios) % 2 else (ratios[mid - 1] + ratios[mid]) / 2
         print(f"  {label}: median {median:.3f} (rounds {ratios[0]:.3f}–{ratios[-1]:.3f})")
+
+
+def gpu_ms(path, frames):
+    """lumina --backend gpu: (frame, render pass or None, readback) medians in ms, and the adapter."""
+    cmd = [LUMINA, "render", path, "-o", path.with_suffix(".gpu.png"), "--bench", str(frames), "--backend", "gpu"]
+    r = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "LP_NUM_THREADS": "2"})
+    if r.returncode != 0:
+        sys.exit(f"failed: {' '.join(map(str, cmd))}\n{r.stderr}")
+    get = lambda key: re.search(key + r" median=([0-9.]+)", r.stdout)
+    frame, device, readback = get("frame_ms"), get("gpu_pass_ms"), get("readback_ms")
+    adapter = re.search(r"adapter: (.*)", r.stdout).group(1)
+    return float(frame.group(1)), device and float(device.group(1)), float(readback.group(1)), adapter
+
+
+def gpu_rounds(oracle, path, label, frames, rounds):
+    """Rounds of lumina's CPU path, its GPU backend and llvmpipe through GL (2 threads each)."""
+    cpu, gpu, ref = [], [], []
+    adapter = None
+    print(f"interleaved, full, {label}, 1920×1080 ({rounds} rounds, medians of {frames} frames):")
+    for k in range(rounds):
+        cpu.append(lumina_ms(path, frames, 2)[0])
+        frame, device, readback, adapter = gpu_ms(path, frames)
+        gpu.append(frame)
+        line = f"  round {k + 1}: lumina cpu {cpu[-1]:.2f} ms, lumina gpu {frame:.2f} ms"
+        line += f" (render pass {device:.2f} ms)" if device is not None else ""
+        line += f" + readback {readback:.2f} ms"
+        if oracle:
+            ref.append(oracle_ms(oracle, path, frames, 2))
+            line += f", llvmpipe GL {ref[-1]:.1f} ms"
+        print(line, flush=True)
+    med = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1]) / 2
+    print(f"  adapter: {adapter}")
+    print(f"  medians: lumina cpu {med(cpu):.2f} ms, lumina gpu {med(gpu):.2f} ms"
+          + (f", llvmpipe GL {med(ref):.1f} ms" if ref else ""))
+    print(f"  gpu / cpu: median {med([g / c for g, c in zip(gpu, cpu)]):.2f}"
+          + (f"; llvmpipe GL / gpu: median {med([r / g for r, g in zip(ref, gpu)]):.2f}" if ref else ""))
 
 
 if __name__ == "__main__":
