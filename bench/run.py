@@ -15,6 +15,9 @@ and the median ratios to rgb.
 path, its GPU backend (`--backend gpu`: a build with --features gpu; the frame, the device's
 render pass where it has timestamps, and the readback apart) and, with --oracle, llvmpipe
 through GL; 2 threads each (LP_NUM_THREADS=2 for lavapipe).
+--outputs R: R interleaved rounds on the 1920×1080 phong dragon of the color alone and of the
+color with every extra output (depth, normals, object and triangle ids, alpha: drawn together,
+then resolved per pixel, inside the frame's time); prints each round and the median ratio.
 --rounds: with --oracle, R more rounds on the 1920×1080 dragon (phong, then gouraud), each
 lumina then llvmpipe back to back, so that a shared machine's drift over the run, which a
 table row taken once cannot tell from a speed-up, hits both sides of each ratio alike;
@@ -142,6 +145,7 @@ def main():
     ap.add_argument("--rounds", type=int, default=0)
     ap.add_argument("--spectral", type=int, default=0)
     ap.add_argument("--gpu", type=int, default=0)
+    ap.add_argument("--outputs", type=int, default=0)
     ap.add_argument("--svg")
     ap.add_argument("--lumina", help="a lumina binary to time instead of building target/release/lumina")
     args = ap.parse_args()
@@ -157,6 +161,9 @@ def main():
         if args.spectral > 0:
             paths = [scene(tmp, full, 1920, 1080, "phong", v) for v in ["", "spectral", "gold"]]
             spectral_rounds(paths, n, args.spectral)
+            return
+        if args.outputs > 0:
+            outputs_rounds(scene(tmp, full, 1920, 1080, "phong"), n, args.outputs)
             return
         if args.gpu > 0:
             for shading in ["phong", "gouraud"]:
@@ -223,6 +230,24 @@ def spectral_rounds(paths, frames, rounds):
         mid = len(ratios) // 2
         median = ratios[mid] if len(ratios) % 2 else (ratios[mid - 1] + ratios[mid]) / 2
         print(f"  {label}: median {median:.3f} (rounds {ratios[0]:.3f}–{ratios[-1]:.3f})")
+
+
+def outputs_rounds(path, frames, rounds):
+    """Rounds of the color alone and with every extra output (2 threads): times, median ratio."""
+    extra = []
+    for flag, ext in [("--depth", "d.npy"), ("--normals", "n.npy"), ("--ids", "i.npy"), ("--triangle-ids", "t.npy")]:
+        extra += [flag, path.with_suffix("." + ext)]
+    print(f"interleaved, full, phong, 1920×1080, 2 threads ({rounds} rounds, medians of {frames} frames):")
+    ratios = []
+    for k in range(rounds):
+        color, _ = lumina_ms(path, frames, 2)
+        cmd = [LUMINA, "render", path, "-o", path.with_suffix(".png"), "--bench", str(frames), "--threads", "2",
+               "--alpha"] + extra
+        every, _ = median_ms(cmd)
+        ratios.append(every / color)
+        print(f"  round {k + 1}: color {color:.2f} ms, every output {every:.2f} ms, {every / color:.3f}", flush=True)
+    ratios.sort()
+    print(f"  every output / color: median {ratios[len(ratios) // 2]:.3f} (rounds {ratios[0]:.3f}–{ratios[-1]:.3f})")
 
 
 def gpu_ms(path, frames):

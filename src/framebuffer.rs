@@ -33,6 +33,77 @@ pub struct Framebuffer {
     /// Window depth, cleared to 1 (the far plane); a fragment is kept when
     /// its depth is less than what is stored.
     pub depth: Samples<f32>,
+    /// What each sample shows besides its color, where the frame was asked
+    /// for it ([`Framebuffer::with_aux`]).
+    pub aux: Option<Aux>,
+}
+
+/// What each sample shows besides its color: the extra outputs, written by
+/// the rasterizers with the color, of the fragment that won the sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Aux {
+    /// The eye-space distance along the view axis, in scene units, of the
+    /// surface at the sample's centre ([`crate::pipeline::shader::Rays`]);
+    /// infinity for the background.
+    pub depth: Samples<f32>,
+    /// The shading normal, world space, unit length: the interpolated
+    /// vertex normal (flat: the face normal), negated on the back of a
+    /// two-sided surface, as the lighting used it; zero for the background.
+    pub normal: Samples<[f32; 3]>,
+    /// The object's index in the scene plus one; 0 for the background.
+    pub object: Samples<u32>,
+    /// The triangle's index in its object's mesh (polygons fanned, in file
+    /// order) plus one; 0 for the background.
+    pub triangle: Samples<u32>,
+}
+
+/// [`Aux`]'s values for a sample no triangle covers.
+pub const AUX_BACKGROUND: (f32, [f32; 3], u32, u32) = (f32::INFINITY, [0.0; 3], 0, 0);
+
+impl Aux {
+    fn new(n: usize) -> Result<Aux, ()> {
+        fn plane<T: Copy>(n: usize, v: T) -> Result<Samples<T>, ()> {
+            let mut p = Samples::new(64);
+            p.try_reserve_exact(n).map_err(|_| ())?;
+            p.resize(n, v);
+            Ok(p)
+        }
+        let (d, n_, o, t) = AUX_BACKGROUND;
+        Ok(Aux { depth: plane(n, d)?, normal: plane(n, n_)?, object: plane(n, o)?, triangle: plane(n, t)? })
+    }
+
+    fn clear(&mut self) {
+        let (d, n, o, t) = AUX_BACKGROUND;
+        self.depth.fill(d);
+        self.normal.fill(n);
+        self.object.fill(o);
+        self.triangle.fill(t);
+    }
+}
+
+/// Bytes per sample of [`Aux`].
+pub const AUX_BYTES_PER_SAMPLE: u64 = 24;
+
+/// The extra outputs per pixel: of the pixel's sample nearest its centre
+/// (the top-left of the middle four with an even number of samples per
+/// axis), never blended, so that an id never mixes two objects; and the
+/// share of its samples some triangle covers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PixelAux {
+    /// Pixels per row.
+    pub width: u32,
+    /// Rows of pixels.
+    pub height: u32,
+    /// As [`Aux::depth`], per pixel, row-major.
+    pub depth: Vec<f32>,
+    /// As [`Aux::normal`].
+    pub normal: Vec<[f32; 3]>,
+    /// As [`Aux::object`].
+    pub object: Vec<u32>,
+    /// As [`Aux::triangle`].
+    pub triangle: Vec<u32>,
+    /// Covered samples over all samples: k / N² with samples = N.
+    pub alpha: Vec<f32>,
 }
 
 /// An 8-bit RGB image, rows top to bottom.
@@ -59,13 +130,108 @@ impl Framebuffer {
             .map_err(|_| format!("cannot allocate a {width}×{height} framebuffer"))?;
         color.resize(n, background);
         depth.resize(n, 1.0);
-        Ok(Framebuffer { width, height, color, depth })
+        Ok(Framebuffer { width, height, color, depth, aux: None })
     }
 
-    /// Every sample back to `background` and the far plane.
+    /// [`Framebuffer::new`] with the [`Aux`] planes, which the rasterizers
+    /// then fill too.
+    pub fn with_aux(width: u32, height: u32, background: Color) -> Result<Framebuffer, String> {
+        let mut fb = Framebuffer::new(width, height, background)?;
+        let n = width as usize * height as usize;
+        fb.aux = Some(
+            Aux::new(n).map_err(|_| format!("cannot allocate the extra outputs of a {width}×{height} framebuffer"))?,
+        );
+        Ok(fb)
+    }
+
+    /// Every sample back to `background` and the far plane (and the
+    /// [`Aux`] planes to [`AUX_BACKGROUND`]).
     pub fn clear(&mut self, background: Color) {
         self.color.fill(background);
         self.depth.fill(1.0);
+        if let Some(aux) = &mut self.aux {
+            aux.clear();
+        }
+    }
+
+    /// The extra outputs per pixel ([`PixelAux`]), if the framebuffer has
+    /// its [`Aux`] planes.
+    pub fn resolve_aux(&self, samples: u32) -> Option<PixelAux> {
+        let aux = self.aux.as_ref()?;
+        let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
+        let middle = (s - 1) / 2;
+        if s == 1 {
+            // One sample a pixel: the planes themselves, alpha its coverage.
+            return Some(PixelAux {
+                width: w,
+                height: h,
+                depth: aux.depth.to_vec(),
+                normal: aux.normal.to_vec(),
+                object: aux.object.to_vec(),
+                triangle: aux.triangle.to_vec(),
+                alpha: aux.object.par_iter().map(|&o| if o == 0 { 0.0 } else { 1.0 }).collect(),
+            });
+        }
+        let row = self.width as usize;
+        let n = w as usize * h as usize;
+        let mut out = PixelAux {
+            width: w,
+            height: h,
+            depth: vec![0.0; n],
+            normal: vec![[0.0; 3]; n],
+            object: vec![0; n],
+            triangle: vec![0; n],
+            alpha: vec![0.0; n],
+        };
+        // Rows in parallel, each pixel from its middle sample.
+        let wide = w as usize;
+        let planes = out.depth.par_chunks_mut(wide).zip(out.normal.par_chunks_mut(wide));
+        let ids = out.object.par_chunks_mut(wide).zip(out.triangle.par_chunks_mut(wide));
+        planes.zip(ids).zip(out.alpha.par_chunks_mut(wide)).enumerate().for_each(
+            |(y, (((depth, normal), (object, triangle)), alpha))| {
+                for x in 0..wide {
+                    let at = (y * s + middle) * row + x * s + middle;
+                    (depth[x], normal[x], object[x], triangle[x]) =
+                        (aux.depth[at], aux.normal[at], aux.object[at], aux.triangle[at]);
+                    let mut covered = 0;
+                    for sy in 0..s {
+                        let first = (y * s + sy) * row + x * s;
+                        covered += aux.object[first..first + s].iter().filter(|&&o| o != 0).count();
+                    }
+                    alpha[x] = covered as f32 / (s * s) as f32;
+                }
+            },
+        );
+        Some(out)
+    }
+
+    /// The linear color per pixel, the box filter of its samples, neither
+    /// clamped nor encoded (for the float formats); with `straight`, of
+    /// the covered samples only (an image with alpha: the background does
+    /// not bleed into its edges), black where none is.
+    pub fn resolve_linear(&self, samples: u32, straight: bool) -> Vec<[f32; 3]> {
+        let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
+        let row = self.width as usize;
+        let covered = |i: usize| !straight || self.aux.as_ref().is_none_or(|a| a.object[i] != 0);
+        let mut out = Vec::with_capacity(w as usize * h as usize);
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                let (mut sum, mut k) = ([0.0f64; 3], 0usize);
+                for sy in 0..s {
+                    for sx in 0..s {
+                        let i = (y * s + sy) * row + x * s + sx;
+                        if covered(i) {
+                            let c = self.color[i];
+                            sum = [sum[0] + f64::from(c.r), sum[1] + f64::from(c.g), sum[2] + f64::from(c.b)];
+                            k += 1;
+                        }
+                    }
+                }
+                let scale = if k == 0 { 0.0 } else { 1.0 / k as f64 };
+                out.push(sum.map(|v| (v * scale) as f32));
+            }
+        }
+        out
     }
 
     /// The image: each pixel the average of its `samples × samples` clamped

@@ -379,3 +379,16 @@ fn the_gpu_backend_writes_the_cpu_image_and_benchmarks() {
     assert_eq!((a.0, a.1), (b.0, b.1));
     assert!(a.2.iter().zip(&b.2).all(|(x, y)| x.abs_diff(*y) <= 1));
 }
+
+#[test]
+fn the_gpu_backend_refuses_the_extra_outputs() {
+    let dir = scene_dir();
+    let (scene, out) = (dir.path().join("scene.toml"), dir.path().join("out.png"));
+    let depth = dir.path().join("d.npy");
+    let args = ["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--backend", "gpu"];
+    for extra in [&["--depth", depth.to_str().unwrap()][..], &["--alpha"], &["--bit-depth", "16"]] {
+        let run = lumina_with(&[&args[..], extra].concat(), "", &[]);
+        run.assert_error("the GPU backend writes the color as an 8-bit PNG only: use --backend cpu");
+        assert!(!out.exists() && !depth.exists());
+    }
+}

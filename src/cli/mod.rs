@@ -7,6 +7,7 @@ mod explain;
 mod export;
 #[cfg(feature = "gpu")]
 mod gpu;
+mod outputs;
 mod pictures;
 mod render;
 mod timing;

@@ -5,6 +5,7 @@ use super::{CliError, warn};
 use crate::frame::Frame;
 use crate::mesh::Meshes;
 use crate::output;
+use crate::output::formats::Kind;
 use crate::pictures::compare::{Region, comparison_sheet};
 use crate::pictures::profile::profile;
 use crate::pictures::turntable::{Axis, orbit};
@@ -131,6 +132,41 @@ pub(super) struct TurntableArgs {
     /// Override the render size.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
+    /// Extra outputs per frame, from the same rasterization:
+    /// depth_0001.EXT, normals_0001.EXT, ids_0001.EXT, triangle-ids_0001.EXT
+    /// (comma-separated: depth, normals, ids, triangle-ids).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    outputs: Vec<ExtraOutput>,
+    /// The extra outputs' format (npy, exr, png, pfm).
+    #[arg(long, value_name = "EXT", default_value = "npy")]
+    outputs_format: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum ExtraOutput {
+    Depth,
+    Normals,
+    Ids,
+    TriangleIds,
+}
+
+impl ExtraOutput {
+    fn file_stem(self) -> &'static str {
+        match self {
+            ExtraOutput::Depth => "depth",
+            ExtraOutput::Normals => "normals",
+            ExtraOutput::Ids => "ids",
+            ExtraOutput::TriangleIds => "triangle-ids",
+        }
+    }
+
+    fn kind(self) -> Kind {
+        match self {
+            ExtraOutput::Depth => Kind::Depth,
+            ExtraOutput::Normals => Kind::Normals,
+            ExtraOutput::Ids | ExtraOutput::TriangleIds => Kind::Ids,
+        }
+    }
 }
 
 fn parse_region(s: &str) -> Result<Region, String> {
@@ -343,6 +379,19 @@ pub(super) fn turntable(args: TurntableArgs) -> Result<(), CliError> {
     for p in args.gif.iter().chain(&args.apng) {
         check_output_folder(p)?;
     }
+    // The extra outputs' formats, checked before anything is drawn.
+    let extra_of = |k: u32, digits: usize| -> Vec<(Kind, PathBuf, bool)> {
+        args.outputs
+            .iter()
+            .map(|o| {
+                let name = format!("{}_{:0digits$}.{}", o.file_stem(), k + 1, args.outputs_format);
+                (o.kind(), args.output.join(name), *o == ExtraOutput::TriangleIds)
+            })
+            .collect()
+    };
+    for (kind, path, _) in extra_of(0, 4) {
+        crate::output::formats::check(&path, kind).map_err(CliError::msg)?;
+    }
     let (scene, meshes) = prepare(&args.input, args.size, None)?;
     std::fs::create_dir_all(&args.output).map_err(|e| {
         CliError::msg(format!("{}: cannot create the folder: {}", args.output.display(), crate::mesh::io_reason(&e)))
@@ -385,7 +434,16 @@ pub(super) fn turntable(args: TurntableArgs) -> Result<(), CliError> {
             }
             let degrees = 360.0 * f64::from(k) / f64::from(args.frames);
             let turned = orbit(&scene, &camera, camera.target, axis, degrees);
-            let image = Frame::new(&turned, &meshes)?.render()?;
+            let frame = Frame::new(&turned, &meshes)?;
+            let image = if args.outputs.is_empty() {
+                frame.render()?
+            } else {
+                let fb = frame.draw_aux(Rasterizer::Tiled)?;
+                let samples = frame.image.samples;
+                let aux = fb.resolve_aux(samples).expect("drawn with them");
+                super::outputs::write_extra(&frame, &aux, &extra_of(k, digits), false, Default::default())?;
+                fb.resolve(samples, frame.image.gamma)
+            };
             output::write_png(&args.output.join(format!("frame_{:0digits$}.png", k + 1)), &image)?;
             for (_, a) in &mut animations {
                 match a {

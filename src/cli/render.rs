@@ -1,5 +1,6 @@
 //! `lumina render SCENE.toml|MESH -o OUT.png`.
 
+use super::outputs::{OutputArgs, Outputs, is_stdout};
 use super::timing::{Stopwatch, median};
 use super::{CliError, warn};
 use crate::frame::Frame;
@@ -59,6 +60,8 @@ pub(super) struct RenderArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
+    #[command(flatten)]
+    outputs: OutputArgs,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -141,9 +144,17 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     }
     let mut scene = load_scene(&args.input)?;
     apply_overrides(&mut scene, args);
-    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !folder.is_dir() {
-        return Err(CliError::msg(format!("{}: the output folder does not exist", args.output.display())));
+    let outputs = Outputs::new(&args.output, &args.outputs, scene.image.transparent)?;
+    if args.backend == BackendArg::Gpu && !outputs.plain() {
+        return Err(CliError::msg(
+            "the GPU backend writes the color as an 8-bit PNG only: use --backend cpu for depth, normals, ids, \
+             alpha and the other formats",
+        ));
+    }
+    if is_stdout(&args.output) && (args.bench.is_some() || args.debug_pixel.is_some()) {
+        return Err(CliError::msg(
+            "-o - writes the PNG to standard output: it cannot go with --bench or --debug-pixel",
+        ));
     }
     for w in &scene.warnings {
         warn(w);
@@ -156,8 +167,17 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
     // free for drawing.
     drop(meshes);
     // `--bench` draws into a framebuffer, dropped before the render.
-    let bench_bytes = if args.bench.is_some() { frame.framebuffer_bytes() } else { 0 };
-    frame.check_memory(frame.render_bytes(args.rasterizer.into()).max(bench_bytes), available_memory())?;
+    let bench_bytes = match args.bench {
+        Some(_) if outputs.needs_aux() => frame.framebuffer_bytes() + frame.aux_bytes(),
+        Some(_) => frame.framebuffer_bytes(),
+        None => 0,
+    };
+    let render_bytes = if outputs.plain() {
+        frame.render_bytes(args.rasterizer.into())
+    } else {
+        frame.framebuffer_bytes() + frame.aux_bytes()
+    };
+    frame.check_memory(render_bytes.max(bench_bytes), available_memory())?;
     clock.lap("place geometry");
     if let Some((x, y)) = args.debug_pixel {
         if x >= frame.image.width || y >= frame.image.height {
@@ -173,8 +193,19 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         return super::gpu::render(&frame, args.bench, &args.output, clock);
     }
     if let Some(n) = args.bench {
-        bench(&frame, n, args.rasterizer.into(), args.timings)?;
+        bench(&frame, n, args.rasterizer.into(), args.timings, outputs.needs_aux())?;
         clock.lap("bench");
+    }
+    if !outputs.plain() || is_stdout(&args.output) {
+        let fb = if outputs.needs_aux() {
+            frame.draw_aux(args.rasterizer.into())?
+        } else {
+            frame.draw_with(args.rasterizer.into())?
+        };
+        clock.lap("draw");
+        outputs.write(&frame, &fb)?;
+        clock.lap("resolve and write");
+        return Ok(());
     }
     // Without supersampling, the fast path writes the 8-bit image itself.
     let (image, stages) = frame.render_timed(args.rasterizer.into())?;
@@ -271,10 +302,12 @@ fn median_stages(frames: &[crate::raster::tiled::Stages]) -> crate::raster::tile
 }
 
 /// One warm-up frame, then `n` timed frames; prints the oracle's format.
-/// With `--timings`: the median of each of the fast path's stages.
-fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool) -> Result<(), CliError> {
+/// With `--timings`: the median of each of the fast path's stages. With
+/// `aux`, each frame is drawn with the extra outputs (resolving them per
+/// pixel is, like the color's resolve, not in the time).
+fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool, aux: bool) -> Result<(), CliError> {
     // As a GL context keeps its framebuffer, frames after the first reuse it.
-    let mut target = frame.target()?;
+    let mut target = if aux { frame.aux_target()? } else { frame.target()? };
     frame.draw_into(rasterizer, &mut target);
     let mut ms = Vec::with_capacity(n as usize);
     let mut stages = Vec::with_capacity(n as usize);

@@ -15,10 +15,11 @@ use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
 use crate::lighting::{Color, Environment, Light, Spectra, Viewer};
 use crate::mesh::Meshes;
 use crate::pipeline::geometry::ObjectGeometry;
-use crate::pipeline::shader::{Flat, Gouraud, Phong};
+use crate::pipeline::shader::{Flat, Gouraud, Phong, Rays};
 use crate::pipeline::{geometry, vertex};
+use crate::raster::Rasterizer;
+use crate::raster::reference::{self, AuxFrame};
 use crate::raster::tiled::{self, Stages};
-use crate::raster::{Rasterizer, reference};
 use crate::scene::{Camera, ImageSettings, Scene, SceneError, Shading};
 use glam::{DMat4, DVec3, Mat4};
 use rayon::prelude::*;
@@ -123,6 +124,13 @@ impl Frame {
         image + if writes_image { 0 } else { self.framebuffer_bytes() }
     }
 
+    /// Bytes of the [`Aux`](crate::framebuffer::Aux) planes of the frame's
+    /// sample grid.
+    pub fn aux_bytes(&self) -> u64 {
+        let (w, h) = self.sample_grid();
+        u64::from(w) * u64::from(h) * crate::framebuffer::AUX_BYTES_PER_SAMPLE
+    }
+
     /// Checks that `need` bytes of buffers ([`Frame::render_bytes`],
     /// [`Frame::framebuffer_bytes`]) fit in `available` bytes.
     pub fn check_memory(&self, need: u64, available: u64) -> Result<(), Error> {
@@ -157,6 +165,31 @@ impl Frame {
         Target::new(w, h, self.image.background)
     }
 
+    /// [`Frame::target`] with the [`Aux`](crate::framebuffer::Aux) planes:
+    /// depth, normals and ids drawn with the color.
+    pub fn aux_target(&self) -> Result<Target, Error> {
+        let (w, h) = self.sample_grid();
+        let framebuffer = Framebuffer::with_aux(w, h, self.image.background).map_err(Error::Memory)?;
+        Ok(Target { framebuffer, workspace: tiled::Workspace::default(), stages: None })
+    }
+
+    /// The 8-bit image and the extra outputs per pixel
+    /// ([`PixelAux`](crate::framebuffer::PixelAux): depth, normals, object
+    /// and triangle ids, alpha), drawn together with the given rasterizer.
+    pub fn render_aux(&self, rasterizer: Rasterizer) -> Result<(Image, crate::framebuffer::PixelAux), Error> {
+        let fb = self.draw_aux(rasterizer)?;
+        let aux = fb.resolve_aux(self.image.samples).expect("drawn with them");
+        Ok((fb.resolve(self.image.samples, self.image.gamma), aux))
+    }
+
+    /// Draws every object into a new framebuffer with its
+    /// [`Aux`](crate::framebuffer::Aux) planes, with the given rasterizer.
+    pub fn draw_aux(&self, rasterizer: Rasterizer) -> Result<Framebuffer, Error> {
+        let mut target = self.aux_target()?;
+        self.draw_into(rasterizer, &mut target);
+        Ok(target.framebuffer)
+    }
+
     /// Draws the frame into `target` (of the frame's sample grid), whatever
     /// it held: a renderer that draws many frames keeps one target.
     pub fn draw_into(&self, rasterizer: Rasterizer, target: &mut Target) {
@@ -183,12 +216,25 @@ impl Frame {
             env: &self.env,
             clip_from_world: self.clip_from_world,
             background: self.image.background,
+            rays: self.rays(),
         }
+    }
+
+    /// The rays through the centres of the frame's samples, in its
+    /// coordinates (relative to `origin`): what the extra outputs' depth is
+    /// measured along.
+    pub fn rays(&self) -> Rays {
+        let (w, h) = self.sample_grid();
+        let world_from_clip = (self.camera.clip_from_world() * DMat4::from_translation(self.origin)).inverse();
+        let perspective = self.camera.clip_from_view.z_axis.w != 0.0;
+        Rays::new(world_from_clip, w, h, self.camera.eye - self.origin, self.camera.forward, perspective)
     }
 
     /// The reference path: each object, each triangle, in order.
     fn draw_reference(&self, fb: &mut Framebuffer) {
-        for g in &self.objects {
+        let rays = self.rays();
+        for (object, g) in self.objects.iter().enumerate() {
+            let aux = AuxFrame { object, env: &self.env, rays: &rays };
             let clip = vertex::clip_positions(g, self.clip_from_world);
             match g.shading {
                 Shading::Flat => reference::draw_object(
@@ -196,15 +242,16 @@ impl Frame {
                     &clip,
                     fb,
                     Flat { geometry: g, env: &self.env, color: Default::default() },
+                    aux,
                 ),
                 Shading::Gouraud => {
                     let colors = vertex::gouraud_colors(g, &self.env);
                     let shader = Gouraud { geometry: g, colors: &colors, corners: Default::default(), side: 0 };
-                    reference::draw_object(g, &clip, fb, shader);
+                    reference::draw_object(g, &clip, fb, shader, aux);
                 }
                 Shading::Phong => {
                     let shader = Phong { geometry: g, env: &self.env, corners: [0; 3], material: 0, front: true };
-                    reference::draw_object(g, &clip, fb, shader);
+                    reference::draw_object(g, &clip, fb, shader, aux);
                 }
             }
         }

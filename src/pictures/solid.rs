@@ -160,6 +160,7 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
             width: view.size.0,
             height: view.size.1,
             background: Color::new(0.1, 0.1, 0.12),
+            transparent: false,
             gamma: Gamma::Linear,
             samples: 2,
         },

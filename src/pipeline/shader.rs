@@ -4,7 +4,8 @@
 
 use super::geometry::ObjectGeometry;
 use crate::lighting::{Color, Environment, shade};
-use glam::Vec3;
+use crate::scene::Shading;
+use glam::{DMat4, DVec3, DVec4, Vec3};
 
 /// What the rasterizer calls: `begin` once per (clipped) triangle, then
 /// `fragment` for each covered pixel that passes the depth test.
@@ -102,6 +103,187 @@ impl FragmentShader for Phong<'_> {
             // The color (its products) interpolated with the normal.
             let vertex = g.vertex_terms.blend([i, j, k], b.to_array());
             shade(p, n, &terms.with_vertex(&vertex), self.env)
+        }
+    }
+}
+
+/// The rays through the sample centres of a frame, for the extra outputs'
+/// depth: the eye's distance along the view axis to where the ray meets the
+/// triangle's plane, in f64. That is the surface drawn, exactly; the depth
+/// buffer holds it only as the rasterizer's snapped vertices give it (4e-5
+/// relative on a plane at 50°, measured against the ray–plane formula).
+///
+/// Over a plane the depth is affine in the sample's column and row under
+/// an orthographic projection, and its reciprocal is under a perspective
+/// one: with the ray r(x, y) = r0 + x·rx + y·ry scaled to unit length
+/// along the view axis, a plane through a with normal n is met at depth
+/// d = n·(a − eye) / n·r. So each triangle's depth is three coefficients
+/// ([`SurfaceDepth`]), and each sample's two multiply-adds (and a division).
+#[derive(Clone, Copy, Debug)]
+pub struct Rays {
+    /// Perspective: the ray at sample (0, 0) and its steps per column and
+    /// row, each with a unit component along the view axis. Orthographic:
+    /// the ray's origin on the near plane, and its steps.
+    at: DVec3,
+    dx: DVec3,
+    dy: DVec3,
+    eye: DVec3,
+    forward: DVec3,
+    /// A perspective projection (else orthographic).
+    perspective: bool,
+}
+
+/// One plane's depth over the samples ([`Rays`]): affine, or its
+/// reciprocal affine.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceDepth {
+    at: f64,
+    dx: f64,
+    dy: f64,
+    reciprocal: bool,
+}
+
+impl SurfaceDepth {
+    /// The depth at sample (x, y).
+    #[inline]
+    pub fn at(&self, x: u32, y: u32) -> f32 {
+        let v = (self.at + self.dx * f64::from(x)) + self.dy * f64::from(y);
+        (if self.reciprocal { 1.0 / v } else { v }) as f32
+    }
+}
+
+impl Rays {
+    /// The rays of a `width × height` sample grid, from the inverse of the
+    /// clip transform (of positions in the frame's coordinates), the eye
+    /// and the unit view direction in the same coordinates.
+    pub fn new(world_from_clip: DMat4, width: u32, height: u32, eye: DVec3, forward: DVec3, perspective: bool) -> Rays {
+        // The centre of sample (x, y) on the near plane.
+        let near = |x: f64, y: f64| {
+            let ndc = DVec4::new(
+                (x + 0.5) / f64::from(width) * 2.0 - 1.0,
+                1.0 - (y + 0.5) / f64::from(height) * 2.0,
+                -1.0,
+                1.0,
+            );
+            let h = world_from_clip * ndc;
+            h.truncate() / h.w
+        };
+        let (p, px, py) = (near(0.0, 0.0), near(1.0, 0.0), near(0.0, 1.0));
+        if perspective {
+            // The near plane's points are affine in (x, y); rays to them,
+            // divided by the near plane's distance, have a unit depth.
+            let k = 1.0 / (p - eye).dot(forward);
+            Rays { at: (p - eye) * k, dx: (px - p) * k, dy: (py - p) * k, eye, forward, perspective }
+        } else {
+            Rays { at: p, dx: px - p, dy: py - p, eye, forward, perspective }
+        }
+    }
+
+    /// The depth of the plane through `a` with normal `n` over the samples.
+    pub fn surface(&self, (a, n): (DVec3, DVec3)) -> SurfaceDepth {
+        if self.perspective {
+            // 1 / d = n·r(x, y) / n·(a − eye).
+            let k = 1.0 / n.dot(a - self.eye);
+            SurfaceDepth { at: n.dot(self.at) * k, dx: n.dot(self.dx) * k, dy: n.dot(self.dy) * k, reciprocal: true }
+        } else {
+            // From the ray's origin o(x, y) along the view axis: d = (o −
+            // eye)·forward + n·(a − o) / n·forward.
+            let m = 1.0 / n.dot(self.forward);
+            SurfaceDepth {
+                at: (self.at - self.eye).dot(self.forward) + n.dot(a - self.at) * m,
+                dx: self.dx.dot(self.forward) - n.dot(self.dx) * m,
+                dy: self.dy.dot(self.forward) - n.dot(self.dy) * m,
+                reciprocal: false,
+            }
+        }
+    }
+
+    /// The depth at sample (x, y) of the plane through `a` with normal `n`.
+    pub fn depth(&self, x: u32, y: u32, plane: (DVec3, DVec3)) -> f32 {
+        self.surface(plane).at(x, y)
+    }
+}
+
+/// What a triangle's fragments give the extra outputs
+/// ([`crate::framebuffer::Aux`]): the definition, which the fast path
+/// follows. The normal is the interpolated vertex normal (flat: the face
+/// normal), renormalized, negated on the back of a two-sided surface, as
+/// the lighting used it; the depth is [`Rays::depth`] of its plane.
+#[derive(Clone, Copy, Debug)]
+pub struct AuxTriangle {
+    /// Each corner's normal, facing as the two-sided rule says; for flat
+    /// shading all three the face normal.
+    pub normals: [Vec3; 3],
+    /// The object's index plus one, and the triangle's plus one.
+    pub ids: [u32; 2],
+    /// A corner and the (unnormalized) normal of its plane, in f64.
+    pub plane: (DVec3, DVec3),
+}
+
+impl AuxTriangle {
+    /// Triangle `t` of object `object` (geometry `g`), facing `front`.
+    /// (Its vertices are `vertices`, as the caller has them at hand.)
+    pub fn new(
+        g: &ObjectGeometry,
+        vertices: [u32; 3],
+        object: usize,
+        t: usize,
+        front: bool,
+        env: &Environment,
+    ) -> Self {
+        let corners = vertices.map(|i| i as usize);
+        let p = corners.map(|i| g.positions[i]);
+        let normals = match g.shading {
+            Shading::Flat => [(p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(); 3],
+            _ => corners.map(|i| g.normals[i]),
+        };
+        let side = if front || !env.model.two_sided { 1.0 } else { -1.0 };
+        let [a, b, c] = p.map(|p| p.as_dvec3());
+        AuxTriangle {
+            normals: normals.map(|n| n * side),
+            ids: [object as u32 + 1, t as u32 + 1],
+            plane: (a, (b - a).cross(c - a)),
+        }
+    }
+
+    /// The normal at barycentric coordinates `b`.
+    #[inline]
+    pub fn normal_at(&self, b: Vec3) -> Vec3 {
+        ((self.normals[0] * b.x + self.normals[1] * b.y) + self.normals[2] * b.z).normalize_or_zero()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`Rays::depth`] is where the ray through the sample's centre (from
+    /// the near plane's point to the far plane's, by the inverse
+    /// projection) meets the plane, in both projections.
+    #[test]
+    fn depth_is_the_ray_plane_intersection() {
+        let eye = DVec3::new(0.3, 0.2, 5.0);
+        let view = DMat4::look_at_rh(eye, DVec3::ZERO, DVec3::Y);
+        let forward = (DVec3::ZERO - eye).normalize();
+        let plane = (DVec3::new(0.1, -0.2, -1.0), DVec3::new(0.2, 0.7, 0.5));
+        for (projection, perspective) in [
+            (DMat4::perspective_rh_gl(0.8, 1.5, 0.5, 40.0), true),
+            (DMat4::orthographic_rh_gl(-3.0, 3.0, -2.0, 2.0, 0.5, 40.0), false),
+        ] {
+            let inverse = (projection * view).inverse();
+            let rays = Rays::new(inverse, 300, 200, eye, forward, perspective);
+            for (x, y) in [(0, 0), (64, 128), (127, 191), (100, 150), (299, 0), (299, 199)] {
+                let ndc = |z: f64| {
+                    let h =
+                        inverse * DVec4::new((x as f64 + 0.5) / 150.0 - 1.0, 1.0 - (y as f64 + 0.5) / 100.0, z, 1.0);
+                    h.truncate() / h.w
+                };
+                let (p, q) = (ndc(-1.0), ndc(1.0));
+                let t = (plane.0 - p).dot(plane.1) / (q - p).dot(plane.1);
+                let want = (p + (q - p) * t - eye).dot(forward);
+                let got = f64::from(rays.depth(x, y, plane));
+                assert!((got - want).abs() <= 1e-6 * want.abs(), "({x}, {y}): {got} against {want}");
+            }
         }
     }
 }

@@ -11,15 +11,36 @@
 
 use crate::framebuffer::Framebuffer;
 use crate::lighting::Color;
+use crate::lighting::Environment;
+use crate::pipeline::clip;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::setup::{self, SetupTriangle};
-use crate::pipeline::{clip, shader::FragmentShader};
+use crate::pipeline::shader::{AuxTriangle, FragmentShader, Rays};
 use crate::scene::Interpolation;
 use glam::{Vec3, Vec4};
 
+/// What the extra outputs need of the frame: the object's index, the
+/// light model (its two-sided rule) and the rays through the samples.
+#[derive(Clone, Copy)]
+pub struct AuxFrame<'a> {
+    pub object: usize,
+    pub env: &'a Environment,
+    pub rays: &'a Rays,
+}
+
 /// Clips, sets up, culls and rasterizes each triangle of one object, in
-/// order; `clip` holds its vertices' clip coordinates.
-pub fn draw_object(g: &ObjectGeometry, clip: &[Vec4], fb: &mut Framebuffer, mut shader: impl FragmentShader) {
+/// order; `clip` holds its vertices' clip coordinates. Where the
+/// framebuffer has [`Aux`](crate::framebuffer::Aux) planes, `aux` says what
+/// fills them.
+pub fn draw_object(
+    g: &ObjectGeometry,
+    clip: &[Vec4],
+    fb: &mut Framebuffer,
+    mut shader: impl FragmentShader,
+    aux: AuxFrame,
+) {
+    let with_aux = fb.aux.is_some();
+    let rays = aux.rays;
     let perspective = g.interpolation == Interpolation::Perspective;
     let (w, h) = (fb.width, fb.height);
     for (t, tri) in g.triangles.iter().enumerate() {
@@ -30,7 +51,8 @@ pub fn draw_object(g: &ObjectGeometry, clip: &[Vec4], fb: &mut Framebuffer, mut 
             };
             if !g.cull.culls(s.front) {
                 shader.begin(t, s.front);
-                draw(&s, fb, |bary| shader.fragment(bary));
+                let aux = with_aux.then(|| AuxTriangle::new(g, *tri, aux.object, t, s.front, aux.env));
+                draw(&s, fb, aux.as_ref().map(|a| (a, rays)), |bary| shader.fragment(bary));
             }
         });
     }
@@ -38,8 +60,14 @@ pub fn draw_object(g: &ObjectGeometry, clip: &[Vec4], fb: &mut Framebuffer, mut 
 
 /// Rasterizes `tri` into `fb`: every covered sample that passes the depth
 /// test (less than what is stored) gets `shade(bary)`, with `bary` the
-/// fragment's barycentric coordinates in the original triangle.
-pub fn draw(tri: &SetupTriangle, fb: &mut Framebuffer, mut shade: impl FnMut(Vec3) -> Color) {
+/// fragment's barycentric coordinates in the original triangle, and where
+/// `fb` has [`Aux`](crate::framebuffer::Aux) planes, `aux`'s values there.
+pub fn draw(
+    tri: &SetupTriangle,
+    fb: &mut Framebuffer,
+    aux: Option<(&AuxTriangle, &Rays)>,
+    mut shade: impl FnMut(Vec3) -> Color,
+) {
     // The edge functions at column 0 of the current scanline.
     let mut row = tri.edges.map(|edge| edge.at(0, tri.y0));
     for y in tri.y0..=tri.y1 {
@@ -57,7 +85,13 @@ pub fn draw(tri: &SetupTriangle, fb: &mut Framebuffer, mut shade: impl FnMut(Vec
             let i = first + x as usize;
             if z < fb.depth[i] {
                 fb.depth[i] = z;
-                fb.color[i] = shade(tri.barycentrics(e));
+                let bary = tri.barycentrics(e);
+                fb.color[i] = shade(bary);
+                if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
+                    planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
+                    planes.normal[i] = a.normal_at(bary).to_array();
+                    [planes.object[i], planes.triangle[i]] = a.ids;
+                }
             }
             for (v, edge) in e.iter_mut().zip(&tri.edges) {
                 *v += edge.step_x;

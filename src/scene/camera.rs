@@ -33,6 +33,14 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The near and far planes' distances, read back from the projection
+    /// (gluPerspective's or glOrtho's).
+    pub fn near_far(&self) -> (f64, f64) {
+        let m = self.clip_from_view;
+        let (m22, m32) = (m.z_axis.z, m.w_axis.z);
+        if m.z_axis.w != 0.0 { (m32 / (m22 - 1.0), m32 / (m22 + 1.0)) } else { ((m32 + 1.0) / m22, (m32 - 1.0) / m22) }
+    }
+
     /// World space to clip space: the projection times the view.
     pub fn clip_from_world(&self) -> DMat4 {
         self.clip_from_view * self.view_from_world

@@ -58,6 +58,9 @@ pub struct ImageSettings {
     pub height: u32,
     /// Linear color of the samples no triangle covers.
     pub background: Color,
+    /// `background = "transparent"`: the color image has alpha, the share
+    /// of each pixel's samples some triangle covers.
+    pub transparent: bool,
     /// How lit values are encoded in the output.
     pub gamma: Gamma,
     /// Supersampling per axis: `samples²` samples per pixel.
@@ -66,7 +69,14 @@ pub struct ImageSettings {
 
 impl Default for ImageSettings {
     fn default() -> Self {
-        ImageSettings { width: 640, height: 480, background: Color::BLACK, gamma: Gamma::Linear, samples: 1 }
+        ImageSettings {
+            width: 640,
+            height: 480,
+            background: Color::BLACK,
+            transparent: false,
+            gamma: Gamma::Linear,
+            samples: 1,
+        }
     }
 }
 

@@ -25,9 +25,17 @@ pub(super) struct RawScene {
 pub(super) struct RawImage {
     pub width: Field<i64>,
     pub height: Field<i64>,
-    pub background: Field<Vec<f64>>,
+    pub background: Field<RawBackground>,
     pub gamma: Field<String>,
     pub samples: Field<i64>,
+}
+
+/// `[image] background`: a color, or `"transparent"`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawBackground {
+    Color(Vec<f64>),
+    Word(String),
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -3,7 +3,8 @@
 
 use super::paint::{Reader, Use};
 use super::raw::{
-    Field, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene, RawSurface,
+    Field, RawBackground, RawCamera, RawImage, RawLight, RawLighting, RawMaterial, RawObject, RawRender, RawScene,
+    RawSurface,
 };
 use super::*;
 use crate::lighting::{LightKind, SpecularModel};
@@ -170,10 +171,25 @@ impl Ctx<'_> {
     }
 
     fn image(&self, r: &RawImage) -> Result<ImageSettings, SceneError> {
+        let key = "[image] background";
+        let (background, transparent) = match &r.background {
+            None => (Color::BLACK, false),
+            Some(b) => match b.get_ref() {
+                RawBackground::Color(c) => {
+                    let field = Some(Spanned::new(b.span(), c.clone()));
+                    (self.color(&field, key)?.unwrap_or(Color::BLACK), false)
+                }
+                RawBackground::Word(w) if w == "transparent" => (Color::BLACK, true),
+                RawBackground::Word(w) => {
+                    return Err(self.fail(b, key, format!("must be a color [r, g, b] or \"transparent\", got '{w}'")));
+                }
+            },
+        };
         Ok(ImageSettings {
             width: self.int(&r.width, "[image] width", 640, 1, MAX_SIZE)?,
             height: self.int(&r.height, "[image] height", 480, 1, MAX_SIZE)?,
-            background: self.color(&r.background, "[image] background")?.unwrap_or(Color::BLACK),
+            background,
+            transparent,
             gamma: self
                 .choice(&r.gamma, "[image] gamma", &[("linear", Gamma::Linear), ("srgb", Gamma::Srgb)])?
                 .unwrap_or_default(),

@@ -90,6 +90,8 @@ const NO_BLOCK: u32 = u32::MAX;
 #[derive(Default)]
 pub(super) struct Chunk {
     pub object: usize,
+    /// The object's triangle the chunk's range starts at.
+    pub first: usize,
     /// The blocks, [`SLAB_BLOCKS`] to a slab: slot `i` is record `i % SLAB`
     /// of slab `i / SLAB`, and block `b` holds the [`BLOCK`] slots from
     /// `b * BLOCK`. Kept from frame to frame, so that their pages are not
@@ -105,8 +107,9 @@ pub(super) struct Chunk {
     /// Full setups of the triangles too large for i32 edge functions.
     pub big: Vec<SetupTriangle>,
     /// Clipped pieces: each corner's barycentric coordinates in its mesh
-    /// triangle.
+    /// triangle, and that triangle's index in the object.
     pub pieces: Vec<[Vec3; 3]>,
+    pub piece_triangles: Vec<u32>,
 }
 
 /// The ends of a tile's chain of blocks.
@@ -191,6 +194,7 @@ impl Chunk {
         self.bins.resize(tiles, Bin { head: NO_BLOCK, end: 0 });
         self.big.clear();
         self.pieces.clear();
+        self.piece_triangles.clear();
     }
 
     /// A fresh block for tile `t`, chained after its last one.
@@ -339,6 +343,7 @@ fn set_up_chunk_body<const AVX2: bool>(
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
     chunk.object = o;
+    chunk.first = range.start;
     chunk.clear(grid.tiles());
     let mut corners = setup8::Corners::default();
     let triangles = &g.triangles[range.clone()];
@@ -408,7 +413,7 @@ fn set_up_chunk_body<const AVX2: bool>(
                 set_up_one(chunk, obj, t, grid, clip_from_world, stream);
             } else {
                 let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
-                let key = ShadingKey::from_word(tris[i], material_words[i], inv_w);
+                let key = ShadingKey::from_word(tris[i], material_words[i], inv_w, (t - range.start) as u32);
                 let r = set.raster(i);
                 match set.tile(i) {
                     Some(tile) => chunk.append_to::<AVX2>(tile, stream, &r, &key),
@@ -444,7 +449,8 @@ fn set_up_one(chunk: &mut Chunk, obj: &ObjectVertices, t: usize, grid: &Grid, cl
         let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
         let front = s.front;
-        chunk.push(grid, stream, s, ShadingKey::new(tri, material, front, inv_w));
+        let offset = (t - chunk.first) as u32;
+        chunk.push(grid, stream, s, ShadingKey::new(tri, material, front, inv_w, offset));
         return;
     }
     let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));
@@ -456,9 +462,10 @@ fn set_up_one(chunk: &mut Chunk, obj: &ObjectVertices, t: usize, grid: &Grid, cl
             return;
         }
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
-        let mut key = ShadingKey::new(tri, material, s.front, inv_w);
-        key.piece = chunk.pieces.len() as u32;
+        let mut key = ShadingKey::new(tri, material, s.front, inv_w, 0);
+        key.set_piece(chunk.pieces.len());
         chunk.pieces.push(piece.map(|c| c.bary));
+        chunk.piece_triangles.push(t as u32);
         chunk.push(grid, stream, s, key);
     });
 }
@@ -515,7 +522,7 @@ mod tests {
                 // The depth plane, at the line's end, tells the record's own.
                 let depth = DepthPlane { z: n as f32, dzdx: 0.0, dzdy: 0.0 };
                 let r = RasterTriangle { depth, ..bounds(x0, y0, x1, y1) };
-                let key = ShadingKey::new([n, 0, 0], 0, false, [1.0; 3]);
+                let key = ShadingKey::new([n, 0, 0], 0, false, [1.0; 3], 0);
                 if avx2 {
                     chunk.append::<true>(&grid, stream, &r, &key);
                 } else {

@@ -32,6 +32,7 @@ use crate::framebuffer::{Encoder, Framebuffer, Image};
 use crate::lighting::{Color, Environment};
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::setup::WinVertex;
+use crate::pipeline::shader::Rays;
 use crate::pipeline::vertex;
 use crate::scene::Shading;
 use glam::Mat4;
@@ -90,9 +91,18 @@ pub(crate) struct ObjectVertices<'a> {
 pub fn draw(scene: &SceneRef, workspace: &mut Workspace, fb: &mut Framebuffer) -> Stages {
     let (w, h) = (fb.width, fb.height);
     let band_samples = TILE * w as usize;
-    let bands = fb.color.par_chunks_mut(band_samples).zip(fb.depth.par_chunks_mut(band_samples));
-    let out = bands.map(|(color, depth)| shade::Out::Planes { color, depth });
-    draw_bands(scene, (w, h), workspace, out)
+    let bands = fb.color.chunks_mut(band_samples).zip(fb.depth.chunks_mut(band_samples));
+    let mut out: Vec<shade::Out> = bands.map(|(color, depth)| shade::Out::Planes { color, depth, aux: None }).collect();
+    if let Some(aux) = &mut fb.aux {
+        let planes = aux.depth.chunks_mut(band_samples).zip(aux.normal.chunks_mut(band_samples));
+        let ids = aux.object.chunks_mut(band_samples).zip(aux.triangle.chunks_mut(band_samples));
+        for (o, ((depth, normal), (object, triangle))) in out.iter_mut().zip(planes.zip(ids)) {
+            if let shade::Out::Planes { aux, .. } = o {
+                *aux = Some(shade::AuxBand { depth, normal, object, triangle });
+            }
+        }
+    }
+    draw_bands(scene, (w, h), workspace, out.into_par_iter())
 }
 
 /// Draws every object straight into `image` (one sample per pixel, every
@@ -115,6 +125,8 @@ pub struct SceneRef<'a> {
     pub env: &'a Environment,
     pub clip_from_world: Mat4,
     pub background: Color,
+    /// The rays through the sample centres (for the extra outputs' depth).
+    pub rays: Rays,
 }
 
 /// The stages of a frame into `out`, one band of tile rows per item.
@@ -124,7 +136,7 @@ fn draw_bands<'o>(
     workspace: &mut Workspace,
     out: impl IndexedParallelIterator<Item = shade::Out<'o>>,
 ) -> Stages {
-    let SceneRef { objects, env, clip_from_world, background } = *scene;
+    let SceneRef { objects, env, clip_from_world, background, ref rays } = *scene;
     let start = Instant::now();
     let mut buffers = std::mem::take(&mut workspace.vertices);
     buffers.resize_with(objects.len(), Default::default);
@@ -166,6 +178,7 @@ fn draw_bands<'o>(
                     background,
                     tile: t,
                     any_colored,
+                    rays,
                 };
                 shade::shade_tile(&job, shade_scratch, &mut out);
                 raster_ns.fetch_add((t1 - t0).as_nanos() as u64, Ordering::Relaxed);

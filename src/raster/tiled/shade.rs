@@ -16,8 +16,10 @@ use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
+use crate::framebuffer::AUX_BACKGROUND;
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
+use crate::pipeline::shader::{AuxTriangle, Rays};
 use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 #[cfg(target_arch = "x86_64")]
@@ -35,6 +37,8 @@ pub(super) struct TileJob<'a> {
     pub tile: TileRect,
     /// Whether some object's shading interpolates vertex colors.
     pub any_colored: bool,
+    /// The rays through the samples, for the extra outputs' depth.
+    pub rays: &'a Rays,
 }
 
 /// A drawn triangle with what its fragments interpolate, per corner of
@@ -63,13 +67,20 @@ impl Resolved {
     /// `(dx, dy)` from pixel (x0, y0).
     #[inline(always)]
     fn weights(&self, dx: F32x8, dy: F32x8) -> [F32x8; 3] {
-        let Planes { at, step_x, step_y } = self.lambda;
-        let l0 = (F32x8::splat(at[0]) + dx * step_x[0]) + dy * step_y[0];
-        let l1 = (F32x8::splat(at[1]) + dx * step_x[1]) + dy * step_y[1];
-        let l2 = (F32x8::splat(at[2]) + dx * step_x[2]) + dy * step_y[2];
-        let inv = F32x8::ONE / (l0 + l1 + l2);
-        [l0 * inv, l1 * inv, l2 * inv]
+        lambda_weights(&self.lambda, dx, dy)
     }
+}
+
+/// The corners' barycentric weights from the planes `lambda` at the
+/// centres of eight samples, `(dx, dy)` from the planes' corner.
+#[inline(always)]
+fn lambda_weights(lambda: &Planes, dx: F32x8, dy: F32x8) -> [F32x8; 3] {
+    let Planes { at, step_x, step_y } = *lambda;
+    let l0 = (F32x8::splat(at[0]) + dx * step_x[0]) + dy * step_y[0];
+    let l1 = (F32x8::splat(at[1]) + dx * step_x[1]) + dy * step_y[1];
+    let l2 = (F32x8::splat(at[2]) + dx * step_x[2]) + dy * step_y[2];
+    let inv = F32x8::ONE / (l0 + l1 + l2);
+    [l0 * inv, l1 * inv, l2 * inv]
 }
 
 /// The corners' values `v` blended with eight samples' weights `w`.
@@ -113,6 +124,85 @@ pub(super) struct ShadeScratch {
     /// The color every one of them holds, if they hold only a background
     /// (a tile that showed no triangle leaves them so).
     background: Option<Color>,
+    /// The tile's extra outputs, where the frame has them.
+    aux: TileAux,
+}
+
+/// A tile's extra outputs ([`crate::framebuffer::Aux`]), rows `TILE`
+/// apart.
+#[derive(Default)]
+struct TileAux {
+    depth: Vec<f32>,
+    normal: Vec<[f32; 3]>,
+    object: Vec<u32>,
+    triangle: Vec<u32>,
+}
+
+/// A band's planes of extra outputs (each starting at the band's first
+/// row).
+pub(super) struct AuxBand<'a> {
+    pub depth: &'a mut [f32],
+    pub normal: &'a mut [[f32; 3]],
+    pub object: &'a mut [u32],
+    pub triangle: &'a mut [u32],
+}
+
+/// Fills the tile's extra outputs: the background, then each visible
+/// triangle's samples with [`AuxTriangle`]'s values at their weights (the
+/// shading's, rebuilt from the raster record), one sample at a time. Only
+/// frames that ask for the outputs pay for it.
+fn aux_tile<const AVX2: bool>(job: &TileJob, visible: &[Visible], first: &[u32], grouped: &[u16], aux: &mut TileAux) {
+    let (d0, n0, o0, t0) = AUX_BACKGROUND;
+    let n = TILE * TILE;
+    aux.depth.clear();
+    aux.depth.resize(n, d0);
+    aux.normal.clear();
+    aux.normal.resize(n, n0);
+    aux.object.clear();
+    aux.object.resize(n, o0);
+    aux.triangle.clear();
+    aux.triangle.resize(n, t0);
+    let t = job.tile;
+    for (r, v) in visible.iter().enumerate() {
+        let Visible { obj, chunk, raster, key } = *v;
+        let triangle = match key.piece() {
+            Some(p) => chunk.piece_triangles[p] as usize,
+            None => chunk.first + key.offset().expect("a whole triangle") as usize,
+        };
+        let mut a = AuxTriangle::new(obj.geometry, key.vertices, chunk.object, triangle, key.front(), job.env);
+        if let Some(p) = key.piece() {
+            // A clipped piece's corners, interpolated in the mesh triangle.
+            let normals = a.normals;
+            for (k, w) in chunk.pieces[p].iter().enumerate() {
+                a.normals[k] = (normals[0] * w.x + normals[1] * w.y) + normals[2] * w.z;
+            }
+        }
+        let Planes { at, step_x, step_y } = weights::<AVX2>(raster, key, &chunk.big);
+        let depth = job.rays.surface(a.plane);
+        let lambda = Planes { at, step_x, step_y };
+        let (column, row) = (t.x0 - raster.x0, t.y0 - raster.y0);
+        let normals = a.normals.map(Vec3A::from);
+        let end = first[r + 1] as usize;
+        // Eight samples at a time, as the shading interpolates them
+        // (`grouped` has eight more past the last triangle's).
+        for start in (first[r] as usize..end).step_by(LANES) {
+            let count = (end - start).min(LANES);
+            let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
+            let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
+            for i in 0..LANES {
+                let s = usize::from(target[i]);
+                (dx[i], dy[i]) = ((s % TILE) as i32 + column, (s / TILE) as i32 + row);
+            }
+            let w = lambda_weights(&lambda, I32x8(dx).to_f32(), I32x8(dy).to_f32());
+            let n = blend_lanes(&normals, w).normalize_or_zero();
+            for (i, &s) in target[..count].iter().enumerate() {
+                let s = usize::from(s);
+                aux.normal[s] = [n.x.0[i], n.y.0[i], n.z.0[i]];
+                aux.depth[s] = depth.at(t.x0 as u32 + (s % TILE) as u32, t.y0 as u32 + (s / TILE) as u32);
+                [aux.object[s], aux.triangle[s]] = a.ids;
+            }
+        }
+    }
 }
 
 /// Finds the drawn triangles that some sample still shows, and how many
@@ -265,10 +355,10 @@ fn resolve<const AVX2: bool>(job: &TileJob, visible: &Visible) -> Resolved {
             }
         }
     }
-    if tri.piece != super::triangle::NO_INDEX && g.shading != Shading::Flat {
+    if let Some(piece) = tri.piece().filter(|_| g.shading != Shading::Flat) {
         // A clipped piece: its corners' attributes, interpolated in the
         // mesh triangle.
-        let corners = &chunk.pieces[tri.piece as usize];
+        let corners = &chunk.pieces[piece];
         let (mesh_a, mesh_b) = (a, b);
         for k in 0..3 {
             (a[k], b[k]) = (blend(&mesh_a, corners[k].to_array()), blend(&mesh_b, corners[k].to_array()));
@@ -302,8 +392,8 @@ fn vertex_products(visible: &Visible, out: &mut Vec<[Vec3A; 3]>) {
         let mut c = corners.map(|v| Vec3A::from_array(v[k].to_array()));
         if g.shading == Shading::Flat {
             c[0] = (c[0] + c[1] + c[2]) * (1.0 / 3.0);
-        } else if tri.piece != super::triangle::NO_INDEX {
-            let pieces = &chunk.pieces[tri.piece as usize];
+        } else if let Some(piece) = tri.piece() {
+            let pieces = &chunk.pieces[piece];
             let mesh = c;
             for (c, w) in c.iter_mut().zip(pieces) {
                 *c = blend(&mesh, w.to_array());
@@ -792,7 +882,7 @@ unsafe fn fill_runs_avx2(runs: &mut std::slice::ChunksExactMut<'_, Color>, eight
 /// Where a band of tiles goes: a framebuffer's color and depth planes, or
 /// an 8-bit image's rows (each starting at the band's first row).
 pub(super) enum Out<'a> {
-    Planes { color: &'a mut [Color], depth: &'a mut [f32] },
+    Planes { color: &'a mut [Color], depth: &'a mut [f32], aux: Option<AuxBand<'a>> },
     Bytes { rgb: &'a mut [u8], encoder: Encoder },
 }
 
@@ -888,13 +978,24 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
         shade_visible::<AVX2, false>(job, &visible, first, grouped, local);
     }
     match out {
-        Out::Planes { color, depth } => {
+        Out::Planes { color, depth, aux } => {
             for row in 0..(t.y1 - t.y0) as usize {
                 let (from, to) = (row * TILE, row * width + t.x0 as usize);
                 stream_copy(&mut color[to..to + samples], &local[from..from + samples]);
                 stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
             }
             stream_fence();
+            if let Some(band) = aux {
+                aux_tile::<AVX2>(job, &visible, first, grouped, &mut shade.aux);
+                let a = &shade.aux;
+                for row in 0..(t.y1 - t.y0) as usize {
+                    let (from, to) = (row * TILE, row * width + t.x0 as usize);
+                    band.depth[to..to + samples].copy_from_slice(&a.depth[from..from + samples]);
+                    band.normal[to..to + samples].copy_from_slice(&a.normal[from..from + samples]);
+                    band.object[to..to + samples].copy_from_slice(&a.object[from..from + samples]);
+                    band.triangle[to..to + samples].copy_from_slice(&a.triangle[from..from + samples]);
+                }
+            }
         }
         Out::Bytes { rgb, encoder } => {
             // A color equal to the last one encoded takes its bytes (equal

@@ -227,7 +227,7 @@ mod tests {
         seen.dedup();
         assert_eq!(seen.len(), REGION_SLABS + 3, "distinct slabs");
         assert!(a.get(REGION_SLABS + 2).keys.iter().all(|k| k.vertices == [0; 3]), "zeroed");
-        a.get_mut(0).keys[5] = ShadingKey::new([7, 8, 9], 1, true, [1.0; 3]);
+        a.get_mut(0).keys[5] = ShadingKey::new([7, 8, 9], 1, true, [1.0; 3], 0);
         // Moved into large pages (where the system allows), the records stay.
         pool.settle();
         assert_eq!(a.get(0).keys[5].vertices, [7, 8, 9]);

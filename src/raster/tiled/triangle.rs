@@ -16,8 +16,8 @@ use crate::wide::{LANES, M32x8, Plain};
 /// relative to the bounds' corner is below `2 · 2^14 · 2^14 = 2^29`.
 pub(super) const SMALL_EXTENT: i64 = 1 << 14;
 
-/// No index ([`ShadingKey::piece`]).
-pub(super) const NO_INDEX: u32 = u32::MAX;
+/// [`ShadingKey::index`]'s bit for a clipped piece.
+const PIECE: u32 = 1 << 31;
 
 /// What rasterizing a triangle reads: one cache line.
 #[derive(Clone, Copy, Debug)]
@@ -104,9 +104,9 @@ pub(super) struct ShadingKey {
     /// 1/w at each corner given to setup (the vertices, or a clipped
     /// piece's corners); 1 for screen-linear interpolation.
     pub inv_w: [f32; 3],
-    /// Index in the chunk's `pieces` list for a clipped piece, or
-    /// [`NO_INDEX`].
-    pub piece: u32,
+    /// The mesh triangle's index counted from its chunk's first, or for
+    /// a clipped piece [`PIECE`] and its index in the chunk's `pieces`.
+    index: u32,
 }
 
 /// [`ShadingKey`]'s bit for a front face.
@@ -121,19 +121,41 @@ unsafe impl Plain for RasterTriangle {}
 unsafe impl Plain for ShadingKey {}
 
 impl ShadingKey {
+    /// The key of the triangle `offset` after its chunk's first.
     #[inline(always)]
-    pub fn new(vertices: [u32; 3], material: u32, front: bool, inv_w: [f32; 3]) -> Self {
+    pub fn new(vertices: [u32; 3], material: u32, front: bool, inv_w: [f32; 3], offset: u32) -> Self {
         debug_assert!(material < FRONT, "material indices are below 2^31");
+        debug_assert!(offset < PIECE, "offsets are below 2^31");
         let material = material | if front { FRONT } else { 0 };
-        ShadingKey { vertices, material, inv_w, piece: NO_INDEX }
+        ShadingKey { vertices, material, inv_w, index: offset }
     }
 
     /// [`ShadingKey::new`] with the material and facing given as eight
     /// lanes' words ([`ShadingKey::material_words`]), put together once for
     /// a set-up group instead of once for each kept lane.
     #[inline(always)]
-    pub fn from_word(vertices: [u32; 3], material_word: u32, inv_w: [f32; 3]) -> Self {
-        ShadingKey { vertices, material: material_word, inv_w, piece: NO_INDEX }
+    pub fn from_word(vertices: [u32; 3], material_word: u32, inv_w: [f32; 3], offset: u32) -> Self {
+        ShadingKey { vertices, material: material_word, inv_w, index: offset }
+    }
+
+    /// Makes this the key of clipped piece `piece` of the chunk.
+    #[inline(always)]
+    pub fn set_piece(&mut self, piece: usize) {
+        debug_assert!(piece < PIECE as usize, "piece indices are below 2^31");
+        self.index = PIECE | piece as u32;
+    }
+
+    /// The piece's index in its chunk's `pieces`, for a clipped piece.
+    #[inline(always)]
+    pub fn piece(&self) -> Option<usize> {
+        (self.index & PIECE != 0).then_some((self.index & !PIECE) as usize)
+    }
+
+    /// The mesh triangle's index counted from its chunk's first, for a
+    /// triangle drawn whole.
+    #[inline(always)]
+    pub fn offset(&self) -> Option<u32> {
+        (self.index & PIECE == 0).then_some(self.index)
     }
 
     /// Eight lanes' words of a material index and the front-face bit.
@@ -368,8 +390,8 @@ mod tests {
         let words = ShadingKey::material_words(materials, front);
         for i in 0..LANES {
             let (v, w) = ([i as u32, 9, 4], [0.5, 1.0, i as f32]);
-            let want = ShadingKey::new(v, materials[i], front.0[i] != 0, w);
-            let got = ShadingKey::from_word(v, words[i], w);
+            let want = ShadingKey::new(v, materials[i], front.0[i] != 0, w, i as u32);
+            let got = ShadingKey::from_word(v, words[i], w, i as u32);
             assert_eq!(got, want, "lane {i}");
             assert_eq!((got.material(), got.front()), (materials[i], front.0[i] != 0), "lane {i}");
         }
@@ -398,7 +420,7 @@ mod tests {
             let small = record(&s, 0);
             assert!(!small.is_big());
             let as_big = RasterTriangle { e: [0; 3], step_x: [0; 3], step_y: [0; 2], centres: 0, ..small };
-            let key = ShadingKey::new([0, 1, 2], 0, s.front, win.map(|v| v.inv_w));
+            let key = ShadingKey::new([0, 1, 2], 0, s.front, win.map(|v| v.inv_w), 0);
             let want = weights::<false>(&as_big, &key, &[s]);
             assert_eq!(weights::<false>(&small, &key, &[]), want, "{win:?}");
             #[cfg(target_arch = "x86_64")]

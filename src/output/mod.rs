@@ -1,6 +1,9 @@
-//! Writing files: PNG (8-bit RGB), and any file through a temporary file
-//! in the same folder, renamed into place, so a failed or interrupted
-//! write never leaves a partial file under the output's name.
+//! Writing files: PNG (8-bit RGB), the extra outputs' formats
+//! ([`formats`]), and any file through a temporary file in the same
+//! folder, renamed into place, so a failed or interrupted write never
+//! leaves a partial file under the output's name.
+
+pub mod formats;
 
 use crate::Error;
 use crate::framebuffer::Image;
