@@ -75,7 +75,7 @@ def _array(x: Any, name: str, kinds: str, width: int, dtype: Any) -> np.ndarray:
     if kinds == "f" and a.dtype.itemsize not in (4, 8):
         raise TypeError(f"{name} must be float32 or float64, got dtype {a.dtype}")
     if a.ndim != 2 or a.shape[1] != width:
-        raise ValueError(f"{name} must have shape (N, {width}), got {a.shape}")
+        raise LuminaError(f"{name} must have shape (N, {width}), got {a.shape}")
     return np.ascontiguousarray(a, dtype=dtype)
 
 
@@ -112,7 +112,7 @@ class Mesh:
         if f.dtype.kind not in "iu":
             raise TypeError(f"faces must be of an integer type, got dtype {f.dtype}")
         if f.ndim != 2 or f.shape[1] != 3:
-            raise ValueError(f"faces must have shape (M, 3), got {f.shape}")
+            raise LuminaError(f"faces must have shape (M, 3), got {f.shape}")
         if f.size and f.dtype.kind == "u" and int(f.max()) > np.iinfo(np.int64).max:
             k = int(np.argmax(f.max(axis=1)))
             raise LuminaError(

@@ -17,6 +17,7 @@ from typing import Any, Tuple
 import numpy as np
 
 from . import _lumina
+from ._lumina import LuminaError
 
 __all__ = ["convert", "mix", "MODELS", "HUE_METHODS"]
 
@@ -31,7 +32,7 @@ def _triples(x: Any, name: str) -> np.ndarray:
     if a.dtype.kind not in "fiu" or a.dtype == np.bool_:
         raise TypeError(f"{name} must be numbers, got dtype {a.dtype}")
     if a.ndim == 0 or a.shape[-1] != 3:
-        raise ValueError(f"{name} must have shape (..., 3), got {a.shape}")
+        raise LuminaError(f"{name} must have shape (..., 3), got {a.shape}")
     return a.astype(np.float64, copy=False)
 
 
@@ -68,7 +69,7 @@ def mix(a: Any, b: Any, t: Any, model: str = "rgb", *, hue: str = "shorter", cla
     try:
         ca, cb, tt = np.broadcast_arrays(ca, cb, ta.astype(np.float64)[..., None])
     except ValueError:
-        raise ValueError(f"a {ca.shape}, b {cb.shape} and t {ta.shape} do not broadcast together") from None
+        raise LuminaError(f"a {ca.shape}, b {cb.shape} and t {ta.shape} do not broadcast together") from None
     shape = ca.shape
     out = _lumina.mix(
         np.ascontiguousarray(ca.reshape(-1, 3)),

@@ -153,7 +153,7 @@ impl PyMesh {
     #[getter]
     fn vertices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let flat: Vec<f64> = self.mesh.positions.iter().flat_map(|p| p.to_array()).collect();
-        Ok(numpy::PyArray1::from_vec(py, flat).reshape([self.mesh.positions.len(), 3])?)
+        numpy::PyArray1::from_vec(py, flat).reshape([self.mesh.positions.len(), 3])
     }
 
     /// The triangles, `(M, 3)` uint32 indices into the vertices (a copy);
@@ -161,7 +161,7 @@ impl PyMesh {
     #[getter]
     fn faces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u32>>> {
         let flat: Vec<u32> = self.mesh.triangles.iter().flatten().copied().collect();
-        Ok(numpy::PyArray1::from_vec(py, flat).reshape([self.mesh.triangles.len(), 3])?)
+        numpy::PyArray1::from_vec(py, flat).reshape([self.mesh.triangles.len(), 3])
     }
 
     /// The vertex colors, `(N, 3)` float32 linear RGB, or None.
