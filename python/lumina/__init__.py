@@ -214,7 +214,10 @@ class Scene:
 
     The scene is checked, and its mesh files read, when it is made: an
     error is a :class:`LuminaError` naming the table and key. Relative
-    mesh paths are taken from the current folder.
+    mesh paths are taken from the current folder. The frame placed for the
+    last render (the meshes in the world, their vertex normals, the
+    lighting products) is kept with the scene, so rendering it again with
+    the same ``size``, ``samples`` and ``shading`` only draws.
     """
 
     __slots__ = ("_native", "_doc")

@@ -5,7 +5,10 @@
 //! height, `samples` the supersampling per axis, `shading` every object's
 //! model, `threads` the worker threads (a pool of that many for the call;
 //! by default rayon's global pool, one worker per core). The scene itself
-//! is not changed: each call draws a copy with the overrides applied.
+//! is not changed: each call draws a copy with the overrides applied. The
+//! frame placed for those overrides is kept in the scene (one at a time),
+//! so that drawing a scene again at the same settings does not place its
+//! meshes again.
 //!
 //! Outputs are named: `color` now (8-bit, as the PNG the command line
 //! writes, byte for byte; or with `linear=True`, float32 linear light, the
@@ -14,7 +17,7 @@
 //! one added later is one more arm in [`render`] and one more key in the
 //! dict returned.
 
-use crate::scene::{PyScene, without_lines};
+use crate::scene::{FrameKey, PyScene, without_lines};
 use crate::{error, guarded};
 use lumina::scene::{MAX_SAMPLES, MAX_SIZE, Shading};
 use lumina::{Frame, Rasterizer};
@@ -22,6 +25,7 @@ use numpy::PyArray1;
 use numpy::prelude::*;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
 
 /// The outputs `render` can give.
 pub const OUTPUTS: [&str; 1] = ["color"];
@@ -66,13 +70,19 @@ pub fn render<'py>(
             .filter(|n| (1..=MAX_SAMPLES).contains(n))
             .ok_or_else(|| error(format!("samples: {n} is out of range 1..={MAX_SAMPLES}")))?;
     }
-    if let Some(name) = shading {
-        let model = Shading::ALL
-            .into_iter()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| error(format!("shading: unknown model '{name}' (expected flat, gouraud or phong)")))?;
+    let shading = match shading {
+        None => None,
+        Some(name) => Some(
+            Shading::ALL
+                .into_iter()
+                .find(|m| m.name() == name)
+                .ok_or_else(|| error(format!("shading: unknown model '{name}' (expected flat, gouraud or phong)")))?,
+        ),
+    };
+    if let Some(model) = shading {
         s.objects.iter_mut().for_each(|o| o.shading = model);
     }
+    let key = FrameKey { width: s.image.width, height: s.image.height, samples: s.image.samples, shading };
     let pool = match threads {
         None => None,
         Some(n) if (1..=MAX_THREADS).contains(&n) => Some(n as usize),
@@ -87,15 +97,26 @@ pub fn render<'py>(
             lumina::Error::Scene(e) if native.generated => without_lines(e, "").to_string(),
             e => e.to_string(),
         };
-        let frame = Frame::new(&s, &native.meshes).map_err(fail)?;
-        let need = if linear { frame.framebuffer_bytes() } else { frame.render_bytes(Rasterizer::Tiled) };
-        frame.check_memory(need, available_memory()).map_err(fail)?;
-        if linear {
-            let fb = frame.draw().map_err(fail)?;
-            Ok(Some(Color::Linear(box_filter(&fb, s.image.samples as usize))))
+        let (frame, target) = native.kept(key);
+        let frame = match frame {
+            Some(frame) => frame,
+            None => Arc::new(Frame::new(&s, &native.meshes).map_err(fail)?),
+        };
+        let mut target = match target {
+            Some(target) => target,
+            None => {
+                frame.check_memory(frame.framebuffer_bytes(), available_memory()).map_err(fail)?;
+                frame.target().map_err(fail)?
+            }
+        };
+        frame.draw_into(Rasterizer::Tiled, &mut target);
+        let color = if linear {
+            Color::Linear(box_filter(&target.framebuffer, s.image.samples as usize))
         } else {
-            Ok(Some(Color::Bytes(frame.render().map_err(fail)?.rgb)))
-        }
+            Color::Bytes(target.framebuffer.resolve(s.image.samples, s.image.gamma).rgb)
+        };
+        native.keep(key, frame, target);
+        Ok(Some(color))
     };
     let color = py
         .detach(|| {

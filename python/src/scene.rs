@@ -15,17 +15,21 @@
 //! chose (`<lumina.Mesh #1>`), passed alongside; the parsed objects turn
 //! each name into a path, under which the mesh goes in the scene's
 //! [`Meshes`]. Mesh files and surfaces are loaded when the scene is made,
-//! once, so a scene renders again and again without reading files.
+//! once, so a scene renders again and again without reading files; and the
+//! [`Frame`] last placed from it is kept with the overrides it was placed
+//! with, so rendering again at the same settings only draws.
 
 use crate::mesh::PyMesh;
 use crate::{error, guarded};
 use lumina::mesh::{MeshFormat, Meshes};
-use lumina::scene::{Scene, SceneError, parse_scene};
+use lumina::scene::{Scene, SceneError, Shading, parse_scene};
+use lumina::{Frame, Target};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 /// A scene ready to render: validated, its meshes in memory.
 #[pyclass(frozen, name = "Scene", module = "lumina._lumina")]
@@ -40,6 +44,58 @@ pub struct PyScene {
     warnings: Vec<String>,
     /// The TOML text a dict became (None for a file).
     toml: Option<String>,
+    /// The frame last placed from this scene, by the overrides it was
+    /// placed with: rendering again at the same settings draws it again
+    /// without placing the meshes anew (their vertex normals, the
+    /// lighting products), into the same target (the fast rasterizer's
+    /// buffers stay faulted in), as a GL application keeps its buffers.
+    kept: Mutex<Option<Kept>>,
+}
+
+/// The frame last placed from a scene, and a target of its sample grid.
+struct Kept {
+    key: FrameKey,
+    frame: Arc<Frame>,
+    /// None while a render draws into it (another render at the same
+    /// time draws into a target of its own).
+    target: Option<Target>,
+}
+
+/// What a frame depends on beyond the scene: `render`'s overrides.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct FrameKey {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub shading: Option<Shading>,
+}
+
+impl PyScene {
+    fn new(scene: Scene, meshes: Meshes, generated: bool, warnings: Vec<String>, toml: Option<String>) -> Self {
+        PyScene { scene, meshes, generated, warnings, toml, kept: Mutex::new(None) }
+    }
+
+    /// The frame placed with `key` and its target, if they are kept (the
+    /// target is lent: give it back with [`PyScene::keep`]).
+    pub(crate) fn kept(&self, key: FrameKey) -> (Option<Arc<Frame>>, Option<Target>) {
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        match kept.as_mut() {
+            Some(k) if k.key == key => (Some(k.frame.clone()), k.target.take()),
+            _ => (None, None),
+        }
+    }
+
+    /// Keeps `frame`, placed with `key`, and `target`, instead of what was
+    /// kept for other overrides.
+    pub(crate) fn keep(&self, key: FrameKey, frame: Arc<Frame>, target: Target) {
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        match kept.as_mut() {
+            Some(k) if k.key == key => {
+                k.target.get_or_insert(target);
+            }
+            _ => *kept = Some(Kept { key, frame, target: Some(target) }),
+        }
+    }
 }
 
 #[pymethods]
@@ -101,7 +157,7 @@ fn load_path(input: &Path) -> Result<PyScene, String> {
     };
     let mut warnings = scene.warnings.clone();
     let meshes = scene.load_meshes(&mut warnings).map_err(|e| e.to_string())?;
-    Ok(PyScene { scene, meshes, generated: false, warnings, toml: None })
+    Ok(PyScene::new(scene, meshes, false, warnings, None))
 }
 
 /// Validates a dict with the structure of a scene file; `origin` names it
@@ -115,7 +171,7 @@ pub fn scene_from_dict(
     meshes: HashMap<String, Py<PyMesh>>,
 ) -> PyResult<PyScene> {
     let table = table(doc, "")?;
-    let in_memory: Vec<(String, std::sync::Arc<lumina::mesh::Mesh>)> =
+    let in_memory: Vec<(String, Arc<lumina::mesh::Mesh>)> =
         meshes.iter().map(|(name, m)| (name.clone(), m.get().mesh.clone())).collect();
     py.detach(|| guarded(|| from_table(&table, &origin, &in_memory))).map_err(error)
 }
@@ -123,7 +179,7 @@ pub fn scene_from_dict(
 fn from_table(
     table: &toml::Table,
     origin: &str,
-    in_memory: &[(String, std::sync::Arc<lumina::mesh::Mesh>)],
+    in_memory: &[(String, Arc<lumina::mesh::Mesh>)],
 ) -> Result<PyScene, String> {
     let text = toml::to_string(table).map_err(|e| format!("{origin}: cannot be written as TOML: {e}"))?;
     let path = Path::new(origin);
@@ -145,7 +201,7 @@ fn from_table(
         };
         meshes.insert(object.mesh.clone(), mesh);
     }
-    Ok(PyScene { scene, meshes, generated: true, warnings, toml: Some(text) })
+    Ok(PyScene::new(scene, meshes, true, warnings, Some(text)))
 }
 
 /// A scene error of generated text: the line becomes the place in the

@@ -130,3 +130,19 @@ def test_surfaces_render_from_a_dict():
     }
     img = lumina.render(doc)["color"]
     assert img[32, 32].any() and not img[0, 0].any()
+
+
+def test_the_kept_frame_follows_the_overrides():
+    # A scene keeps the frame it last placed; any other override places anew.
+    settings = [
+        dict(size=(64, 48)),
+        dict(size=(48, 64)),
+        dict(size=(48, 64), shading="flat"),
+        dict(size=(48, 64), samples=3),
+        dict(size=(64, 48)),
+        dict(size=(64, 48), linear=True),
+    ]
+    kept = lumina.Scene.load("examples/bunny.toml")
+    for kw in settings:
+        fresh = lumina.Scene.load("examples/bunny.toml")
+        assert np.array_equal(lumina.render(kept, **kw)["color"], lumina.render(fresh, **kw)["color"]), kw
