@@ -15,6 +15,10 @@ lighting products; drawn, resolved, returned as an array) against pyrender's
 
 Rounds are interleaved (each round times every model with lumina, then with pyrender),
 after one warm-up frame of each; the table gives each one's median over all its frames.
+A `lumina.Scene` keeps the frame it placed for its last render, so lumina's frames after
+the first only draw, as pyrender's draw geometry already in buffers; the last column
+times, once a round, the first render of a new scene of the same mesh (the mesh placed in
+the world, its vertex normals computed, then drawn).
 """
 
 from __future__ import annotations
@@ -122,7 +126,7 @@ def main():
         pyr, gl = {}, f"pyrender failed: {type(e).__name__}: {e}"
         print(gl, file=sys.stderr)
 
-    times = {(name, who): [] for name, _ in meshes for who in ("lumina", "pyrender")}
+    times = {(name, who): [] for name, _ in meshes for who in ("lumina", "pyrender", "first")}
     lit = {}
     for name, _ in meshes:  # warm-up: shaders compiled, pages faulted in
         lit[name, "lumina"] = float((lumina.render(lum[name])["color"] > 30).mean())
@@ -131,7 +135,9 @@ def main():
             color, _ = renderer.render(scene)
             lit[name, "pyrender"] = float((color > 30).mean())
     for _ in range(args.rounds):
-        for name, _ in meshes:
+        for name, m in meshes:
+            fresh = lumina_scene(m, args.size)  # its first render places the frame too
+            times[name, "first"] += timed(lambda: lumina.render(fresh), 1)
             times[name, "lumina"] += timed(lambda: lumina.render(lum[name]), args.frames)
             if name in pyr:
                 scene, renderer = pyr[name]
@@ -142,15 +148,17 @@ def main():
           f"OSMesa renderer: {gl}")
     print(f"{args.size}×{args.size}, 1 sample per pixel; {args.rounds} interleaved rounds × {args.frames} frames; "
           f"medians\n")
-    print("| model | triangles | lumina from Python, ms/frame | pyrender on OSMesa, ms/frame | pyrender ÷ lumina |")
-    print("|---|---:|---:|---:|---:|")
+    print("| model | triangles | lumina from Python, ms/frame | pyrender on OSMesa, ms/frame | pyrender ÷ lumina "
+          "| lumina, a scene's first render (placing included), ms |")
+    print("|---|---:|---:|---:|---:|---:|")
     for name, m in meshes:
         a = statistics.median(times[name, "lumina"]) * 1e3
+        first = statistics.median(times[name, "first"]) * 1e3
         if times[name, "pyrender"]:
             b = statistics.median(times[name, "pyrender"]) * 1e3
-            print(f"| {name} | {len(m.faces):,} | {a:.1f} | {b:.1f} | {b / a:.1f}× |")
+            print(f"| {name} | {len(m.faces):,} | {a:.1f} | {b:.1f} | {b / a:.1f}× | {first:.1f} |")
         else:
-            print(f"| {name} | {len(m.faces):,} | {a:.1f} | (did not run) | |")
+            print(f"| {name} | {len(m.faces):,} | {a:.1f} | (did not run) | | {first:.1f} |")
     print("\nfraction of pixels lit (any channel > 30), as a check that both drew the model:")
     for (name, who), f in sorted(lit.items()):
         print(f"  {name}, {who}: {f:.3f}")
