@@ -84,6 +84,8 @@ CASES = [
     ("lumina.render('examples/teapot.obj', size='10x10')", TypeError, "size must be (width, height)"),
     ("lumina.render('examples/teapot.obj', size=(10.5, 10))", TypeError, "size must be whole numbers"),
     ("lumina.render('examples/teapot.obj', samples=0)", ValueError, "samples: 0 is out of range 1..=8"),
+    ("lumina.render('examples/teapot.obj', size=(16384, 16384), samples=8)", ValueError,
+     "a 16384×16384 image with samples = 8 needs 256.0 GiB of buffers, more than the"),
     ("lumina.render('examples/teapot.obj', samples=True)", TypeError, "samples must be whole numbers"),
     ("lumina.render('examples/teapot.obj', shading='smooth')", ValueError,
      "shading: unknown model 'smooth' (expected flat, gouraud or phong)"),
