@@ -354,9 +354,15 @@ def render(
     ``outputs``: the names of the arrays to draw. ``"color"``: ``(H, W,
     3)`` uint8, the bytes ``lumina render`` writes to its PNG; with
     ``linear=True``, ``(H, W, 3)`` float32 linear light instead, the mean
-    of each pixel's samples, not clamped. Other names (``"depth"``,
-    ``"normals"``, ``"ids"`` are planned) raise :class:`LuminaError`
-    listing those that work.
+    of each pixel's samples, not clamped. From the same rasterization:
+    ``"depth"`` ``(H, W)`` float32, the eye-space distance along the view
+    axis (inf for the background); ``"normals"`` ``(H, W, 3)`` float32,
+    the world-space shading normal (0 for the background); ``"ids"`` and
+    ``"triangle_ids"`` ``(H, W)`` uint32, the object's and the triangle's
+    index + 1 (0 for the background); ``"alpha"`` ``(H, W)`` float32, the
+    share of the pixel's samples covered. With supersampling, depth,
+    normals and ids are the pixel's sample nearest its centre. Other names
+    raise :class:`LuminaError` listing those that work.
 
     The GIL is released while the scene is drawn: Python threads render
     in parallel.

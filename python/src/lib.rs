@@ -78,6 +78,5 @@ fn _lumina(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_SIZE", lumina::scene::MAX_SIZE)?;
     m.add("MAX_SAMPLES", lumina::scene::MAX_SAMPLES)?;
     m.add("OUTPUTS", render::OUTPUTS.to_vec())?;
-    m.add("PLANNED_OUTPUTS", render::PLANNED_OUTPUTS.to_vec())?;
     Ok(())
 }

@@ -10,12 +10,15 @@
 //! so that drawing a scene again at the same settings does not place its
 //! meshes again.
 //!
-//! Outputs are named: `color` now (8-bit, as the PNG the command line
-//! writes, byte for byte; or with `linear=True`, float32 linear light, the
-//! mean of each pixel's samples before clamping). The names in
-//! [`PLANNED_OUTPUTS`] are refused with a message saying which work; each
-//! one added later is one more arm in [`render`] and one more key in the
-//! dict returned.
+//! Outputs are named: `color` (8-bit, as the PNG the command line writes,
+//! byte for byte; or with `linear=True`, float32 linear light, the mean of
+//! each pixel's samples before clamping), and the extra outputs of the same
+//! rasterization, as `lumina render --depth …` writes them
+//! (`Framebuffer::resolve_aux`): `depth` (float32 H×W, the eye-space
+//! distance along the view axis, inf for the background), `normals`
+//! (float32 H×W×3, world space), `ids` and `triangle_ids` (uint32 H×W, the
+//! object's and the triangle's index + 1, 0 for the background) and
+//! `alpha` (float32 H×W, the share of covered samples).
 
 use crate::scene::{FrameKey, PyScene, without_lines};
 use crate::{error, guarded};
@@ -28,9 +31,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 
 /// The outputs `render` can give.
-pub const OUTPUTS: [&str; 1] = ["color"];
-/// Outputs known by name but not drawn yet.
-pub const PLANNED_OUTPUTS: [&str; 3] = ["depth", "normals", "ids"];
+pub const OUTPUTS: [&str; 6] = ["color", "depth", "normals", "ids", "triangle_ids", "alpha"];
 /// The most worker threads a call may ask for.
 const MAX_THREADS: i64 = 1024;
 
@@ -89,10 +90,8 @@ pub fn render<'py>(
         Some(n) => return Err(error(format!("threads: {n} is out of range 1..={MAX_THREADS}"))),
     };
     let (width, height) = (s.image.width as usize, s.image.height as usize);
-    let draw = || -> Result<Option<Color>, String> {
-        if !wanted.contains(&"color") {
-            return Ok(None);
-        }
+    let aux = wanted.iter().any(|o| *o != "color");
+    let draw = || -> Result<(Option<Color>, Option<lumina::framebuffer::PixelAux>), String> {
         let fail = |e: lumina::Error| match e {
             lumina::Error::Scene(e) if native.generated => without_lines(e, "").to_string(),
             e => e.to_string(),
@@ -102,23 +101,29 @@ pub fn render<'py>(
             Some(frame) => frame,
             None => Arc::new(Frame::new(&s, &native.meshes).map_err(fail)?),
         };
-        let mut target = match target {
+        // A kept target serves if it has the extra outputs' planes where
+        // they are asked for.
+        let mut target = match target.filter(|t| !aux || t.framebuffer.aux.is_some()) {
             Some(target) => target,
             None => {
-                frame.check_memory(frame.framebuffer_bytes(), available_memory()).map_err(fail)?;
-                frame.target().map_err(fail)?
+                let aux_bytes = if aux { frame.aux_bytes() } else { 0 };
+                frame.check_memory(frame.framebuffer_bytes() + aux_bytes, available_memory()).map_err(fail)?;
+                if aux { frame.aux_target() } else { frame.target() }.map_err(fail)?
             }
         };
         frame.draw_into(Rasterizer::Tiled, &mut target);
-        let color = if linear {
-            Color::Linear(box_filter(&target.framebuffer, s.image.samples as usize))
-        } else {
-            Color::Bytes(target.framebuffer.resolve(s.image.samples, s.image.gamma).rgb)
-        };
+        let color = wanted.contains(&"color").then(|| {
+            if linear {
+                Color::Linear(box_filter(&target.framebuffer, s.image.samples as usize))
+            } else {
+                Color::Bytes(target.framebuffer.resolve(s.image.samples, s.image.gamma).rgb)
+            }
+        });
+        let planes = if aux { target.framebuffer.resolve_aux(s.image.samples) } else { None };
         native.keep(key, frame, target);
-        Ok(Some(color))
+        Ok((color, planes))
     };
-    let color = py
+    let (color, planes) = py
         .detach(|| {
             guarded(|| match pool {
                 None => draw(),
@@ -136,6 +141,24 @@ pub fn render<'py>(
         Some(Color::Linear(rgb)) => out.set_item("color", PyArray1::from_vec(py, rgb).reshape([height, width, 3])?)?,
         None => {}
     }
+    if let Some(p) = planes {
+        let shape = [height, width];
+        for name in &wanted {
+            match *name {
+                "depth" => out.set_item("depth", PyArray1::from_vec(py, p.depth.clone()).reshape(shape)?)?,
+                "normals" => {
+                    let flat: Vec<f32> = p.normal.iter().flatten().copied().collect();
+                    out.set_item("normals", PyArray1::from_vec(py, flat).reshape([height, width, 3])?)?
+                }
+                "ids" => out.set_item("ids", PyArray1::from_vec(py, p.object.clone()).reshape(shape)?)?,
+                "triangle_ids" => {
+                    out.set_item("triangle_ids", PyArray1::from_vec(py, p.triangle.clone()).reshape(shape)?)?
+                }
+                "alpha" => out.set_item("alpha", PyArray1::from_vec(py, p.alpha.clone()).reshape(shape)?)?,
+                _ => {}
+            }
+        }
+    }
     Ok(out)
 }
 
@@ -147,8 +170,7 @@ fn check_outputs(outputs: &[String]) -> PyResult<Vec<&'static str>> {
     let mut wanted = Vec::new();
     for name in outputs {
         let Some(known) = OUTPUTS.iter().find(|o| **o == name) else {
-            let why = if PLANNED_OUTPUTS.contains(&name.as_str()) { "is not supported yet" } else { "is unknown" };
-            return Err(error(format!("outputs: '{name}' {why}; supported: {}", OUTPUTS.join(", "))));
+            return Err(error(format!("outputs: '{name}' is unknown; supported: {}", OUTPUTS.join(", "))));
         };
         if wanted.contains(known) {
             return Err(error(format!("outputs: '{name}' is asked for twice")));

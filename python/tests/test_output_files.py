@@ -75,3 +75,17 @@ def test_a_16_bit_png_depth_holds_its_scale(cli, tmp_path):
     back = near + (v[covered] - 1) / 65534 * (far - near)
     assert np.all(v[~covered] == 0)
     assert np.abs(back - depth[covered]).max() <= (far - near) / 65534
+
+
+def test_the_outputs_from_python_are_the_command_lines(cli, tmp_path):
+    import lumina
+
+    render(cli, tmp_path, "-o", str(tmp_path / "c.png"), "--depth", str(tmp_path / "d.npy"),
+           "--normals", str(tmp_path / "n.npy"), "--ids", str(tmp_path / "i.npy"),
+           "--triangle-ids", str(tmp_path / "t.npy"))
+    got = lumina.render(tmp_path / "scene.toml", outputs=("color", "depth", "normals", "ids", "triangle_ids", "alpha"))
+    for name, f in [("depth", "d.npy"), ("normals", "n.npy"), ("ids", "i.npy"), ("triangle_ids", "t.npy")]:
+        want = np.load(tmp_path / f)
+        assert got[name].dtype == want.dtype and np.array_equal(got[name], want), name
+    assert np.array_equal(got["alpha"], (got["ids"] > 0).astype(np.float32))
+    assert set(got) == {"color", "depth", "normals", "ids", "triangle_ids", "alpha"}

@@ -84,11 +84,7 @@ def test_a_thousand_renders_leak_nothing():
             return lumina.render(doc)["color"]
         if kind == 2:
             return lumina.render("examples/bunny.toml", size=(128, 96), linear=True)["color"]
-        try:
-            lumina.render(scene, outputs=("depth",))
-        except lumina.LuminaError:
-            return None
-        raise AssertionError("depth is not supported yet")
+        return lumina.render(scene, outputs=("depth", "normals", "ids"))["depth"]
 
     for i in range(100):
         one(i)
