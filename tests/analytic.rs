@@ -7,20 +7,7 @@
 //! axis. Framebuffer values are compared before quantization, to 1e-5.
 
 mod common;
-use common::{draw, folder, sphere_obj, square_obj};
-
-type V = [f64; 3];
-
-fn sub(a: V, b: V) -> V {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: V, b: V) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn norm(a: V) -> V {
-    let l = dot(a, a).sqrt();
-    [a[0] / l, a[1] / l, a[2] / l]
-}
+use common::{V, dot, draw, folder, norm, sphere_obj, square_obj, sub};
 
 /// Renders `lights` (TOML) on the unit sphere seen from (0, 0, 5) and
 /// returns the centre pixel's linear color.

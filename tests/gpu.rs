@@ -7,7 +7,7 @@
 #![cfg(feature = "gpu")]
 
 mod common;
-use common::{folder, lumina_with, sphere_obj, square_obj};
+use common::{V, dot, folder, lumina_with, norm, sphere_obj, square_obj, sub};
 use lumina::frame::Frame;
 use lumina::gpu::{Gpu, NO_ADAPTER, Options};
 use lumina::scene::{Scene, parse_scene};
@@ -39,19 +39,6 @@ fn load(path: &Path) -> (Scene, Frame) {
 
 // ---------------------------------------------------------------------
 // Pixels with closed-form values, per light type and shading model.
-
-type V = [f64; 3];
-
-fn sub(a: V, b: V) -> V {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: V, b: V) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn norm(a: V) -> V {
-    let l = dot(a, a).sqrt();
-    [a[0] / l, a[1] / l, a[2] / l]
-}
 
 const MATERIAL: &str = "{ emission = [0.05, 0.0, 0.02], ambient = [0.3, 0.2, 0.1], diffuse = [0.7, 0.5, 0.3], specular = [0.5, 0.6, 0.7], shininess = 20 }";
 const KE: V = [0.05, 0.0, 0.02];

@@ -107,7 +107,9 @@ pub fn render<'py>(
             Some(target) => target,
             None => {
                 let aux_bytes = if aux { frame.aux_bytes() } else { 0 };
-                frame.check_memory(frame.framebuffer_bytes() + aux_bytes, available_memory()).map_err(fail)?;
+                frame
+                    .check_memory(frame.framebuffer_bytes() + aux_bytes, lumina::frame::available_memory())
+                    .map_err(fail)?;
                 if aux { frame.aux_target() } else { frame.target() }.map_err(fail)?
             }
         };
@@ -203,17 +205,4 @@ fn box_filter(fb: &lumina::Framebuffer, samples: usize) -> Vec<f32> {
         }
     }
     out
-}
-
-/// The kernel's `MemAvailable` (8 GiB where it cannot be read), as the
-/// command line checks a render against it.
-fn available_memory() -> u64 {
-    let fallback = 8 << 30;
-    let Ok(info) = std::fs::read_to_string("/proc/meminfo") else {
-        return fallback;
-    };
-    info.lines()
-        .find_map(|l| l.strip_prefix("MemAvailable:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
-        .map_or(fallback, |kb| kb * 1024)
 }

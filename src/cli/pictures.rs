@@ -1,8 +1,8 @@
 //! `lumina compare`, `lumina profile` and `lumina turntable`.
 
-use super::render::{available_memory, load_meshes, load_scene, parse_size};
+use super::render::{load_meshes, load_scene, parse_size};
 use super::{CliError, warn};
-use crate::frame::Frame;
+use crate::frame::{Frame, available_memory};
 use crate::mesh::Meshes;
 use crate::output;
 use crate::output::formats::Kind;

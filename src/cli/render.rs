@@ -3,7 +3,7 @@
 use super::outputs::{OutputArgs, Outputs, is_stdout};
 use super::timing::{Stopwatch, median};
 use super::{CliError, warn};
-use crate::frame::Frame;
+use crate::frame::{Frame, available_memory};
 use crate::mesh::{self, Meshes};
 use crate::raster::Rasterizer;
 use crate::scene::{Gamma, MAX_SAMPLES, MAX_SIZE, Scene, Shading, parse_scene};
@@ -332,17 +332,4 @@ fn bench(frame: &Frame, n: u32, rasterizer: Rasterizer, timings: bool, aux: bool
         print_stages(median_stages(&stages));
     }
     Ok(())
-}
-
-/// Memory the kernel says is available (Linux `MemAvailable`), or, where
-/// that cannot be read, 8 GiB as a conservative bound.
-pub(super) fn available_memory() -> u64 {
-    let fallback = 8 << 30;
-    let Ok(info) = std::fs::read_to_string("/proc/meminfo") else {
-        return fallback;
-    };
-    info.lines()
-        .find_map(|l| l.strip_prefix("MemAvailable:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
-        .map_or(fallback, |kb| kb * 1024)
 }

@@ -290,6 +290,21 @@ impl Frame {
     }
 }
 
+/// Memory the kernel says is available (Linux `MemAvailable`), or, where
+/// that cannot be read, 8 GiB as a conservative bound: what
+/// [`Frame::check_memory`] is given by the command line and the Python
+/// package.
+pub fn available_memory() -> u64 {
+    let fallback = 8 << 30;
+    let Ok(info) = std::fs::read_to_string("/proc/meminfo") else {
+        return fallback;
+    };
+    info.lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        .map_or(fallback, |kb| kb * 1024)
+}
+
 /// Checks that every object's mesh was given, and has vertex colors where
 /// its material takes them.
 fn check_meshes(scene: &Scene, meshes: &Meshes) -> Result<(), Error> {

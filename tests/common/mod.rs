@@ -49,6 +49,22 @@ impl Run {
     }
 }
 
+/// Three f64 coordinates, for closed forms computed in the tests.
+pub type V = [f64; 3];
+
+pub fn sub(a: V, b: V) -> V {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+pub fn dot(a: V, b: V) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+pub fn norm(a: V) -> V {
+    let l = dot(a, a).sqrt();
+    [a[0] / l, a[1] / l, a[2] / l]
+}
+
 /// A UV sphere of radius 1 as OBJ text, poles on ±z, with analytic vertex
 /// normals (`vn`), triangles wound counter-clockwise seen from outside.
 pub fn sphere_obj(stacks: usize, slices: usize) -> String {
