@@ -52,6 +52,7 @@ pub mod output;
 pub mod pictures;
 pub mod raster;
 pub mod scene;
+pub mod texture;
 
 // The stages, the SIMD lanes, the command line and the fuzz targets'
 // bodies: public for the binary, the benches, the integration tests and

@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 /// lower layers only.
 const LAYERS: &[&[&str]] = &[
     &["test_rng", "pages", "wide", "color"],
+    &["texture"],
     &["lighting"],
     &["mesh"],
     &["scene"],

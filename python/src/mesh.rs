@@ -130,6 +130,7 @@ impl PyMesh {
             normals,
             materials: vec![],
             colors,
+            uvs: None,
         };
         Ok(PyMesh { mesh: Arc::new(mesh), uvs, source: None })
     }

@@ -5,6 +5,7 @@
 
 use super::Color;
 use crate::color::spectrum::Spectrum;
+use crate::texture::TextureMap;
 use std::sync::Arc;
 
 /// A color as a scene gives it: linear RGB, or a spectrum with a scale. A
@@ -86,6 +87,32 @@ pub struct Material {
     pub shininess: f32,
     /// What stands for ks in the specular term.
     pub fresnel: Fresnel,
+    /// Textures that multiply the terms' colors where the surface has
+    /// texture coordinates.
+    pub maps: TextureMaps,
+}
+
+/// The textures a material may have, one per term (MTL `map_Ke`,
+/// `map_Ka`, `map_Kd`, `map_Ks`; glTF's emissive and base color textures).
+/// Each one's filtered texel multiplies its term's color, GL's
+/// `GL_MODULATE`: the term's paint is the factor, the texture the color.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TextureMaps {
+    /// Multiplies the emission.
+    pub emission: Option<TextureMap>,
+    /// Multiplies the ambient reflectance.
+    pub ambient: Option<TextureMap>,
+    /// Multiplies the diffuse reflectance.
+    pub diffuse: Option<TextureMap>,
+    /// Multiplies the specular reflectance.
+    pub specular: Option<TextureMap>,
+}
+
+impl TextureMaps {
+    /// Whether no term has a texture.
+    pub fn is_empty(&self) -> bool {
+        self.emission.is_none() && self.ambient.is_none() && self.diffuse.is_none() && self.specular.is_none()
+    }
 }
 
 impl Default for Material {
@@ -98,6 +125,7 @@ impl Default for Material {
             specular: Paint::grey(0.3),
             shininess: 32.0,
             fresnel: Fresnel::Constant,
+            maps: TextureMaps::default(),
         }
     }
 }
@@ -128,6 +156,8 @@ pub struct MaterialPatch {
     pub shininess: Option<f32>,
     /// Replaces the specular reflectance w(i, λ) if set.
     pub fresnel: Option<Fresnel>,
+    /// Each texture that is set replaces that term's texture.
+    pub maps: TextureMaps,
 }
 
 impl MaterialPatch {
@@ -142,6 +172,12 @@ impl MaterialPatch {
             specular: pick(&self.specular, &base.specular),
             shininess: self.shininess.unwrap_or(base.shininess),
             fresnel: self.fresnel.clone().unwrap_or_else(|| base.fresnel.clone()),
+            maps: TextureMaps {
+                emission: self.maps.emission.clone().or_else(|| base.maps.emission.clone()),
+                ambient: self.maps.ambient.clone().or_else(|| base.maps.ambient.clone()),
+                diffuse: self.maps.diffuse.clone().or_else(|| base.maps.diffuse.clone()),
+                specular: self.maps.specular.clone().or_else(|| base.maps.specular.clone()),
+            },
         }
     }
 }

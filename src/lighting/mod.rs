@@ -18,7 +18,7 @@ mod wide;
 pub use color::Color;
 pub use equation::{Environment, Explain, Viewer, shade, shade_explained};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
-pub use material::{Fresnel, Material, MaterialPatch, Paint};
+pub use material::{Fresnel, Material, MaterialPatch, Paint, TextureMaps};
 pub use terms::{FresnelTable, LightTerms, Spectra, Specular, TABLE, Terms, VertexTerms};
 #[doc(hidden)]
 pub use wide::{

@@ -31,6 +31,8 @@ use std::path::Path;
 
 /// Marks a triangle corner without a normal of its own in the file.
 pub const NO_NORMAL: u32 = u32::MAX;
+/// Marks a triangle corner without texture coordinates in the file.
+pub const NO_UV: u32 = u32::MAX;
 /// Marks a triangle that uses the default material.
 pub const NO_MATERIAL: u32 = u32::MAX;
 
@@ -56,6 +58,19 @@ pub struct Mesh {
     /// OBJ `v x y z r g b`. Used where an object's material says
     /// `color = "vertex"`.
     pub colors: Option<Vec<Color>>,
+    /// The file's texture coordinates, if it has any (OBJ `vt`, PLY
+    /// `u v`, glTF TEXCOORD_0), in [`crate::texture::Texture`]'s convention
+    /// (v down the image: OBJ and PLY's v is flipped as it is read).
+    pub uvs: Option<FileUvs>,
+}
+
+/// Texture coordinates given by the file, indexed per triangle corner.
+#[derive(Clone, Debug, Default)]
+pub struct FileUvs {
+    /// The file's (u, v) pairs.
+    pub uvs: Vec<[f32; 2]>,
+    /// Per triangle corner, an index into `uvs` or [`NO_UV`].
+    pub corners: Vec<[u32; 3]>,
 }
 
 /// Normals given by the file, indexed per triangle corner.

@@ -246,6 +246,7 @@ impl Builder {
             normals: Some(FileNormals { normals: self.normals, corners: self.corners }),
             colors: Some(self.colors),
             materials: vec![],
+            uvs: None,
         }
     }
 }
