@@ -135,7 +135,7 @@ pub struct Rays {
 
 /// One plane's depth over the samples ([`Rays`]): affine, or its
 /// reciprocal affine.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct SurfaceDepth {
     at: f64,
     dx: f64,
@@ -149,6 +149,15 @@ impl SurfaceDepth {
     pub fn at(&self, x: u32, y: u32) -> f32 {
         let v = (self.at + self.dx * f64::from(x)) + self.dy * f64::from(y);
         (if self.reciprocal { 1.0 / v } else { v }) as f32
+    }
+
+    /// [`SurfaceDepth::at`] of eight samples, the same operations lane by
+    /// lane (written for the compiler to vectorize).
+    #[inline(always)]
+    pub fn at_lanes(&self, xy: [(u32, u32); 8]) -> [f32; 8] {
+        let v: [f64; 8] =
+            std::array::from_fn(|i| (self.at + self.dx * f64::from(xy[i].0)) + self.dy * f64::from(xy[i].1));
+        if self.reciprocal { v.map(|v| (1.0 / v) as f32) } else { v.map(|v| v as f32) }
     }
 }
 
@@ -180,6 +189,8 @@ impl Rays {
     }
 
     /// The depth of the plane through `a` with normal `n` over the samples.
+    /// (Inlined: the fast path's shading calls it per visible triangle.)
+    #[inline(always)]
     pub fn surface(&self, (a, n): (DVec3, DVec3)) -> SurfaceDepth {
         if self.perspective {
             // 1 / d = n·r(x, y) / n·(a − eye).
@@ -283,6 +294,12 @@ mod tests {
                 let want = (p + (q - p) * t - eye).dot(forward);
                 let got = f64::from(rays.depth(x, y, plane));
                 assert!((got - want).abs() <= 1e-6 * want.abs(), "({x}, {y}): {got} against {want}");
+            }
+            let surface = rays.surface(plane);
+            let xy = [(0, 0), (64, 128), (127, 191), (100, 150), (299, 0), (299, 199), (3, 7), (250, 11)];
+            let lanes = surface.at_lanes(xy);
+            for (i, (x, y)) in xy.into_iter().enumerate() {
+                assert_eq!(lanes[i].to_bits(), surface.at(x, y).to_bits(), "lane {i}: the same bits as one at a time");
             }
         }
     }

@@ -19,12 +19,12 @@ use super::{ObjectVertices, TILE};
 use crate::framebuffer::AUX_BACKGROUND;
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
-use crate::pipeline::shader::{AuxTriangle, Rays};
+use crate::pipeline::shader::{Rays, SurfaceDepth};
 use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 #[cfg(target_arch = "x86_64")]
 use crate::wide::{has_avx2, has_avx512};
-use glam::Vec3A;
+use glam::{Vec3, Vec3A};
 
 /// Everything shading a tile reads.
 pub(super) struct TileJob<'a> {
@@ -132,6 +132,11 @@ pub(super) struct ShadeScratch {
 /// apart.
 #[derive(Default)]
 struct TileAux {
+    /// Whether the planes hold only the background.
+    clean: bool,
+    /// The tile's first column and row in the frame.
+    x0: u32,
+    y0: u32,
     depth: Vec<f32>,
     normal: Vec<[f32; 3]>,
     object: Vec<u32>,
@@ -147,62 +152,85 @@ pub(super) struct AuxBand<'a> {
     pub triangle: &'a mut [u32],
 }
 
-/// Fills the tile's extra outputs: the background, then each visible
-/// triangle's samples with [`AuxTriangle`]'s values at their weights (the
-/// shading's, rebuilt from the raster record), one sample at a time. Only
-/// frames that ask for the outputs pay for it.
-fn aux_tile<const AVX2: bool>(job: &TileJob, visible: &[Visible], first: &[u32], grouped: &[u16], aux: &mut TileAux) {
-    let (d0, n0, o0, t0) = AUX_BACKGROUND;
-    let n = TILE * TILE;
-    aux.depth.clear();
-    aux.depth.resize(n, d0);
-    aux.normal.clear();
-    aux.normal.resize(n, n0);
-    aux.object.clear();
-    aux.object.resize(n, o0);
-    aux.triangle.clear();
-    aux.triangle.resize(n, t0);
-    let t = job.tile;
-    for (r, v) in visible.iter().enumerate() {
-        let Visible { obj, chunk, raster, key } = *v;
-        let triangle = match key.piece() {
-            Some(p) => chunk.piece_triangles[p] as usize,
-            None => chunk.first + key.offset().expect("a whole triangle") as usize,
-        };
-        let mut a = AuxTriangle::new(obj.geometry, key.vertices, chunk.object, triangle, key.front(), job.env);
-        if let Some(p) = key.piece() {
-            // A clipped piece's corners, interpolated in the mesh triangle.
-            let normals = a.normals;
-            for (k, w) in chunk.pieces[p].iter().enumerate() {
-                a.normals[k] = (normals[0] * w.x + normals[1] * w.y) + normals[2] * w.z;
-            }
+impl TileAux {
+    /// Starts tile `t`: every sample the background (unless the last tile
+    /// left only the background there).
+    fn start(&mut self, t: TileRect, shows_any: bool) {
+        let (d0, n0, o0, t0) = AUX_BACKGROUND;
+        let n = TILE * TILE;
+        (self.x0, self.y0) = (t.x0 as u32, t.y0 as u32);
+        let clean = std::mem::replace(&mut self.clean, !shows_any);
+        if clean && self.depth.len() == n {
+            return;
         }
-        let Planes { at, step_x, step_y } = weights::<AVX2>(raster, key, &chunk.big);
-        let depth = job.rays.surface(a.plane);
-        let lambda = Planes { at, step_x, step_y };
-        let (column, row) = (t.x0 - raster.x0, t.y0 - raster.y0);
-        let normals = a.normals.map(Vec3A::from);
-        let end = first[r + 1] as usize;
-        // Eight samples at a time, as the shading interpolates them
-        // (`grouped` has eight more past the last triangle's).
-        for start in (first[r] as usize..end).step_by(LANES) {
-            let count = (end - start).min(LANES);
-            let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
-            let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
-            for i in 0..LANES {
-                let s = usize::from(target[i]);
-                (dx[i], dy[i]) = ((s % TILE) as i32 + column, (s / TILE) as i32 + row);
-            }
-            let w = lambda_weights(&lambda, I32x8(dx).to_f32(), I32x8(dy).to_f32());
-            let n = blend_lanes(&normals, w).normalize_or_zero();
-            for (i, &s) in target[..count].iter().enumerate() {
-                let s = usize::from(s);
-                aux.normal[s] = [n.x.0[i], n.y.0[i], n.z.0[i]];
-                aux.depth[s] = depth.at(t.x0 as u32 + (s % TILE) as u32, t.y0 as u32 + (s / TILE) as u32);
-                [aux.object[s], aux.triangle[s]] = a.ids;
-            }
+        self.depth.clear();
+        self.depth.resize(n, d0);
+        self.normal.clear();
+        self.normal.resize(n, n0);
+        self.object.clear();
+        self.object.resize(n, o0);
+        self.triangle.clear();
+        self.triangle.resize(n, t0);
+    }
+
+    /// Writes the first `count` of eight samples `target` of one triangle,
+    /// with their normals `n` (unit length).
+    #[inline(always)]
+    fn put(&mut self, count: usize, target: &[u16; LANES], n: Vec3x8, of: &AuxOf) {
+        // The eight depths at once (f64 lanes), then each sample's stores.
+        let depth = of
+            .depth
+            .at_lanes(target.map(|s| (self.x0 + u32::from(s) % TILE as u32, self.y0 + u32::from(s) / TILE as u32)));
+        for (i, &s) in target[..count].iter().enumerate() {
+            let s = usize::from(s);
+            self.normal[s] = [n.x.0[i], n.y.0[i], n.z.0[i]];
+            self.depth[s] = depth[i];
+            [self.object[s], self.triangle[s]] = of.ids;
         }
     }
+}
+
+/// What a visible triangle's samples write to the extra outputs besides
+/// their normals: [`AuxTriangle`]'s ids and plane, the definition, taken
+/// where the shading's resolve already has the triangle at hand.
+#[derive(Clone, Copy, Default)]
+struct AuxOf {
+    ids: [u32; 2],
+    depth: SurfaceDepth,
+    /// Gouraud only (whose resolve has colors, not normals): the corners'
+    /// normals, facing as the two-sided rule says.
+    normals: [Vec3A; 3],
+}
+
+/// [`AuxOf`] of a visible triangle, `resolved` as [`resolve`] made it.
+/// The plane is the mesh triangle's (a clipped piece's too), from the
+/// positions the reference reads: for a whole Phong triangle those are
+/// its resolved corners (the same values), for the others they are
+/// fetched.
+#[inline(always)]
+fn aux_of(job: &TileJob, visible: &Visible, resolved: &Resolved) -> AuxOf {
+    let Visible { obj, chunk, key, .. } = *visible;
+    let g = obj.geometry;
+    let triangle = match key.piece() {
+        Some(p) => chunk.piece_triangles[p] as usize,
+        None => chunk.first + key.offset().expect("a whole triangle") as usize,
+    };
+    let corners = match (g.shading, key.piece()) {
+        (Shading::Phong, None) => resolved.a.map(Vec3::from),
+        _ => key.vertices.map(|v| g.positions[v as usize]),
+    };
+    let [a, b, c] = corners.map(|p| p.as_dvec3());
+    let depth = job.rays.surface((a, (b - a).cross(c - a)));
+    let mut normals = [Vec3A::ZERO; 3];
+    if g.shading == Shading::Gouraud {
+        let side = if key.front() || !job.env.model.two_sided { 1.0 } else { -1.0 };
+        let mesh = key.vertices.map(|v| Vec3A::from(g.normals[v as usize] * side));
+        normals = match key.piece() {
+            Some(p) => chunk.pieces[p].map(|w| blend(&mesh, w.to_array())),
+            None => mesh,
+        };
+    }
+    AuxOf { ids: [chunk.object as u32 + 1, triangle as u32 + 1], depth, normals }
 }
 
 /// Finds the drawn triangles that some sample still shows, and how many
@@ -783,6 +811,8 @@ struct Group<'r, 'a> {
     /// Its corners' vertex-color products ([`vertex_products`]), where it
     /// takes them (read by a `COLORED` batch only).
     products: &'r [[Vec3A; 3]],
+    /// Its extra outputs' values (read where the frame has them).
+    aux: &'r AuxOf,
     /// The tile's grouped samples; this triangle's end at `end`.
     grouped: &'r [u16],
     end: usize,
@@ -794,16 +824,18 @@ struct Group<'r, 'a> {
 
 impl<'a> Group<'_, 'a> {
     /// Shades the eight samples from `start` (those before `end`), into a
-    /// batch with vertex colors or one without.
+    /// batch with vertex colors or one without; `AUX`: and writes their
+    /// extra outputs into `aux`, the normals from the same weights.
     #[inline(always)]
-    fn shade<const COLORED: bool>(
+    fn shade<const COLORED: bool, const AUX: bool>(
         &self,
         start: usize,
         batch: &mut Batch<'a, COLORED>,
         env: &Environment,
         local: &mut TileColors,
+        aux: &mut TileAux,
     ) {
-        let Group { resolved, material, products, grouped, end, column, row } = *self;
+        let Group { resolved, material, products, aux: of, grouped, end, column, row } = *self;
         // Eight samples' positions; lanes past the triangle's samples take
         // the next ones' (`grouped` has eight more) and are not written.
         let count = (end - start).min(LANES);
@@ -816,17 +848,27 @@ impl<'a> Group<'_, 'a> {
         match resolved.shading {
             Shading::Flat => {
                 let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
+                if AUX {
+                    aux.put(count, target, n, of);
+                }
                 batch.push(count, target, p, n, material, Products { corners: products, weights: None }, env, local);
             }
             Shading::Gouraud => {
-                let c = blend_lanes(&resolved.a, resolved.weights(dx, dy));
+                let w = resolved.weights(dx, dy);
+                let c = blend_lanes(&resolved.a, w);
                 for i in 0..count {
                     local[target[i] as usize] = Color::new(c.x.0[i], c.y.0[i], c.z.0[i]);
+                }
+                if AUX {
+                    aux.put(count, target, blend_lanes(&of.normals, w).normalize_or_zero(), of);
                 }
             }
             Shading::Phong => {
                 let w = resolved.weights(dx, dy);
                 let (p, n) = (blend_lanes(&resolved.a, w), blend_lanes(&resolved.b, w));
+                if AUX {
+                    aux.put(count, target, n.normalize_or_zero(), of);
+                }
                 let products = Products { corners: products, weights: Some(w) };
                 batch.push(count, target, p, n, material, products, env, local);
             }
@@ -896,15 +938,17 @@ kernel! {
 /// Shades the visible triangles' samples into `local`, each triangle's
 /// grouped samples (`grouped[first[r]..first[r + 1]]`) eight at a time, in
 /// batches lit together. `ANY_COLORED`: some object has vertex colors (its
-/// triangles go to a batch of their own). No closures here: they would not
-/// inherit the kernel's target features.
+/// triangles go to a batch of their own). `AUX`: the samples' extra
+/// outputs are written into `aux` as they are shaded. No closures here:
+/// they would not inherit the kernel's target features.
 #[inline(always)]
-fn shade_visible<const AVX2: bool, const ANY_COLORED: bool>(
+fn shade_visible<const AVX2: bool, const ANY_COLORED: bool, const AUX: bool>(
     job: &TileJob,
     visible: &[Visible],
     first: &[u32],
     grouped: &[u16],
     local: &mut TileColors,
+    aux: &mut TileAux,
 ) {
     let (env, t) = (job.env, job.tile);
     let placeholder = Terms { emission: Color::BLACK, global: Color::BLACK, lights: Vec::new(), shininess: 0.0 };
@@ -917,27 +961,28 @@ fn shade_visible<const AVX2: bool, const ANY_COLORED: bool>(
         let resolved = &resolve::<AVX2>(job, v);
         let material = &v.obj.geometry.terms[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
+        let of = &if AUX { aux_of(job, v, resolved) } else { AuxOf::default() };
         if ANY_COLORED && v.obj.colored {
             vertex_products(v, &mut products);
             if colored_batch.is_none() {
                 colored_batch = Some(Batch::new(&placeholder, products.len()));
             }
             let colored = colored_batch.as_mut().expect("made");
-            let group = Group { resolved, material, products: &products, grouped, end, column, row };
+            let group = Group { resolved, material, products: &products, aux: of, grouped, end, column, row };
             for start in (first[r] as usize..end).step_by(LANES) {
-                group.shade(start, colored, env, local);
+                group.shade::<true, AUX>(start, colored, env, local, aux);
             }
             continue;
         }
         // A triangle of one group apart from the loop (most are): in the
         // loop, the compiler splats the triangle's planes and corners ahead
         // of it and spills them to the stack, for every triangle.
-        let group = Group { resolved, material, products: &[], grouped, end, column, row };
+        let group = Group { resolved, material, products: &[], aux: of, grouped, end, column, row };
         if end - first[r] as usize <= LANES {
-            group.shade(first[r] as usize, &mut batch, env, local);
+            group.shade::<false, AUX>(first[r] as usize, &mut batch, env, local, aux);
         } else {
             for start in (first[r] as usize..end).step_by(LANES) {
-                group.shade(start, &mut batch, env, local);
+                group.shade::<false, AUX>(start, &mut batch, env, local, aux);
             }
         }
     }
@@ -970,12 +1015,20 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
     }
     shade.background = if order.is_empty() { Some(background) } else { None };
     let visible = visible_records(job, order);
-    // Frames without vertex colors (most) run a loop that has no test for
-    // them.
-    if job.any_colored {
-        shade_visible::<AVX2, true>(job, &visible, first, grouped, local);
-    } else {
-        shade_visible::<AVX2, false>(job, &visible, first, grouped, local);
+    // Frames without vertex colors (most), and those without extra
+    // outputs, run loops that have no test for them.
+    let aux = &mut shade.aux;
+    match (job.any_colored, matches!(out, Out::Planes { aux: Some(_), .. })) {
+        (false, false) => shade_visible::<AVX2, false, false>(job, &visible, first, grouped, local, aux),
+        (true, false) => shade_visible::<AVX2, true, false>(job, &visible, first, grouped, local, aux),
+        (false, true) => {
+            aux.start(t, !visible.is_empty());
+            shade_visible::<AVX2, false, true>(job, &visible, first, grouped, local, aux)
+        }
+        (true, true) => {
+            aux.start(t, !visible.is_empty());
+            shade_visible::<AVX2, true, true>(job, &visible, first, grouped, local, aux)
+        }
     }
     match out {
         Out::Planes { color, depth, aux } => {
@@ -984,18 +1037,19 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
                 stream_copy(&mut color[to..to + samples], &local[from..from + samples]);
                 stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
             }
-            stream_fence();
             if let Some(band) = aux {
-                aux_tile::<AVX2>(job, &visible, first, grouped, &mut shade.aux);
+                // Streamed out too: the four planes are half again the
+                // bytes of the color and depth.
                 let a = &shade.aux;
                 for row in 0..(t.y1 - t.y0) as usize {
                     let (from, to) = (row * TILE, row * width + t.x0 as usize);
-                    band.depth[to..to + samples].copy_from_slice(&a.depth[from..from + samples]);
-                    band.normal[to..to + samples].copy_from_slice(&a.normal[from..from + samples]);
-                    band.object[to..to + samples].copy_from_slice(&a.object[from..from + samples]);
-                    band.triangle[to..to + samples].copy_from_slice(&a.triangle[from..from + samples]);
+                    stream_copy(&mut band.depth[to..to + samples], &a.depth[from..from + samples]);
+                    stream_copy(&mut band.normal[to..to + samples], &a.normal[from..from + samples]);
+                    stream_copy(&mut band.object[to..to + samples], &a.object[from..from + samples]);
+                    stream_copy(&mut band.triangle[to..to + samples], &a.triangle[from..from + samples]);
                 }
             }
+            stream_fence();
         }
         Out::Bytes { rgb, encoder } => {
             // A color equal to the last one encoded takes its bytes (equal
