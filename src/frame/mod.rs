@@ -120,7 +120,7 @@ impl Frame {
     /// needs 0.75 GiB then, not 4.75).
     pub fn render_bytes(&self, rasterizer: Rasterizer) -> u64 {
         let image = u64::from(self.image.width) * u64::from(self.image.height) * 3;
-        let writes_image = rasterizer == Rasterizer::Tiled && self.image.samples == 1;
+        let writes_image = self.drawn_by(rasterizer) == Rasterizer::Tiled && self.image.samples == 1;
         image + if writes_image { 0 } else { self.framebuffer_bytes() }
     }
 
@@ -190,12 +190,25 @@ impl Frame {
         Ok(target.framebuffer)
     }
 
+    /// Whether some object's material has a texture that it reads (the
+    /// object has texture coordinates).
+    pub fn textured(&self) -> bool {
+        self.objects.iter().any(|g| !g.uvs.is_empty())
+    }
+
+    /// The rasterizer that draws the frame when `rasterizer` is asked for:
+    /// textures are read by the reference rasterizer only, so a textured
+    /// frame is drawn by it whichever is asked for.
+    pub fn drawn_by(&self, rasterizer: Rasterizer) -> Rasterizer {
+        if self.textured() { Rasterizer::Reference } else { rasterizer }
+    }
+
     /// Draws the frame into `target` (of the frame's sample grid), whatever
     /// it held: a renderer that draws many frames keeps one target.
     pub fn draw_into(&self, rasterizer: Rasterizer, target: &mut Target) {
         let fb = &mut target.framebuffer;
         assert_eq!((fb.width, fb.height), self.sample_grid(), "framebuffer of another size");
-        match rasterizer {
+        match self.drawn_by(rasterizer) {
             Rasterizer::Reference => {
                 fb.clear(self.image.background);
                 self.draw_reference(fb);
@@ -241,12 +254,18 @@ impl Frame {
                     g,
                     &clip,
                     fb,
-                    Flat { geometry: g, env: &self.env, color: Default::default() },
+                    Flat { geometry: g, env: &self.env, color: Default::default(), textured: None },
                     aux,
                 ),
                 Shading::Gouraud => {
                     let colors = vertex::gouraud_colors(g, &self.env);
-                    let shader = Gouraud { geometry: g, colors: &colors, corners: Default::default(), side: 0 };
+                    let shader = Gouraud {
+                        geometry: g,
+                        colors: &colors,
+                        corners: Default::default(),
+                        side: 0,
+                        triangle: ([0; 3], 0),
+                    };
                     reference::draw_object(g, &clip, fb, shader, aux);
                 }
                 Shading::Phong => {
@@ -275,7 +294,7 @@ impl Frame {
     /// the frame is drawn into a framebuffer and resolved.
     pub fn render_timed(&self, rasterizer: Rasterizer) -> Result<(Image, Option<Stages>), Error> {
         let ImageSettings { width, height, samples, gamma, .. } = self.image;
-        if rasterizer == Rasterizer::Tiled && samples == 1 {
+        if self.drawn_by(rasterizer) == Rasterizer::Tiled && samples == 1 {
             let n = width as usize * height as usize * 3;
             let mut rgb = Vec::new();
             rgb.try_reserve_exact(n).map_err(|_| Error::Memory(format!("cannot allocate a {width}×{height} image")))?;

@@ -70,6 +70,11 @@ fn scoped<T>(gpu: &Gpu, what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
 
 impl<'g> GpuFrame<'g> {
     pub(super) fn new(gpu: &'g Gpu, frame: &Frame) -> Result<GpuFrame<'g>, Error> {
+        if frame.textured() {
+            return Err(Error::Gpu(
+                "the GPU backend does not read textures: use --backend cpu for a scene with textured materials".into(),
+            ));
+        }
         let grid = frame.sample_grid();
         let max = gpu.limits.max_texture_dimension_2d;
         if grid.0 > max || grid.1 > max {

@@ -19,7 +19,7 @@ pub use color::Color;
 pub use equation::{Environment, Explain, Viewer, shade, shade_explained};
 pub use light::{Light, LightKind, LightingModel, SpecularModel};
 pub use material::{Fresnel, Material, MaterialPatch, Paint, TextureMaps};
-pub use terms::{FresnelTable, LightTerms, Spectra, Specular, TABLE, Terms, VertexTerms};
+pub use terms::{FresnelTable, LightTerms, Spectra, Specular, TABLE, Terms, Texels, VertexTerms};
 #[doc(hidden)]
 pub use wide::{
     ColorS, ColorX8, ColoredLanes, MaterialLanes, MaterialS, MaterialX8, OneMaterial, shade_both_sides, shade_lanes,

@@ -316,6 +316,49 @@ impl Terms {
         }
         t
     }
+
+    /// These terms with texels multiplying their material's colors, each
+    /// term by its own ([`crate::lighting::TextureMaps`], GL's
+    /// `GL_MODULATE`): the equation is linear in each material color, so
+    /// multiplying the color multiplies its products. A tabulated w(i, λ)
+    /// has no color to multiply, and keeps its own.
+    pub fn modulated(&self, t: &Texels) -> Terms {
+        let mut out = self.clone();
+        out.emission = self.emission * t.emission;
+        out.global = self.global * t.ambient;
+        for light in &mut out.lights {
+            light.ambient = light.ambient * t.ambient;
+            light.diffuse = light.diffuse * t.diffuse;
+            light.specular = match &light.specular {
+                Specular::Constant(c) => Specular::Constant(*c * t.specular),
+                Specular::Schlick { normal, rest } => {
+                    Specular::Schlick { normal: *normal * t.specular, rest: *rest * t.specular }
+                }
+                table @ Specular::Table(_) => table.clone(),
+            };
+        }
+        out
+    }
+}
+
+/// The filtered texels of a material's textures at one fragment, linear
+/// RGB, white for a term without a texture.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Texels {
+    /// Multiplies the emission.
+    pub emission: Color,
+    /// Multiplies the ambient reflectance.
+    pub ambient: Color,
+    /// Multiplies the diffuse reflectance.
+    pub diffuse: Color,
+    /// Multiplies the specular reflectance.
+    pub specular: Color,
+}
+
+impl Default for Texels {
+    fn default() -> Self {
+        Texels { emission: Color::WHITE, ambient: Color::WHITE, diffuse: Color::WHITE, specular: Color::WHITE }
+    }
 }
 
 /// The exact Fresnel reflectance of `fresnel` by (cos i, nm), if it has

@@ -179,6 +179,7 @@ pub fn scene(solid: Solid, view: View) -> (Scene, Meshes) {
             cull: Cull::Back,
             normals: NormalsMode::Auto,
             normal_weighting: NormalWeighting::Area,
+            filter: Default::default(),
             material,
             vertex_colors: true,
             line: 1,

@@ -3,8 +3,9 @@
 //! would upload once; the frame ([`crate::Frame`]) reads it.
 
 use crate::lighting::{Color, Environment, Material, MaterialPatch, Spectra, Terms, VertexTerms};
-use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, computed_normals};
+use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, NO_UV, computed_normals};
 use crate::scene::{Cull, Interpolation, NormalsMode, Object, Shading};
+use crate::texture::Filter;
 use glam::{DMat3, DVec3, Vec3, Vec3A};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -43,6 +44,11 @@ pub struct ObjectGeometry {
     /// for each visible triangle's corners is then three 32-byte records,
     /// one cache line each to ask for ahead, not six 12-byte ones.
     pub surface: Vec<SurfaceVertex>,
+    /// Per vertex, its texture coordinates, where the mesh has some and
+    /// a material of the object has a texture (else empty).
+    pub uvs: Vec<[f32; 2]>,
+    /// How the object's textures are filtered.
+    pub filter: Filter,
 }
 
 /// A vertex's position and unit normal, in one 32-byte record.
@@ -120,14 +126,17 @@ impl ObjectGeometry {
             m => m,
         };
 
-        // A vertex is a unique (position, normal source, material): shared
-        // by the triangles that agree on all three, so each is transformed
-        // and lit once. With one material and no normals in the file, that
-        // is a position: the vertex table is the file's (and no keys are
-        // built for it, nor the triangles copied on one thread).
-        let per_position = file.is_none() && materials.len() == 1;
-        let mut keys: Vec<(u32, NormalSource, u32)> = Vec::new();
-        let mut index: HashMap<(u32, NormalSource, u32), u32> = HashMap::new();
+        // Texture coordinates count where some material has a texture.
+        let uvs = mesh.uvs.as_ref().filter(|_| materials.iter().any(|m| !m.maps.is_empty()));
+        // A vertex is a unique (position, normal source, material, texture
+        // coordinates): shared by the triangles that agree on all four, so
+        // each is transformed and lit once. With one material and no
+        // normals or texture coordinates in the file, that is a position:
+        // the vertex table is the file's (and no keys are built for it,
+        // nor the triangles copied on one thread).
+        let per_position = file.is_none() && uvs.is_none() && materials.len() == 1;
+        let mut keys: Vec<(u32, NormalSource, u32, u32)> = Vec::new();
+        let mut index: HashMap<(u32, NormalSource, u32, u32), u32> = HashMap::new();
         let triangles: Vec<[u32; 3]> = if per_position {
             mesh.triangles.par_iter().copied().collect()
         } else {
@@ -140,8 +149,9 @@ impl ObjectGeometry {
                             Some(n) if n != NO_NORMAL => NormalSource::File(n),
                             _ => NormalSource::Computed(p),
                         };
-                        *index.entry((p, n, m)).or_insert_with(|| {
-                            keys.push((p, n, m));
+                        let uv = uvs.map_or(NO_UV, |u| u.corners[t][k]);
+                        *index.entry((p, n, m, uv)).or_insert_with(|| {
+                            keys.push((p, n, m, uv));
                             (keys.len() - 1) as u32
                         })
                     })
@@ -149,7 +159,8 @@ impl ObjectGeometry {
                 .collect()
         };
         let vertices = if per_position { mesh.positions.len() } else { keys.len() };
-        let key = |v: usize| if per_position { (v as u32, NormalSource::Computed(v as u32), 0) } else { keys[v] };
+        let key =
+            |v: usize| if per_position { (v as u32, NormalSource::Computed(v as u32), 0, NO_UV) } else { keys[v] };
 
         let m = object.world_from_object;
         let normal_matrix = DMat3::from_mat4(m).inverse().transpose();
@@ -185,6 +196,12 @@ impl ObjectGeometry {
             colors,
             surface,
             vertex_materials: (0..vertices).into_par_iter().map(|v| key(v).2).collect(),
+            // A corner without coordinates reads the texture at (0, 0).
+            uvs: match uvs {
+                Some(u) => (0..vertices).map(|v| u.uvs.get(key(v).3 as usize).copied().unwrap_or([0.0; 2])).collect(),
+                None => Vec::new(),
+            },
+            filter: object.filter,
             triangles,
             triangle_materials: (0..mesh.triangles.len()).into_par_iter().map(material_of).collect(),
             materials,

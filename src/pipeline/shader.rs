@@ -1,17 +1,76 @@
 //! The three shading models, as fragment shaders over the original
 //! triangle's barycentric coordinates. They differ only in where they call
 //! [`shade`]: per triangle, per vertex, or per pixel.
+//!
+//! Textures ([`crate::lighting::TextureMaps`]) are read per fragment in all
+//! three, at the texture coordinates interpolated as everything else is
+//! (perspective-correct unless the object says `interpolation = "screen"`),
+//! with the level of detail from the fragment's 2×2 quad
+//! ([`crate::texture::level_of_detail`]). Flat and Phong light the fragment
+//! with its material's colors times the texels, term by term; Gouraud,
+//! whose vertices were lit before any texel was known, multiplies the
+//! interpolated color by the diffuse texture's texel (the fixed-function
+//! pipeline's `GL_MODULATE` of the lit color).
 
 use super::geometry::ObjectGeometry;
-use crate::lighting::{Color, Environment, shade};
+use crate::lighting::{Color, Environment, Texels, shade};
 use crate::scene::Shading;
+use crate::texture::{TextureMap, level_of_detail};
 use glam::{DMat4, DVec3, DVec4, Vec3};
 
+/// The barycentric coordinates, in the same triangle, of the fragment's
+/// 2×2 quad: of its row's even and odd columns (`x`), and of its column's
+/// even and odd rows (`y`), whether or not the triangle covers them (a
+/// GPU's helper invocations). Differences across them are GL's fine
+/// derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Quad {
+    pub x: [Vec3; 2],
+    pub y: [Vec3; 2],
+}
+
 /// What the rasterizer calls: `begin` once per (clipped) triangle, then
-/// `fragment` for each covered pixel that passes the depth test.
+/// `fragment` for each covered pixel that passes the depth test, with its
+/// barycentric coordinates and, where a texture needs them, its quad's.
 pub trait FragmentShader {
     fn begin(&mut self, triangle: usize, front: bool);
-    fn fragment(&self, bary: Vec3) -> Color;
+    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Color;
+}
+
+/// The texels of material `material`'s textures at a fragment of a
+/// triangle with corners `corners`, if the material has a texture and the
+/// object texture coordinates.
+pub fn texels(
+    g: &ObjectGeometry,
+    material: usize,
+    corners: [u32; 3],
+    bary: Vec3,
+    quad: &dyn Fn() -> Quad,
+) -> Option<Texels> {
+    let maps = &g.materials[material].maps;
+    if g.uvs.is_empty() || maps.is_empty() {
+        return None;
+    }
+    let c = corners.map(|i| g.uvs[i as usize]);
+    let uv = |b: Vec3| [c[0][0] * b.x + c[1][0] * b.y + c[2][0] * b.z, c[0][1] * b.x + c[1][1] * b.y + c[2][1] * b.z];
+    let at = uv(bary);
+    let q = quad();
+    let ([x0, x1], [y0, y1]) = (q.x.map(uv), q.y.map(uv));
+    let (d_dx, d_dy) = ([x1[0] - x0[0], x1[1] - x0[1]], [y1[0] - y0[0], y1[1] - y0[1]]);
+    let read = |map: &Option<TextureMap>| match map {
+        None => Color::WHITE,
+        Some(m) => {
+            let lod = level_of_detail(m.texture.size(), d_dx, d_dy);
+            let [r, g_, b, _] = m.texture.sample(g.filter, m.wrap, at, lod);
+            Color::new(r, g_, b)
+        }
+    };
+    Some(Texels {
+        emission: read(&maps.emission),
+        ambient: read(&maps.ambient),
+        diffuse: read(&maps.diffuse),
+        specular: read(&maps.specular),
+    })
 }
 
 /// The two-sided rule: a back-facing fragment is lit with the negated
@@ -27,6 +86,9 @@ pub struct Flat<'a> {
     pub geometry: &'a ObjectGeometry,
     pub env: &'a Environment,
     pub color: Color,
+    /// The triangle, for a textured material's fragments: its corners,
+    /// material, centroid and facing normal.
+    pub textured: Option<([u32; 3], usize, Vec3, Vec3)>,
 }
 
 impl FragmentShader for Flat<'_> {
@@ -35,7 +97,14 @@ impl FragmentShader for Flat<'_> {
         let [a, b, c] = g.triangles[triangle].map(|i| g.positions[i as usize]);
         let centroid = (a + b + c) / 3.0;
         let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, self.env);
-        let terms = &g.terms[g.triangle_materials[triangle] as usize];
+        let material = g.triangle_materials[triangle] as usize;
+        let terms = &g.terms[material];
+        self.textured = (!g.uvs.is_empty() && !g.materials[material].maps.is_empty()).then_some((
+            g.triangles[triangle],
+            material,
+            centroid,
+            normal,
+        ));
         self.color = if g.colors.is_empty() {
             shade(centroid, normal, terms, self.env)
         } else {
@@ -46,8 +115,17 @@ impl FragmentShader for Flat<'_> {
         };
     }
 
-    fn fragment(&self, _bary: Vec3) -> Color {
-        self.color
+    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Color {
+        let Some((corners, material, centroid, normal)) = self.textured else { return self.color };
+        let g = self.geometry;
+        let t = texels(g, material, corners, bary, quad).expect("a textured material");
+        let terms = &g.terms[material];
+        if g.colors.is_empty() {
+            shade(centroid, normal, &terms.modulated(&t), self.env)
+        } else {
+            let corners = corners.map(|i| i as usize);
+            shade(centroid, normal, &terms.with_vertex(&g.vertex_terms.mean(corners)).modulated(&t), self.env)
+        }
     }
 }
 
@@ -59,17 +137,24 @@ pub struct Gouraud<'a> {
     pub colors: &'a [[Color; 2]],
     pub corners: [[Color; 2]; 3],
     pub side: usize,
+    /// The triangle's corners and material, for its texture.
+    pub triangle: ([u32; 3], usize),
 }
 
 impl FragmentShader for Gouraud<'_> {
     fn begin(&mut self, triangle: usize, front: bool) {
         self.corners = self.geometry.triangles[triangle].map(|i| self.colors[i as usize]);
         self.side = usize::from(!front);
+        self.triangle = (self.geometry.triangles[triangle], self.geometry.triangle_materials[triangle] as usize);
     }
 
-    fn fragment(&self, b: Vec3) -> Color {
+    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Color {
         let s = self.side;
-        self.corners[0][s] * b.x + self.corners[1][s] * b.y + self.corners[2][s] * b.z
+        let c = self.corners[0][s] * b.x + self.corners[1][s] * b.y + self.corners[2][s] * b.z;
+        match texels(self.geometry, self.triangle.1, self.triangle.0, b, quad) {
+            Some(t) => c * t.diffuse,
+            None => c,
+        }
     }
 }
 
@@ -90,19 +175,22 @@ impl FragmentShader for Phong<'_> {
         self.front = front;
     }
 
-    fn fragment(&self, b: Vec3) -> Color {
+    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Color {
         let g = self.geometry;
         let [i, j, k] = self.corners.map(|c| c as usize);
         let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
         let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
         let terms = &g.terms[self.material];
         let n = facing_normal(n, self.front, self.env);
-        if g.colors.is_empty() {
-            shade(p, n, terms, self.env)
-        } else {
-            // The color (its products) interpolated with the normal.
-            let vertex = g.vertex_terms.blend([i, j, k], b.to_array());
-            shade(p, n, &terms.with_vertex(&vertex), self.env)
+        let texels = texels(g, self.material, self.corners, b, quad);
+        match (g.colors.is_empty(), texels) {
+            (true, None) => shade(p, n, terms, self.env),
+            (true, Some(t)) => shade(p, n, &terms.modulated(&t), self.env),
+            (false, t) => {
+                // The color (its products) interpolated with the normal.
+                let vertex = terms.with_vertex(&g.vertex_terms.blend([i, j, k], b.to_array()));
+                shade(p, n, &t.map_or(vertex.clone(), |t| vertex.modulated(&t)), self.env)
+            }
         }
     }
 }

@@ -453,6 +453,8 @@ mod tests {
             cull: crate::scene::Cull::None,
             bounds: (glam::DVec3::ZERO, glam::DVec3::ZERO),
             surface: Vec::new(),
+            uvs: Vec::new(),
+            filter: Default::default(),
             terms: Vec::new(),
             vertex_terms: Default::default(),
             colors: if colored {

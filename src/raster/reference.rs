@@ -15,7 +15,7 @@ use crate::lighting::Environment;
 use crate::pipeline::clip;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::setup::{self, SetupTriangle};
-use crate::pipeline::shader::{AuxTriangle, FragmentShader, Rays};
+use crate::pipeline::shader::{AuxTriangle, FragmentShader, Quad, Rays};
 use crate::scene::Interpolation;
 use glam::{Vec3, Vec4};
 
@@ -52,21 +52,23 @@ pub fn draw_object(
             if !g.cull.culls(s.front) {
                 shader.begin(t, s.front);
                 let aux = with_aux.then(|| AuxTriangle::new(g, *tri, aux.object, t, s.front, aux.env));
-                draw(&s, fb, aux.as_ref().map(|a| (a, rays)), |bary| shader.fragment(bary));
+                draw(&s, fb, aux.as_ref().map(|a| (a, rays)), |bary, quad| shader.fragment(bary, quad));
             }
         });
     }
 }
 
 /// Rasterizes `tri` into `fb`: every covered sample that passes the depth
-/// test (less than what is stored) gets `shade(bary)`, with `bary` the
-/// fragment's barycentric coordinates in the original triangle, and where
-/// `fb` has [`Aux`](crate::framebuffer::Aux) planes, `aux`'s values there.
+/// test (less than what is stored) gets `shade(bary, quad)`, with `bary`
+/// the fragment's barycentric coordinates in the original triangle and
+/// `quad` its 2×2 quad's ([`Quad`], from the edge functions one column and
+/// one row over), and where `fb` has [`Aux`](crate::framebuffer::Aux)
+/// planes, `aux`'s values there.
 pub fn draw(
     tri: &SetupTriangle,
     fb: &mut Framebuffer,
     aux: Option<(&AuxTriangle, &Rays)>,
-    mut shade: impl FnMut(Vec3) -> Color,
+    mut shade: impl FnMut(Vec3, &dyn Fn() -> Quad) -> Color,
 ) {
     // The edge functions at column 0 of the current scanline.
     let mut row = tri.edges.map(|edge| edge.at(0, tri.y0));
@@ -86,7 +88,18 @@ pub fn draw(
             if z < fb.depth[i] {
                 fb.depth[i] = z;
                 let bary = tri.barycentrics(e);
-                fb.color[i] = shade(bary);
+                let quad = || {
+                    // This sample and its neighbour in the quad: the one
+                    // after it where it is even, before it where odd.
+                    let pair = |odd: bool| if odd { [-1, 0] } else { [0, 1] };
+                    let shifted = |steps: [i64; 3], by: i64| [0, 1, 2].map(|k| e[k] + steps[k] * by);
+                    let (sx, sy) = (tri.edges.map(|g| g.step_x), tri.edges.map(|g| g.step_y));
+                    Quad {
+                        x: pair(x % 2 != 0).map(|by| tri.barycentrics(shifted(sx, by))),
+                        y: pair(y % 2 != 0).map(|by| tri.barycentrics(shifted(sy, by))),
+                    }
+                };
+                fb.color[i] = shade(bary, &quad);
                 if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
                     planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
                     planes.normal[i] = a.normal_at(bary).to_array();

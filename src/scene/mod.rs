@@ -15,6 +15,7 @@ pub use validate::parse_scene;
 
 use crate::lighting::{Color, Light, LightingModel, MaterialPatch, Paint, Spectra};
 use crate::mesh::{MeshError, Meshes, NormalWeighting, Surface};
+pub use crate::texture::Filter;
 use glam::{DMat4, DVec3};
 use std::path::{Path, PathBuf};
 
@@ -305,6 +306,8 @@ pub struct Object {
     /// How computed normals average the faces: the object's own, else
     /// `[render]`'s.
     pub normal_weighting: NormalWeighting,
+    /// How textures are filtered: the object's own, else `[render]`'s.
+    pub filter: Filter,
     /// `[object.material]`, laid over the mesh's own materials.
     pub material: MaterialPatch,
     /// `color = "vertex"` in `[object.material]`: the mesh's vertex colors
@@ -339,6 +342,7 @@ impl Scene {
                 cull: Cull::None,
                 normals: NormalsMode::Auto,
                 normal_weighting: NormalWeighting::Area,
+                filter: Filter::default(),
                 material: MaterialPatch::default(),
                 vertex_colors: false,
                 line: 1,

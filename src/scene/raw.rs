@@ -59,6 +59,7 @@ pub(super) struct RawRender {
     pub cull: Field<String>,
     pub normals: Field<String>,
     pub normal_weighting: Field<String>,
+    pub filter: Field<String>,
     pub color: Field<String>,
     pub wavelengths: Field<Vec<f64>>,
 }
@@ -103,6 +104,7 @@ pub(super) struct RawObject {
     pub cull: Field<String>,
     pub normals: Field<String>,
     pub normal_weighting: Field<String>,
+    pub filter: Field<String>,
     pub material: Field<RawMaterial>,
 }
 

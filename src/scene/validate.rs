@@ -69,12 +69,15 @@ struct ObjectDefaults {
     cull: Cull,
     normals: NormalsMode,
     normal_weighting: NormalWeighting,
+    filter: Filter,
 }
 
 const SHADINGS: &[(&str, Shading)] =
     &[("flat", Shading::Flat), ("gouraud", Shading::Gouraud), ("phong", Shading::Phong)];
 const INTERPOLATIONS: &[(&str, Interpolation)] =
     &[("perspective", Interpolation::Perspective), ("screen", Interpolation::Screen)];
+const FILTERS: &[(&str, Filter)] =
+    &[("nearest", Filter::Nearest), ("bilinear", Filter::Bilinear), ("trilinear", Filter::Trilinear)];
 const CULLS: &[(&str, Cull)] = &[("none", Cull::None), ("back", Cull::Back), ("front", Cull::Front)];
 const NORMALS: &[(&str, NormalsMode)] = &[("auto", NormalsMode::Auto), ("computed", NormalsMode::Computed)];
 const WEIGHTINGS: &[(&str, NormalWeighting)] =
@@ -226,6 +229,7 @@ impl Ctx<'_> {
         Ok(ObjectDefaults {
             shading: self.choice(&r.shading, "[render] shading", SHADINGS)?.unwrap_or_default(),
             interpolation: self.choice(&r.interpolation, "[render] interpolation", INTERPOLATIONS)?.unwrap_or_default(),
+            filter: self.choice(&r.filter, "[render] filter", FILTERS)?.unwrap_or_default(),
             cull: self.choice(&r.cull, "[render] cull", CULLS)?.unwrap_or_default(),
             normals: self.choice(&r.normals, "[render] normals", NORMALS)?.unwrap_or_default(),
             normal_weighting: self
@@ -460,6 +464,7 @@ impl Ctx<'_> {
             normal_weighting: self
                 .choice(&r.normal_weighting, &key("normal_weighting"), WEIGHTINGS)?
                 .unwrap_or(defaults.normal_weighting),
+            filter: self.choice(&r.filter, &key("filter"), FILTERS)?.unwrap_or(defaults.filter),
             material: self.material(material, &key("material"), dir)?,
             vertex_colors,
             line: self.line(&spanned.span()),

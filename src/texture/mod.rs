@@ -14,8 +14,10 @@
 //! refused before anything is allocated for it.
 
 mod decode;
+mod sample;
 
 pub use decode::TextureError;
+pub use sample::level_of_detail;
 
 use std::sync::Arc;
 

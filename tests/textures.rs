@@ -1,0 +1,203 @@
+//! Texture mapping against GL's formulas, computed here: a texture at one
+//! texel per pixel comes back exactly, magnification is the bilinear
+//! formula per pixel, a plane receding to the horizon reads the mip levels
+//! GL's level of detail gives, and an sRGB texture is decoded once.
+
+use glam::DVec3;
+use lumina::lighting::{MaterialPatch, Paint, TextureMaps};
+use lumina::mesh::{FileUvs, Mesh, Meshes};
+use lumina::texture::{Level, Texture, TextureMap, Wrap};
+use lumina::{Frame, Rasterizer};
+use std::path::Path;
+use std::sync::Arc;
+
+/// A material that shows its emission texture's texels and nothing else.
+fn glowing(texture: Texture, wrap: Wrap) -> MaterialPatch {
+    let map = TextureMap { texture: Arc::new(texture), wrap: [wrap; 2] };
+    MaterialPatch {
+        emission: Some(Paint::WHITE),
+        ambient: Some(Paint::BLACK),
+        diffuse: Some(Paint::BLACK),
+        specular: Some(Paint::BLACK),
+        maps: TextureMaps { emission: Some(map), ..TextureMaps::default() },
+        ..MaterialPatch::default()
+    }
+}
+
+/// A quad of corners `p` (counter-clockwise from the one at uv (0, 0)),
+/// with texture coordinates (0, 0), (0, 1), (1, 1), (1, 0).
+fn quad(p: [DVec3; 4], material: MaterialPatch) -> Mesh {
+    Mesh {
+        positions: p.to_vec(),
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        triangle_materials: vec![0, 0],
+        materials: vec![material],
+        uvs: Some(FileUvs {
+            uvs: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]],
+            corners: vec![[0, 1, 2], [0, 2, 3]],
+        }),
+        ..Mesh::default()
+    }
+}
+
+fn frame(scene: &str, mesh: Mesh) -> Frame {
+    let scene = lumina::scene::parse_scene(Path::new("scene.toml"), scene).unwrap();
+    let meshes = Meshes::from([(scene.objects[0].mesh.clone(), mesh)]);
+    Frame::new(&scene, &meshes).unwrap()
+}
+
+/// The quad [-1, 1]² at z = 0 seen from (0, 0, 1) with a 90° field of
+/// view: it fills a square image exactly, uv (0, 0) at the top left.
+fn facing(size: u32, filter: &str) -> String {
+    format!(
+        "[image]\nwidth = {size}\nheight = {size}\n[camera]\nposition = [0, 0, 1]\ntarget = [0, 0, 0]\nfov_y = 90\n\
+         near = 0.1\nfar = 10\n[render]\nfilter = \"{filter}\"\n[[object]]\nmesh = \"quad.obj\"\n"
+    )
+}
+
+fn facing_quad(material: MaterialPatch) -> Mesh {
+    let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+    quad([p(-1.0, 1.0), p(-1.0, -1.0), p(1.0, -1.0), p(1.0, 1.0)], material)
+}
+
+fn random_rgba(n: usize, seed: u64) -> Vec<u8> {
+    let mut s = seed;
+    (0..n)
+        .map(|i| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            if i % 4 == 3 { 255 } else { (s >> 24) as u8 }
+        })
+        .collect()
+}
+
+#[test]
+fn one_texel_per_pixel_reproduces_the_texture() {
+    let rgba = random_rgba(16 * 16 * 4, 0x2545_f491_4f6c_dd1d);
+    let rgb: Vec<u8> = rgba.chunks(4).flat_map(|t| [t[0], t[1], t[2]]).collect();
+    for filter in ["nearest", "bilinear", "trilinear"] {
+        let texture = Texture::from_rgba8(16, 16, &rgba, false).unwrap();
+        let f = frame(&facing(16, filter), facing_quad(glowing(texture, Wrap::Repeat)));
+        assert!(f.textured());
+        for rasterizer in [Rasterizer::Reference, Rasterizer::Tiled] {
+            let image = f.render_with(rasterizer).unwrap();
+            assert_eq!(image.rgb, rgb, "{filter}, {rasterizer:?}");
+        }
+    }
+}
+
+/// GL's bilinear filter of a clamped texture at (u, v), written out here.
+fn bilinear(t: &Level, u: f64, v: f64) -> [f64; 3] {
+    let (x, y) = (u * t.width as f64 - 0.5, v * t.height as f64 - 0.5);
+    let (i, j) = (x.floor(), y.floor());
+    let (a, b) = (x - i, y - j);
+    let at = |i: f64, j: f64| {
+        let (i, j) = (i.clamp(0.0, t.width as f64 - 1.0) as u32, j.clamp(0.0, t.height as f64 - 1.0) as u32);
+        t.texels[(j * t.width + i) as usize].map(f64::from)
+    };
+    let (t00, t10, t01, t11) = (at(i, j), at(i + 1.0, j), at(i, j + 1.0), at(i + 1.0, j + 1.0));
+    std::array::from_fn(|c| {
+        (1.0 - a) * (1.0 - b) * t00[c] + a * (1.0 - b) * t10[c] + (1.0 - a) * b * t01[c] + a * b * t11[c]
+    })
+}
+
+#[test]
+fn magnification_is_the_bilinear_formula_at_every_pixel() {
+    let rgba = random_rgba(4 * 4 * 4, 0x9e37_79b9_7f4a_7c15);
+    let texture = Texture::from_rgba8(4, 4, &rgba, false).unwrap();
+    let level = texture.levels[0].clone();
+    let f = frame(&facing(32, "bilinear"), facing_quad(glowing(texture, Wrap::Clamp)));
+    let fb = f.draw_with(Rasterizer::Reference).unwrap();
+    let mut worst = 0.0f64;
+    for y in 0..32 {
+        for x in 0..32 {
+            let want = bilinear(&level, (x as f64 + 0.5) / 32.0, (y as f64 + 0.5) / 32.0);
+            let got = fb.color[(y * 32 + x) as usize].to_array();
+            for c in 0..3 {
+                worst = worst.max((f64::from(got[c]) - want[c]).abs());
+            }
+        }
+    }
+    assert!(worst < 1e-5, "largest difference from the bilinear formula: {worst}");
+}
+
+#[test]
+fn a_receding_plane_reads_the_levels_gls_formula_gives() {
+    // Level k is a solid color of red k/10: trilinear filtering then reads
+    // red = λ/10 exactly (λ clamped to the levels there are); green 1
+    // marks the floor.
+    let side = 256u32;
+    let mut texture = Texture::from_level(Level { width: side, height: side, texels: vec![[0.0; 4]; 65536] });
+    for (k, level) in texture.levels.iter_mut().enumerate() {
+        level.texels.fill([k as f32 / 10.0, 1.0, 0.0, 1.0]);
+    }
+    let q = (texture.levels.len() - 1) as f64;
+    // A floor y = -1 from x = -4..4, z = 4..-60, seen from (0, 0, 4)
+    // looking along -z, 2 texture repeats across and 16 along.
+    let p = |x: f64, z: f64| DVec3::new(x, -1.0, z);
+    let (w, h) = (64u32, 48u32);
+    let mut mesh = quad([p(-4.0, -60.0), p(-4.0, 4.0), p(4.0, 4.0), p(4.0, -60.0)], glowing(texture, Wrap::Repeat));
+    mesh.uvs.as_mut().unwrap().uvs = vec![[0.0, 0.0], [0.0, 16.0], [2.0, 16.0], [2.0, 0.0]];
+    let scene = format!(
+        "[image]\nwidth = {w}\nheight = {h}\n[camera]\nposition = [0, 0, 4]\ntarget = [0, 0, -1]\nfov_y = 60\n\
+         near = 0.1\nfar = 100\n[[object]]\nmesh = \"quad.obj\"\n"
+    );
+    let fb = frame(&scene, mesh).draw_with(Rasterizer::Reference).unwrap();
+    // The floor's texture coordinates where the ray through sample (x, y)
+    // meets it, u = (X + 4) · 2/8 and v = (Z + 60) · 16/64, from the
+    // camera's own geometry, not lumina's.
+    let fov = 60f64.to_radians();
+    let half_h = (fov / 2.0).tan();
+    let half_w = half_h * w as f64 / h as f64;
+    let uv = |x: f64, y: f64| -> Option<[f64; 2]> {
+        let dir =
+            DVec3::new((2.0 * (x + 0.5) / w as f64 - 1.0) * half_w, (1.0 - 2.0 * (y + 0.5) / h as f64) * half_h, -1.0);
+        if dir.y >= 0.0 {
+            return None;
+        }
+        let t = -1.0 / dir.y;
+        let hit = DVec3::new(0.0, 0.0, 4.0) + dir * t;
+        Some([(hit.x + 4.0) * 2.0 / 8.0, (hit.z + 60.0) * 16.0 / 64.0])
+    };
+    let (mut checked, mut lo, mut hi) = (0, f64::INFINITY, 0.0f64);
+    for y in 0..h {
+        for x in 0..w {
+            let c = fb.color[(y * w + x) as usize];
+            let (xf, yf) = (x as f64, y as f64);
+            let (x0, y0) = ((x & !1) as f64, (y & !1) as f64);
+            let (Some(_), Some(dx0), Some(dx1), Some(dy0), Some(dy1)) =
+                (uv(xf, yf), uv(x0, yf), uv(x0 + 1.0, yf), uv(xf, y0), uv(xf, y0 + 1.0))
+            else {
+                continue;
+            };
+            if c.g != 1.0 {
+                continue;
+            }
+            // ρ from the texel-space derivatives (GL 4.6, equation 8.7).
+            let s = side as f64;
+            let rx = ((dx1[0] - dx0[0]) * s).hypot((dx1[1] - dx0[1]) * s);
+            let ry = ((dy1[0] - dy0[0]) * s).hypot((dy1[1] - dy0[1]) * s);
+            let lambda = rx.max(ry).log2().clamp(0.0, q);
+            let got = f64::from(c.r) * 10.0;
+            assert!((got - lambda).abs() < 0.02, "pixel ({x}, {y}): level {got:.3}, GL's formula {lambda:.3}");
+            checked += 1;
+            (lo, hi) = (lo.min(lambda), hi.max(lambda));
+        }
+    }
+    assert!(checked > 500, "only {checked} floor pixels checked");
+    assert!(lo < 3.0 && hi > 5.5, "levels {lo:.2}..{hi:.2}: the floor should recede through most of them");
+}
+
+#[test]
+fn an_srgb_texture_is_decoded_once() {
+    // Encoded back with the sRGB curve, a texel decoded once comes out as
+    // its own byte; decoded twice or never, it would not.
+    let rgba: Vec<u8> = (0..8 * 8).flat_map(|i| [188u8, (i * 4) as u8, 30, 255]).collect();
+    let texture = Texture::from_rgba8(8, 8, &rgba, true).unwrap();
+    let scene = facing(8, "nearest").replace("height = 8\n", "height = 8\ngamma = \"srgb\"\n");
+    let f = frame(&scene, facing_quad(glowing(texture, Wrap::Repeat)));
+    let image = f.render_with(Rasterizer::Reference).unwrap();
+    let want: Vec<u8> = rgba.chunks(4).flat_map(|t| [t[0], t[1], t[2]]).collect();
+    assert_eq!(image.rgb, want);
+}
