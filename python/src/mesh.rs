@@ -130,7 +130,7 @@ impl PyMesh {
             normals,
             materials: vec![],
             colors,
-            uvs: None,
+            ..Mesh::default()
         };
         Ok(PyMesh { mesh: Arc::new(mesh), uvs, source: None })
     }

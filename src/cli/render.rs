@@ -223,7 +223,7 @@ pub(super) fn load_scene(input: &Path) -> Result<Scene, CliError> {
     if !is_toml {
         if mesh::MeshFormat::of(input).is_none() {
             return Err(CliError::msg(format!(
-                "{}: not a scene (.toml) or a mesh (.obj, .ply, .stl, .ply.gz, .stl.gz)",
+                "{}: not a scene (.toml) or a mesh (.obj, .ply, .stl, .ply.gz, .stl.gz, .gltf, .glb)",
                 input.display()
             )));
         }

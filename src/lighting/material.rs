@@ -90,6 +90,20 @@ pub struct Material {
     /// Textures that multiply the terms' colors where the surface has
     /// texture coordinates.
     pub maps: TextureMaps,
+    /// The surface's opacity, 0..=1 (glTF's base color alpha factor; 1
+    /// elsewhere): a fragment's alpha is this times the alpha of the
+    /// diffuse map's texel, where there is one. Compared with
+    /// `alpha_cutoff` only: lumina draws every surface opaque.
+    pub alpha: f32,
+    /// glTF's alpha mode MASK with its cutoff: a fragment whose alpha (see
+    /// `alpha`) is below the cutoff is discarded, as if not drawn; `None`
+    /// (OPAQUE, and BLEND, drawn opaque): every fragment is kept.
+    pub alpha_cutoff: Option<f32>,
+    /// glTF's `doubleSided`: back faces are lit with the negated normal even
+    /// where the light model is one-sided (`[lighting] two_sided = false`),
+    /// as GL_LIGHT_MODEL_TWO_SIDE for this material alone. `false`: the
+    /// light model decides. It never culls: only an object's `cull` does.
+    pub double_sided: bool,
 }
 
 /// The textures a material may have, one per term (MTL `map_Ke`,
@@ -126,6 +140,9 @@ impl Default for Material {
             shininess: 32.0,
             fresnel: Fresnel::Constant,
             maps: TextureMaps::default(),
+            alpha: 1.0,
+            alpha_cutoff: None,
+            double_sided: false,
         }
     }
 }
@@ -158,6 +175,12 @@ pub struct MaterialPatch {
     pub fresnel: Option<Fresnel>,
     /// Each texture that is set replaces that term's texture.
     pub maps: TextureMaps,
+    /// Replaces the opacity if set.
+    pub alpha: Option<f32>,
+    /// Sets alpha mode MASK with this cutoff if set.
+    pub alpha_cutoff: Option<f32>,
+    /// Replaces `double_sided` if set.
+    pub double_sided: Option<bool>,
 }
 
 impl MaterialPatch {
@@ -178,6 +201,9 @@ impl MaterialPatch {
                 diffuse: self.maps.diffuse.clone().or_else(|| base.maps.diffuse.clone()),
                 specular: self.maps.specular.clone().or_else(|| base.maps.specular.clone()),
             },
+            alpha: self.alpha.unwrap_or(base.alpha),
+            alpha_cutoff: self.alpha_cutoff.or(base.alpha_cutoff),
+            double_sided: self.double_sided.unwrap_or(base.double_sided),
         }
     }
 }

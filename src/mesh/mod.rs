@@ -9,6 +9,7 @@
 
 pub mod bpt;
 mod error;
+mod gltf;
 mod mtl;
 mod normals;
 mod obj;
@@ -62,6 +63,68 @@ pub struct Mesh {
     /// `u v`, glTF TEXCOORD_0), in [`crate::texture::Texture`]'s convention
     /// (v down the image: OBJ and PLY's v is flipped as it is read).
     pub uvs: Option<FileUvs>,
+    /// The cameras the file places (glTF), object space, in the file's
+    /// order of cameras: `lumina render --camera` picks one.
+    pub cameras: Vec<FileCamera>,
+    /// The lights the file places (glTF's KHR_lights_punctual), object
+    /// space: a scene without lights of its own is lit by them.
+    pub lights: Vec<FileLight>,
+}
+
+/// A camera a mesh file places: where it is and which way it looks, in the
+/// file's (object) space, and its projection.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileCamera {
+    /// The camera's name (glTF's camera name, else its node's), if it has one.
+    pub name: Option<String>,
+    /// Its index in the file's list of cameras (`/cameras/N`).
+    pub index: usize,
+    /// The eye.
+    pub eye: DVec3,
+    /// The view direction (the node's −z), not normalized.
+    pub forward: DVec3,
+    /// The up direction (the node's +y), not normalized.
+    pub up: DVec3,
+    /// The projection; the aspect ratio is always the image's.
+    pub projection: FileProjection,
+}
+
+/// A file camera's projection, distances in the file's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FileProjection {
+    /// gluPerspective: the vertical field of view in degrees, and the near
+    /// and (if the file gives one) far distances.
+    Perspective {
+        /// The vertical field of view, degrees.
+        fov_y: f64,
+        /// The near plane's distance, > 0.
+        near: f64,
+        /// The far plane's distance, if finite.
+        far: Option<f64>,
+    },
+    /// glOrtho: the view volume's height (twice glTF's `ymag`) and its
+    /// near and far distances.
+    Orthographic {
+        /// The height of the view volume.
+        height: f64,
+        /// The near plane's distance.
+        near: f64,
+        /// The far plane's distance.
+        far: f64,
+    },
+}
+
+/// A light a mesh file places, in the file's (object) space: the GL light
+/// it maps to, its position in f64 (point and spot) and its name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileLight {
+    /// The light's name, if it has one.
+    pub name: Option<String>,
+    /// The GL light. A point or spot light's position in it is
+    /// [`position`](Self::position) in f32; directions are object space.
+    pub light: crate::lighting::Light,
+    /// A point or spot light's position; `None` for a directional light.
+    pub position: Option<DVec3>,
 }
 
 /// Texture coordinates given by the file, indexed per triangle corner.
@@ -91,6 +154,9 @@ pub enum MeshFormat {
     Ply,
     /// STL (`.stl`, `.stl.gz`): ASCII or binary.
     Stl,
+    /// glTF 2.0 (`.gltf`, JSON with external or data-URI buffers; `.glb`,
+    /// binary), never compressed.
+    Gltf,
 }
 
 impl MeshFormat {
@@ -105,18 +171,23 @@ impl MeshFormat {
             "obj" if !gz => MeshFormat::Obj,
             "ply" => MeshFormat::Ply,
             "stl" => MeshFormat::Stl,
+            "gltf" | "glb" if !gz => MeshFormat::Gltf,
             _ => return None,
         };
         Some((format, gz))
     }
 }
 
-/// Reads a mesh file (`.obj`, `.ply`, `.stl`, `.ply.gz`, `.stl.gz`).
+/// Reads a mesh file (`.obj`, `.ply`, `.stl`, `.ply.gz`, `.stl.gz`,
+/// `.gltf`, `.glb`).
 /// Problems that do not stop the load (an undefined `usemtl`) are pushed
 /// onto `warnings`.
 pub fn load(path: &Path, warnings: &mut Vec<String>) -> Result<Mesh, MeshError> {
     let Some((format, gz)) = MeshFormat::of(path) else {
-        return Err(MeshError::at(path, "unsupported mesh type (want .obj, .ply, .stl, .ply.gz or .stl.gz)"));
+        return Err(MeshError::at(
+            path,
+            "unsupported mesh type (want .obj, .ply, .stl, .ply.gz, .stl.gz, .gltf or .glb)",
+        ));
     };
     if format == MeshFormat::Ply && gz {
         // Parsed while it is inflated (see ply::lines).
@@ -137,6 +208,7 @@ pub fn parse(format: MeshFormat, path: &Path, bytes: &[u8], warnings: &mut Vec<S
         MeshFormat::Obj => obj::parse(path, bytes, warnings)?,
         MeshFormat::Ply => ply::parse(path, bytes)?,
         MeshFormat::Stl => stl::parse(path, bytes)?,
+        MeshFormat::Gltf => gltf::parse(path, bytes, warnings)?,
     };
     mesh.check(path)?;
     Ok(mesh)
@@ -196,6 +268,9 @@ mod tests {
         assert_eq!(f("dragon.ply.gz"), Some((MeshFormat::Ply, true)));
         assert_eq!(f("x.stl"), Some((MeshFormat::Stl, false)));
         assert_eq!(f("x.obj.gz"), None);
+        assert_eq!(f("m.GLB"), Some((MeshFormat::Gltf, false)));
+        assert_eq!(f("m.gltf"), Some((MeshFormat::Gltf, false)));
+        assert_eq!(f("m.glb.gz"), None);
         assert_eq!(f("x.off"), None);
         assert_eq!(f("noext"), None);
     }

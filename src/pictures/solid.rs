@@ -245,8 +245,7 @@ impl Builder {
             triangles: self.triangles,
             normals: Some(FileNormals { normals: self.normals, corners: self.corners }),
             colors: Some(self.colors),
-            materials: vec![],
-            uvs: None,
+            ..Mesh::default()
         }
     }
 }

@@ -592,7 +592,7 @@ impl Ctx<'_> {
                 .num(&r.shininess, &key("shininess"), |x| (0.0..=1000.0).contains(&x), "0..=1000")?
                 .map(|s| s as f32),
             fresnel,
-            maps: Default::default(),
+            ..Default::default()
         })
     }
 }
