@@ -64,6 +64,12 @@ pub fn bpt(data: &[u8]) {
     }
 }
 
+/// A `.gltf` (JSON) or `.glb` (binary, by its magic) file, in a folder
+/// that does not exist, so that no URI reaches a real file.
+pub fn gltf(data: &[u8]) {
+    parse(MeshFormat::Gltf, "fuzz/none/fuzz.gltf", data);
+}
+
 pub fn mtl(data: &[u8]) {
     let _ = mesh::parse_mtl(Path::new("fuzz.mtl"), data);
 }

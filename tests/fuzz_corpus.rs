@@ -32,4 +32,4 @@ macro_rules! targets {
     };
 }
 
-targets!(obj, bpt, mtl, ply, ply_binary, stl, stl_binary, gzip, scene, color_literal, color_line, pipeline);
+targets!(obj, gltf, bpt, mtl, ply, ply_binary, stl, stl_binary, gzip, scene, color_literal, color_line, pipeline);

@@ -464,7 +464,7 @@ mod tests {
                         diffuse: Paint::Rgb(Color::new(0.7, 0.5, 0.3)),
                         specular: Paint::Rgb(Color::new(0.25, 0.5, 0.75)),
                         fresnel: fresnels()[f % 4].clone(),
-                        maps: Default::default(),
+                        ..Material::default()
                     };
                     let t = terms(&m, &env);
                     for _ in 0..50 {

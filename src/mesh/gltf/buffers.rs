@@ -111,10 +111,16 @@ pub(super) fn resolve_uri(dir: &Path, uri: &str, pointer: &str) -> Result<Cow<'s
         }
     }
     let relative = percent_decode(uri).ok_or_else(|| fail(pointer, format!("'{uri}' is not a valid URI")))?;
+    if Path::new(&relative).is_absolute() {
+        return Err(fail(pointer, format!("'{uri}' is an absolute path: glTF URIs are relative to the file")));
+    }
     let file = dir.join(&relative);
-    let size = std::fs::metadata(&file)
-        .map_err(|e| fail(pointer, format!("cannot open {}: {}", file.display(), io_reason(&e))))?
-        .len();
+    let meta = std::fs::metadata(&file)
+        .map_err(|e| fail(pointer, format!("cannot open {}: {}", file.display(), io_reason(&e))))?;
+    if !meta.is_file() {
+        return Err(fail(pointer, format!("{} is not a file", file.display())));
+    }
+    let size = meta.len();
     if size > MAX_FILE_BYTES {
         return Err(fail(
             pointer,
