@@ -71,7 +71,8 @@ pub fn gltf(data: &[u8]) {
 }
 
 pub fn mtl(data: &[u8]) {
-    let _ = mesh::parse_mtl(Path::new("fuzz.mtl"), data);
+    // In a folder that does not exist: no map reaches a real file.
+    let _ = mesh::parse_mtl(Path::new("fuzz/none/fuzz.mtl"), data, &mut Vec::new());
 }
 
 pub fn ply(data: &[u8]) {

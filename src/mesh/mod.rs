@@ -214,9 +214,15 @@ pub fn parse(format: MeshFormat, path: &Path, bytes: &[u8], warnings: &mut Vec<S
     Ok(mesh)
 }
 
-/// Parses the text of an MTL material library.
-pub fn parse_mtl(path: &Path, bytes: &[u8]) -> Result<std::collections::HashMap<String, MaterialPatch>, MeshError> {
-    mtl::parse(path, bytes)
+/// Parses the text of an MTL material library; its texture maps are read
+/// relative to `path`. Problems that do not stop the load (an option that is
+/// not used) are pushed onto `warnings`.
+pub fn parse_mtl(
+    path: &Path,
+    bytes: &[u8],
+    warnings: &mut Vec<String>,
+) -> Result<std::collections::HashMap<String, MaterialPatch>, MeshError> {
+    mtl::parse(path, bytes, warnings)
 }
 
 impl Mesh {

@@ -1,13 +1,14 @@
 //! Wavefront OBJ: `v` (and the common `v x y z r g b` extension: a color
-//! per vertex, linear RGB), `vn`, `f` (every `v/vt/vn` form, negative
-//! indices), `mtllib` and `usemtl`. Other statements (`vt`, `o`, `g`, `s`, …) do not
-//! change how a mesh is lit, and are skipped.
+//! per vertex, linear RGB), `vn`, `vt` (texture coordinates, v flipped to
+//! lumina's v down the image: v' = 1 − v), `f` (every `v/vt/vn` form,
+//! negative indices), `mtllib` and `usemtl`. Other statements (`o`, `g`,
+//! `s`, …) do not change how a mesh is lit, and are skipped.
 //!
 //! Hand-written rather than tobj: errors must name the line, a face corner
 //! without `vn` must fall back to the computed normal per corner, and an
 //! index out of range is an error, not a panic or a silent skip.
 
-use super::{FileNormals, Mesh, MeshError, NO_MATERIAL, NO_NORMAL, fan, mtl, text};
+use super::{FileNormals, FileUvs, Mesh, MeshError, NO_MATERIAL, NO_NORMAL, NO_UV, fan, mtl, text};
 use crate::lighting::{Color, MaterialPatch};
 use glam::DVec3;
 use std::collections::HashMap;
@@ -17,10 +18,12 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     let mut mesh = Mesh::default();
     let mut normals = Vec::new();
     let mut corner_normals: Vec<[u32; 3]> = Vec::new();
+    let mut uvs: Vec<[f32; 2]> = Vec::new();
+    let mut corner_uvs: Vec<[u32; 3]> = Vec::new();
     let mut library: HashMap<String, MaterialPatch> = HashMap::new();
     let mut used: Vec<String> = Vec::new();
     let mut current = NO_MATERIAL;
-    let mut corners: Vec<(u32, u32)> = Vec::new();
+    let mut corners: Vec<(u32, u32, u32)> = Vec::new();
     let mut colors = Vec::new();
     // Whether the vertices give colors (decided by the first), and the line
     // of one that breaks the rule.
@@ -59,24 +62,36 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
                     _ => colored = Some(false),
                 }
             }
+            "vt" => {
+                // `vt u [v [w]]`: v and w default to 0.
+                let uv: Vec<f64> = words
+                    .take(2)
+                    .map(|w| text::number(w.as_bytes()).filter(|x| x.is_finite()))
+                    .collect::<Option<_>>()
+                    .filter(|v: &Vec<f64>| !v.is_empty())
+                    .ok_or_else(|| fail("'vt' needs 1 or 2 finite numbers".into()))?;
+                let v = uv.get(1).copied().unwrap_or(0.0);
+                uvs.push([uv[0] as f32, (1.0 - v) as f32]);
+            }
             "f" => {
                 corners.clear();
                 for w in words {
-                    corners.push(corner(w, mesh.positions.len(), normals.len()).map_err(fail)?);
+                    corners.push(corner(w, mesh.positions.len(), uvs.len(), normals.len()).map_err(fail)?);
                 }
                 if corners.len() < 3 {
                     return Err(fail("a face needs at least 3 corners".into()));
                 }
                 fan(&corners, |[a, b, c]| {
                     mesh.triangles.push([a.0, b.0, c.0]);
-                    corner_normals.push([a.1, b.1, c.1]);
+                    corner_uvs.push([a.1, b.1, c.1]);
+                    corner_normals.push([a.2, b.2, c.2]);
                     mesh.triangle_materials.push(current);
                 });
             }
             "mtllib" => {
                 let dir = path.parent().unwrap_or(Path::new("."));
                 for name in words {
-                    library.extend(mtl::parse_file(&dir.join(name))?);
+                    library.extend(mtl::parse_file(&dir.join(name), warnings)?);
                 }
             }
             "usemtl" => {
@@ -111,6 +126,9 @@ pub(super) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Re
     }
     if corner_normals.iter().flatten().any(|&n| n != NO_NORMAL) {
         mesh.normals = Some(FileNormals { normals, corners: corner_normals });
+    }
+    if corner_uvs.iter().flatten().any(|&t| t != NO_UV) {
+        mesh.uvs = Some(FileUvs { uvs, corners: corner_uvs });
     }
     Ok(mesh)
 }
@@ -155,9 +173,10 @@ pub fn write(mesh: &Mesh) -> String {
 }
 
 /// One face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`: its 0-based position
-/// index and normal index (or [`NO_NORMAL`]). Negative indices count back
-/// from the last element read so far.
-fn corner(word: &str, positions: usize, normals: usize) -> Result<(u32, u32), String> {
+/// index, texture coordinate index (or [`NO_UV`]) and normal index (or
+/// [`NO_NORMAL`]). Negative indices count back from the last element read
+/// so far.
+fn corner(word: &str, positions: usize, uvs: usize, normals: usize) -> Result<(u32, u32, u32), String> {
     let fields: Vec<&str> = word.split('/').collect();
     if fields.len() > 3 || fields[0].is_empty() {
         return Err(format!("malformed face corner '{word}'"));
@@ -170,17 +189,25 @@ fn corner(word: &str, positions: usize, normals: usize) -> Result<(u32, u32), St
             i => count as i64 + i,
         };
         if index < 0 || index >= count as i64 {
-            let plural = if what == "vertex" { "vertices" } else { "normals" };
+            let plural = match what {
+                "vertex" => "vertices",
+                "normal" => "normals",
+                _ => "texture coordinates",
+            };
             return Err(format!("{what} index out of range in '{word}' ({count} {plural} defined)"));
         }
         Ok(index as u32)
     };
     let v = resolve(fields[0], positions, "vertex")?;
+    let t = match fields.get(1) {
+        Some(s) if !s.is_empty() => resolve(s, uvs, "texture coordinate")?,
+        _ => NO_UV,
+    };
     let n = match fields.get(2) {
         Some(s) if !s.is_empty() => resolve(s, normals, "normal")?,
         _ => NO_NORMAL,
     };
-    Ok((v, n))
+    Ok((v, t, n))
 }
 
 #[cfg(test)]
@@ -213,6 +240,22 @@ mod tests {
         assert!(e.to_string().contains("index 0"), "{e}");
         let e = parse_str("v 0 0 0\nf 1//x 1 1\n").unwrap_err();
         assert!(e.to_string().contains("malformed face corner"), "{e}");
+    }
+
+    #[test]
+    fn texture_coordinates_per_corner_with_v_flipped() {
+        let m = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25 0.75\nvt 1\nf 1/1 2/2 3\nf 1/-1 2/1/ 3//\n").unwrap();
+        let uv = m.uvs.unwrap();
+        assert_eq!(uv.uvs, vec![[0.25, 0.25], [1.0, 1.0]]);
+        assert_eq!(uv.corners, vec![[0, 1, NO_UV], [1, 0, NO_UV]]);
+        assert!(parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\n").unwrap().uvs.is_none());
+        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2 3\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.obj:5: texture coordinate index out of range in '1/2' (1 texture coordinates defined)"
+        );
+        let e = parse_str("vt x\n").unwrap_err();
+        assert_eq!(e.to_string(), "t.obj:1: 'vt' needs 1 or 2 finite numbers");
     }
 
     #[test]

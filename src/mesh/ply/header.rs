@@ -2,7 +2,7 @@
 //! readers share.
 
 use crate::lighting::Color;
-use crate::mesh::{FileNormals, Mesh, MeshError, NO_MATERIAL};
+use crate::mesh::{FileNormals, FileUvs, Mesh, MeshError, NO_MATERIAL};
 use glam::DVec3;
 use std::path::Path;
 
@@ -145,6 +145,9 @@ pub(super) struct Body {
     pub normals: Vec<DVec3>,
     /// Empty unless the vertices carry `red green blue`.
     pub colors: Vec<Color>,
+    /// Empty unless the vertices carry texture coordinates (`u v`, `s t`
+    /// or `texture_u texture_v`), v already flipped (1 − v).
+    pub uvs: Vec<[f32; 2]>,
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -154,6 +157,7 @@ impl Body {
         self.positions.extend_from_slice(&part.positions);
         self.normals.extend_from_slice(&part.normals);
         self.colors.extend_from_slice(&part.colors);
+        self.uvs.extend_from_slice(&part.uvs);
         self.triangles.extend_from_slice(&part.triangles);
     }
 }
@@ -167,6 +171,8 @@ pub(super) struct VertexLayout {
     /// 0..1: 1/255 for `uchar`, 1/65535 for `ushort`, 1 for `float` and
     /// `double`. Colors of another type are not read.
     pub color: Option<([usize; 3], f64)>,
+    /// The first of `u v`, `s t`, `texture_u texture_v` the element has.
+    pub uv: Option<[usize; 2]>,
 }
 
 impl VertexLayout {
@@ -187,7 +193,12 @@ impl VertexLayout {
             };
             Some((rgb, scale))
         });
-        Some(VertexLayout { xyz: three(["x", "y", "z"])?, normal: three(["nx", "ny", "nz"]), color })
+        let uv =
+            [["u", "v"], ["s", "t"], ["texture_u", "texture_v"]].into_iter().find_map(|names| match names.map(find) {
+                [Some(a), Some(b)] => Some([a, b]),
+                _ => None,
+            });
+        Some(VertexLayout { xyz: three(["x", "y", "z"])?, normal: three(["nx", "ny", "nz"]), color, uv })
     }
 
     /// Appends the vertex whose property values are `values` to `body`.
@@ -202,14 +213,19 @@ impl VertexLayout {
             let channel = |k: usize| (values[k] * scale) as f32;
             body.colors.push(Color::new(channel(r), channel(g), channel(b)));
         }
+        if let Some([u, v]) = self.uv {
+            // PLY's v grows up the image, lumina's down it.
+            body.uvs.push([values[u] as f32, (1.0 - values[v]) as f32]);
+        }
     }
 }
 
 /// The mesh of a PLY body: its vertices (with their normals and colors, if
 /// any) and triangles.
 pub(super) fn mesh_of(body: Body) -> Mesh {
-    let Body { positions, normals, colors, triangles } = body;
+    let Body { positions, normals, colors, uvs, triangles } = body;
     let normals = (!normals.is_empty()).then(|| FileNormals { normals, corners: triangles.clone() });
+    let uvs = (!uvs.is_empty()).then(|| FileUvs { uvs, corners: triangles.clone() });
     let colors = (!colors.is_empty()).then_some(colors);
     Mesh {
         positions,
@@ -217,6 +233,7 @@ pub(super) fn mesh_of(body: Body) -> Mesh {
         triangles,
         normals,
         colors,
+        uvs,
         ..Mesh::default()
     }
 }

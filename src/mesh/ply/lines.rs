@@ -91,6 +91,7 @@ fn join(parts: Vec<Option<Body>>) -> Option<Body> {
         positions: Vec::with_capacity(parts.iter().map(|p| p.positions.len()).sum()),
         normals: Vec::with_capacity(parts.iter().map(|p| p.normals.len()).sum()),
         colors: Vec::with_capacity(parts.iter().map(|p| p.colors.len()).sum()),
+        uvs: Vec::with_capacity(parts.iter().map(|p| p.uvs.len()).sum()),
         triangles: Vec::with_capacity(parts.iter().map(|p| p.triangles.len()).sum()),
     };
     for part in &parts {
@@ -126,6 +127,9 @@ impl Assembly {
         }
         if vertex.is_some_and(|v| v.color.is_some()) {
             let _ = body.colors.try_reserve_exact(vertices);
+        }
+        if vertex.is_some_and(|v| v.uv.is_some()) {
+            let _ = body.uvs.try_reserve_exact(vertices);
         }
         let _ = body.triangles.try_reserve_exact(faces);
         Assembly { body, next: 0, waiting: Vec::new(), failed: false }

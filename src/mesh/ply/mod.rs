@@ -1,6 +1,8 @@
 //! PLY (Stanford polygon format): ascii, binary little and big endian.
 //!
-//! `vertex` gives `x y z` and, when all three are present, `nx ny nz`;
+//! `vertex` gives `x y z` and, when all three are present, `nx ny nz`
+//! (and `red green blue`: vertex colors; `u v`, `s t` or `texture_u
+//! texture_v`: texture coordinates, v flipped to lumina's v down the image);
 //! `face` gives `vertex_indices` (or `vertex_index`). Every other element
 //! and property is read past and ignored. Element counts are checked
 //! against the bytes left before anything is allocated, so a header that
@@ -121,6 +123,26 @@ mod tests {
             assert_eq!(m.positions, reference.positions);
             assert_eq!(m.triangles.len(), reference.triangles.len());
         }
+    }
+
+    #[test]
+    fn texture_coordinates_under_each_name_with_v_flipped() {
+        for (u, v) in [("u", "v"), ("s", "t"), ("texture_u", "texture_v")] {
+            let text = format!(
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty float {u}\nproperty float {v}\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 1 0.25\n0 1 0 0.5 1\n3 0 1 2\n"
+            );
+            for m in [parse(Path::new("t.ply"), text.as_bytes()).unwrap(), by_tokens(text.as_bytes())] {
+                let uv = m.uvs.expect("texture coordinates");
+                assert_eq!(uv.uvs, vec![[0.0, 1.0], [1.0, 0.75], [0.5, 0.0]], "{u} {v}");
+                assert_eq!(uv.corners, vec![[0, 1, 2]]);
+            }
+        }
+        assert!(
+            parse(Path::new("q.ply"), ascii("0 0 0 9\n1 0 0 0\n1 1 0 0\n0 1 0 0\n3 0 1 2\n").as_bytes())
+                .unwrap()
+                .uvs
+                .is_none()
+        );
     }
 
     #[test]

@@ -131,6 +131,9 @@ fn read_body(header: &Header, r: &mut impl Values) -> Result<Mesh, MeshError> {
                 if layout.color.is_some() {
                     mesh.colors.reserve_exact(count);
                 }
+                if layout.uv.is_some() {
+                    mesh.uvs.reserve_exact(count);
+                }
                 let mut values = vec![0.0; element.properties.len()];
                 for _ in 0..count {
                     read_record(element, r, &mut values, |_, _| Ok(()))?;
