@@ -78,6 +78,10 @@ pub(super) struct CompareArgs {
     /// The size of each panel (default: 480 wide, the scene's aspect).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
+    /// Look through a camera of the mesh files (glTF): its name, or its
+    /// index among the file's cameras.
+    #[arg(long, value_name = "NAME|INDEX")]
+    camera: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -98,6 +102,10 @@ pub(super) struct ProfileArgs {
     /// Override the render size.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
+    /// Look through a camera of the mesh files (glTF): its name, or its
+    /// index among the file's cameras.
+    #[arg(long, value_name = "NAME|INDEX")]
+    camera: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -183,7 +191,12 @@ fn parse_region(s: &str) -> Result<Region, String> {
 }
 
 /// The scene, sized, and its meshes, loaded.
-fn prepare(input: &Path, size: Option<(u32, u32)>, default_width: Option<u32>) -> Result<(Scene, Meshes), CliError> {
+fn prepare(
+    input: &Path,
+    size: Option<(u32, u32)>,
+    default_width: Option<u32>,
+    camera: Option<&str>,
+) -> Result<(Scene, Meshes), CliError> {
     let mut scene = load_scene(input)?;
     match (size, default_width) {
         (Some((w, h)), _) => (scene.image.width, scene.image.height) = (w, h),
@@ -194,7 +207,7 @@ fn prepare(input: &Path, size: Option<(u32, u32)>, default_width: Option<u32>) -
         (None, None) => {}
     }
     scene.warnings.iter().for_each(warn);
-    let meshes = load_meshes(&scene)?;
+    let meshes = load_meshes(&mut scene, camera)?;
     let frame = Frame::new(&scene, &meshes)?;
     frame.check_memory(frame.render_bytes(Rasterizer::Tiled), available_memory())?;
     Ok((scene, meshes))
@@ -271,7 +284,7 @@ fn check_output_folder(path: &Path) -> Result<(), CliError> {
 
 pub(super) fn compare(args: CompareArgs) -> Result<(), CliError> {
     check_output_folder(&args.output)?;
-    let (scene, meshes) = prepare(&args.input, args.size, Some(480))?;
+    let (scene, meshes) = prepare(&args.input, args.size, Some(480), args.camera.as_deref())?;
     if let Some((x, y, w, h)) = args.zoom {
         if x + w > scene.image.width || y + h > scene.image.height {
             return Err(CliError::msg(format!(
@@ -305,7 +318,7 @@ pub(super) fn profile_cmd(args: ProfileArgs) -> Result<(), CliError> {
             }
         }
     };
-    let (scene, meshes) = prepare(&args.input, args.size, None)?;
+    let (scene, meshes) = prepare(&args.input, args.size, None, args.camera.as_deref())?;
     if args.row >= scene.image.height {
         return Err(CliError::msg(format!("--row {} is outside the image (rows 0..{})", args.row, scene.image.height)));
     }
@@ -392,7 +405,7 @@ pub(super) fn turntable(args: TurntableArgs) -> Result<(), CliError> {
     for (kind, path, _) in extra_of(0, 4) {
         crate::output::formats::check(&path, kind).map_err(CliError::msg)?;
     }
-    let (scene, meshes) = prepare(&args.input, args.size, None)?;
+    let (scene, meshes) = prepare(&args.input, args.size, None, None)?;
     std::fs::create_dir_all(&args.output).map_err(|e| {
         CliError::msg(format!("{}: cannot create the folder: {}", args.output.display(), crate::mesh::io_reason(&e)))
     })?;

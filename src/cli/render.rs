@@ -57,6 +57,10 @@ pub(super) struct RenderArgs {
     /// path's stages as medians over the timed frames).
     #[arg(long)]
     timings: bool,
+    /// Look through a camera of the mesh files (glTF): its name, or its
+    /// index among the file's cameras. The aspect ratio is the image's.
+    #[arg(long, value_name = "NAME|INDEX")]
+    camera: Option<String>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     threads: Option<u32>,
@@ -160,7 +164,7 @@ fn render(args: &RenderArgs) -> Result<(), CliError> {
         warn(w);
     }
     let mut clock = Stopwatch::new(args.timings);
-    let meshes = load_meshes(&scene)?;
+    let meshes = load_meshes(&mut scene, args.camera.as_deref())?;
     clock.lap("load meshes");
     let frame = Frame::new(&scene, &meshes)?;
     // The frame holds its own copy of the geometry: the meshes' memory is
@@ -263,10 +267,16 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
 }
 
 /// Each mesh file once, however many objects use it; warnings printed.
-pub(super) fn load_meshes(scene: &Scene) -> Result<Meshes, CliError> {
+/// The files' lights light a scene without lights of its own, and
+/// `camera` picks one of the files' cameras.
+pub(super) fn load_meshes(scene: &mut Scene, camera: Option<&str>) -> Result<Meshes, CliError> {
     let mut warnings = Vec::new();
     let meshes = scene.load_meshes(&mut warnings).map_err(Error::from)?;
     warnings.iter().for_each(warn);
+    scene.use_file_lights(&meshes);
+    if let Some(which) = camera {
+        scene.use_file_camera(&meshes, which).map_err(Error::from)?;
+    }
     Ok(meshes)
 }
 

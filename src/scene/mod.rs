@@ -14,7 +14,7 @@ pub use error::SceneError;
 pub use validate::parse_scene;
 
 use crate::lighting::{Color, Light, LightingModel, MaterialPatch, Paint, Spectra};
-use crate::mesh::{MeshError, Meshes, NormalWeighting, Surface};
+use crate::mesh::{FileProjection, MeshError, Meshes, NormalWeighting, Surface};
 use glam::{DMat4, DVec3};
 use std::path::{Path, PathBuf};
 
@@ -345,6 +345,109 @@ impl Scene {
             }],
             warnings: vec![],
         }
+    }
+
+    /// Lights the scene with its mesh files' lights (glTF's
+    /// KHR_lights_punctual), each placed by its object's transform, if the
+    /// scene has no lights of its own (then the headlight is not used).
+    /// Returns how many it took.
+    pub fn use_file_lights(&mut self, meshes: &Meshes) -> usize {
+        if !self.lights.is_empty() {
+            return 0;
+        }
+        for object in &self.objects {
+            let Some(mesh) = meshes.get(&object.mesh) else { continue };
+            let m = object.world_from_object;
+            for file in &mesh.lights {
+                let mut light = file.light.clone();
+                let position = file.position.map(|p| m.transform_point3(p));
+                let turn = |d: glam::Vec3| m.transform_vector3(d.as_dvec3()).normalize_or(d.as_dvec3()).as_vec3();
+                match &mut light.kind {
+                    crate::lighting::LightKind::Directional { direction } => *direction = turn(*direction),
+                    crate::lighting::LightKind::Point { position: p } => *p = position.unwrap_or_default().as_vec3(),
+                    crate::lighting::LightKind::Spot { position: p, direction, .. } => {
+                        *p = position.unwrap_or_default().as_vec3();
+                        *direction = turn(*direction);
+                    }
+                }
+                self.lights.push(SceneLight { light, position });
+            }
+        }
+        self.lights.len()
+    }
+
+    /// Replaces the `[camera]` with a camera of the objects' mesh files
+    /// (glTF's): `which` is its name, or its index among the file's cameras
+    /// (`/cameras/N`), looked for in the objects' order; it is placed by its
+    /// object's transform, with the image's aspect ratio. A perspective
+    /// camera without a far plane gets one just past the scene's bounds.
+    pub fn use_file_camera(&mut self, meshes: &Meshes, which: &str) -> Result<(), SceneError> {
+        let fail = |reason: String| SceneError {
+            path: self.path.clone(),
+            line: None,
+            key: Some(format!("--camera {which}")),
+            reason,
+        };
+        let index: Option<usize> = which.parse().ok();
+        let mut names = Vec::new();
+        let found = self.objects.iter().find_map(|o| {
+            let mesh = meshes.get(&o.mesh)?;
+            names.extend(mesh.cameras.iter().map(|c| match &c.name {
+                Some(n) => format!("{} ('{n}')", c.index),
+                None => c.index.to_string(),
+            }));
+            let c = mesh.cameras.iter().find(|c| c.name.as_deref() == Some(which) || Some(c.index) == index)?;
+            Some((o, c))
+        });
+        let Some((object, camera)) = found else {
+            return Err(fail(if names.is_empty() {
+                "the scene's mesh files have no cameras".into()
+            } else {
+                format!("no camera of that name or index; the mesh files have {}", names.join(", "))
+            }));
+        };
+        let m = object.world_from_object;
+        let eye = m.transform_point3(camera.eye);
+        let forward = m.transform_vector3(camera.forward);
+        let up = m.transform_vector3(camera.up);
+        let scale = forward.length() / camera.forward.length();
+        if !(eye.is_finite() && scale.is_finite() && scale > 0.0 && up.length() > 0.0) {
+            return Err(fail("the camera's placement is degenerate".into()));
+        }
+        // The scene's bounds, for a far plane where the file gives none.
+        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for o in &self.objects {
+            for p in meshes.get(&o.mesh).map(|m| &m.positions[..]).unwrap_or_default() {
+                let w = o.world_from_object.transform_point3(*p);
+                (lo, hi) = (lo.min(w), hi.max(w));
+            }
+        }
+        let reach = if lo.is_finite() && hi.is_finite() {
+            ((lo + hi) / 2.0 - eye).length() + (hi - lo).length() / 2.0
+        } else {
+            0.0
+        };
+        let settings = &mut self.camera;
+        settings.position = Some(eye);
+        settings.target = Some(eye + forward.normalize());
+        settings.up = Some(up);
+        match camera.projection {
+            FileProjection::Perspective { fov_y, near, far } => {
+                let near = near * scale;
+                settings.projection = Projection::Perspective;
+                settings.fov_y = fov_y;
+                settings.near = Some(near);
+                settings.far = Some(far.map_or((reach * 1.01).max(near * 2.0), |f| f * scale));
+                settings.ortho_height = None;
+            }
+            FileProjection::Orthographic { height, near, far } => {
+                settings.projection = Projection::Orthographic;
+                settings.ortho_height = Some(height * up.length() / camera.up.length());
+                settings.near = Some(near * scale);
+                settings.far = Some(far * scale);
+            }
+        }
+        Ok(())
     }
 
     /// Loads each mesh file the objects name, once however many objects
