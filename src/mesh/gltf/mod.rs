@@ -191,6 +191,7 @@ impl<'a, 'n> Loader<'a, 'n> {
         let mut mesh = self.mesh;
         let t = mesh.triangles.len();
         if self.any_normals {
+            self.normals.resize(mesh.positions.len(), DVec3::ZERO);
             let mut corners = mesh.triangles.clone();
             for &(a, b) in &self.no_normals {
                 corners[a..b].fill([NO_NORMAL; 3]);
@@ -198,6 +199,7 @@ impl<'a, 'n> Loader<'a, 'n> {
             mesh.normals = Some(FileNormals { normals: self.normals, corners });
         }
         if self.any_uvs {
+            self.uvs.resize(mesh.positions.len(), [0.0; 2]);
             let mut corners = mesh.triangles.clone();
             for &(a, b) in &self.no_uvs {
                 corners[a..b].fill([NO_UV; 3]);
@@ -310,9 +312,10 @@ impl<'a, 'n> Loader<'a, 'n> {
             let inverse = m3.inverse().transpose();
             (m3.determinant() != 0.0 && inverse.is_finite()).then_some(inverse)
         };
-        self.normals.resize(base + n, DVec3::ZERO);
         let has_normals = match (&normals, normal_matrix) {
             (Some(a), Some(nm)) => {
+                // Aligned with the positions: zeros for primitives without.
+                self.normals.resize(base + n, DVec3::ZERO);
                 a.expect(3, "NORMAL")?;
                 a.expect_float(false, "NORMAL")?;
                 same_count(a, "NORMAL")?;
@@ -327,8 +330,8 @@ impl<'a, 'n> Loader<'a, 'n> {
         };
         self.any_normals |= has_normals;
         let uvs = attribute(Semantic::TexCoords(0))?;
-        self.uvs.resize(base + n, [0.0; 2]);
         if let Some(a) = &uvs {
+            self.uvs.resize(base + n, [0.0; 2]);
             a.expect(2, "TEXCOORD_0")?;
             a.expect_float(true, "TEXCOORD_0")?;
             same_count(a, "TEXCOORD_0")?;
@@ -364,26 +367,6 @@ impl<'a, 'n> Loader<'a, 'n> {
             colors.resize(base + n, Color::WHITE);
         }
         // The triangles.
-        let mut corners: Vec<u32> = Vec::new();
-        match prim.indices {
-            Some(ix) => {
-                let a = Accessor::new(root, bufs, ix.value())?;
-                corners
-                    .try_reserve_exact(a.count)
-                    .map_err(|_| fail(&a.pointer, "not enough memory for the indices"))?;
-                let mut bad = None;
-                a.indices(|_, v| {
-                    if v as usize >= n {
-                        bad = bad.or(Some(v));
-                    }
-                    corners.push(v);
-                })?;
-                if let Some(v) = bad {
-                    return Err(fail(&a.pointer, format!("index {v} is out of range for {n} vertices")));
-                }
-            }
-            None => corners.extend(0..n as u32),
-        }
         let flip = matrix.determinant() < 0.0;
         let material = match prim.material {
             Some(m) => {
@@ -393,25 +376,67 @@ impl<'a, 'n> Loader<'a, 'n> {
             None => NO_MATERIAL,
         };
         let b = base as u32;
+        let place = move |[x, y, z]: [u32; 3]| if flip { [b + x, b + z, b + y] } else { [b + x, b + y, b + z] };
         let tris = &mut self.mesh.triangles;
-        let mut emit =
-            |[x, y, z]: [u32; 3]| tris.push(if flip { [b + x, b + z, b + y] } else { [b + x, b + y, b + z] });
-        match mode {
-            Mode::Triangles => corners.chunks_exact(3).for_each(|t| emit([t[0], t[1], t[2]])),
-            // The specification's numbering: triangle i of a strip is
-            // (i, i + 1 + i % 2, i + 2 − i % 2); of a fan (i + 1, i + 2, 0).
-            Mode::TriangleStrip => {
-                for i in 0..corners.len().saturating_sub(2) {
-                    let odd = i % 2;
-                    emit([corners[i], corners[i + 1 + odd], corners[i + 2 - odd]]);
+        let indices = match prim.indices {
+            Some(ix) => Some(Accessor::new(root, bufs, ix.value())?),
+            None => None,
+        };
+        let count = indices.as_ref().map_or(n, |a| a.count);
+        let reserve = if mode == Mode::Triangles { count / 3 } else { count.saturating_sub(2) };
+        tris.try_reserve_exact(reserve).map_err(|_| fail(pointer, "not enough memory for the triangles"))?;
+        match (&indices, mode) {
+            // Indexed triangles go straight from the buffer into the mesh.
+            (Some(a), Mode::Triangles) => {
+                let (mut t, mut bad) = ([0u32; 3], None);
+                a.indices(|i, v| {
+                    if v as usize >= n {
+                        bad = bad.or(Some(v));
+                    }
+                    t[i % 3] = v;
+                    if i % 3 == 2 {
+                        tris.push(place(t));
+                    }
+                })?;
+                if let Some(v) = bad {
+                    return Err(fail(&a.pointer, format!("index {v} is out of range for {n} vertices")));
                 }
             }
-            Mode::TriangleFan => {
+            (None, Mode::Triangles) => {
+                tris.extend((0..n as u32 / 3).map(|t| place([3 * t, 3 * t + 1, 3 * t + 2])));
+            }
+            // Strips and fans (rare) from a list of their corners.
+            _ => {
+                let mut corners: Vec<u32> = Vec::new();
+                match &indices {
+                    Some(a) => {
+                        corners
+                            .try_reserve_exact(a.count)
+                            .map_err(|_| fail(&a.pointer, "not enough memory for the indices"))?;
+                        let mut bad = None;
+                        a.indices(|_, v| {
+                            if v as usize >= n {
+                                bad = bad.or(Some(v));
+                            }
+                            corners.push(v);
+                        })?;
+                        if let Some(v) = bad {
+                            return Err(fail(&a.pointer, format!("index {v} is out of range for {n} vertices")));
+                        }
+                    }
+                    None => corners.extend(0..n as u32),
+                }
+                // The specification's numbering: triangle i of a strip is
+                // (i, i + 1 + i % 2, i + 2 − i % 2); of a fan (i + 1, i + 2, 0).
                 for i in 0..corners.len().saturating_sub(2) {
-                    emit([corners[i + 1], corners[i + 2], corners[0]]);
+                    tris.push(place(if mode == Mode::TriangleStrip {
+                        let odd = i % 2;
+                        [corners[i], corners[i + 1 + odd], corners[i + 2 - odd]]
+                    } else {
+                        [corners[i + 1], corners[i + 2], corners[0]]
+                    }));
                 }
             }
-            _ => unreachable!("points and lines returned above"),
         }
         let end = self.mesh.triangles.len();
         self.mesh.triangle_materials.resize(end, material);
