@@ -27,7 +27,7 @@ fn load(text: &str) -> Result<(Mesh, Vec<String>), MeshError> {
 }
 
 fn err(text: &str) -> String {
-    load(text).err().expect("an error").to_string()
+    load(text).expect_err("an error").to_string()
 }
 
 /// Positions of a triangle (0, 0, 0), (1, 0, 0), (0, 1, 0) then a fourth
@@ -277,7 +277,9 @@ fn f32_coordinates_widen_to_their_decimal() {
     assert_eq!(widen(0.1), 0.1);
     assert_eq!(widen(-10.097119), -10.097119);
     // Exactly between two 8-digit decimals: away from zero, as writers round.
-    assert_eq!(widen(16.0703125), 16.070313);
+    let tie = 16.0703125f64 as f32;
+    assert_eq!(f64::from(tie), 16.0703125);
+    assert_eq!(widen(tie), 16.070313);
     assert_eq!(widen(0.0), 0.0);
     assert_eq!(widen(f32::MAX), f64::from(f32::MAX));
     let mut rng = crate::test_rng::XorShift(7);
