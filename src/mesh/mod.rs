@@ -227,7 +227,7 @@ pub fn parse_mtl(
 
 impl Mesh {
     /// The checks every format shares: at least one triangle, finite
-    /// coordinates and normals.
+    /// coordinates, normals and texture coordinates.
     fn check(&self, path: &Path) -> Result<(), MeshError> {
         if self.triangles.is_empty() {
             return Err(MeshError::at(path, "the mesh has no triangles"));
@@ -238,6 +238,11 @@ impl Mesh {
         if let Some(n) = &self.normals {
             if let Some(i) = n.normals.iter().position(|p| !p.is_finite()) {
                 return Err(MeshError::at(path, format!("normal {} has a non-finite component", i + 1)));
+            }
+        }
+        if let Some(uv) = &self.uvs {
+            if let Some(i) = uv.uvs.iter().position(|t| !(t[0].is_finite() && t[1].is_finite())) {
+                return Err(MeshError::at(path, format!("texture coordinate {} is not finite", i + 1)));
             }
         }
         if let Some(colors) = &self.colors {

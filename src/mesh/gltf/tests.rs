@@ -21,9 +21,10 @@ fn doc(body: &str, buffer: &[u8]) -> String {
     )
 }
 
+/// Through `mesh::parse`, with the checks every format shares.
 fn load(text: &str) -> Result<(Mesh, Vec<String>), MeshError> {
     let mut w = vec![];
-    parse(Path::new("t.gltf"), text.as_bytes(), &mut w).map(|m| (m, w))
+    crate::mesh::parse(crate::mesh::MeshFormat::Gltf, Path::new("t.gltf"), text.as_bytes(), &mut w).map(|m| (m, w))
 }
 
 fn err(text: &str) -> String {
@@ -326,6 +327,18 @@ fn errors_name_the_pointer() {
     let long = doc(&ok, &buffer).replacen(r#""byteLength":60"#, r#""byteLength":61"#, 1);
     assert_eq!(err(&long), "t.gltf: /buffers/0: byteLength is 61, but its data has 60 bytes");
     assert!(err("{").starts_with("t.gltf: not glTF JSON: "), "{}", err("{"));
+    // A texture coordinate that is not finite.
+    let mut nan = buffer.clone();
+    nan.extend(f32s(&[0.0, f32::NAN, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0]));
+    let uv = ok
+        .replacen(r#""POSITION":0}"#, r#""POSITION":0,"TEXCOORD_0":2}"#, 1)
+        .replacen(r#""byteLength":12}]"#, r#""byteLength":12},{"buffer":0,"byteOffset":60,"byteLength":32}]"#, 1)
+        .replacen(
+            r#""count":6,"type":"SCALAR"}]"#,
+            r#""count":6,"type":"SCALAR"},{"bufferView":2,"componentType":5126,"count":4,"type":"VEC2"}]"#,
+            1,
+        );
+    assert_eq!(err(&doc(&uv, &nan)), "t.gltf: texture coordinate 1 is not finite");
     let v1 = doc(&ok, &buffer).replace(r#""version":"2.0""#, r#""version":"1.0""#);
     assert_eq!(err(&v1), "t.gltf: /asset/version: glTF 1.0: lumina reads glTF 2.x");
 }
