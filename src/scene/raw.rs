@@ -133,4 +133,7 @@ pub(super) struct RawMaterial {
     pub specular_reflectance: Field<toml::Value>,
     /// `"vertex"`: the mesh's vertex colors as ambient and diffuse.
     pub color: Field<String>,
+    pub alpha: Field<f64>,
+    pub alpha_cutoff: Field<f64>,
+    pub double_sided: Field<bool>,
 }

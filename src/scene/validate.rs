@@ -592,7 +592,10 @@ impl Ctx<'_> {
                 .num(&r.shininess, &key("shininess"), |x| (0.0..=1000.0).contains(&x), "0..=1000")?
                 .map(|s| s as f32),
             fresnel,
-            ..Default::default()
+            maps: Default::default(),
+            alpha: self.num(&r.alpha, &key("alpha"), |x| (0.0..=1.0).contains(&x), "0..=1")?.map(|a| a as f32),
+            alpha_cutoff: self.num(&r.alpha_cutoff, &key("alpha_cutoff"), |x| x >= 0.0, ">= 0")?.map(|c| c as f32),
+            double_sided: r.double_sided.as_ref().map(|v| *v.get_ref()),
         })
     }
 }
@@ -618,6 +621,21 @@ mod tests {
         assert!(s.lights.is_empty());
         assert_eq!(s.objects[0].shading, Shading::Phong);
         assert_eq!(s.objects[0].mesh, Path::new("m.obj"));
+    }
+
+    #[test]
+    fn material_alpha_mask_and_sides() {
+        let s = parse(
+            "[[object]]\nmesh = \"m.glb\"\nmaterial = { alpha = 0.5, alpha_cutoff = 0.25, double_sided = true }\n",
+        )
+        .unwrap();
+        let m = &s.objects[0].material;
+        assert_eq!((m.alpha, m.alpha_cutoff, m.double_sided), (Some(0.5), Some(0.25), Some(true)));
+        assert_eq!(parse(OBJECT).unwrap().objects[0].material, MaterialPatch::default());
+        let e = parse("[[object]]\nmesh = \"m.obj\"\nmaterial = { alpha = 2 }\n").unwrap_err();
+        assert!(e.to_string().contains("material alpha: out of range 0..=1, got 2"), "{e}");
+        let e = parse("[[object]]\nmesh = \"m.obj\"\nmaterial = { alpha_cutoff = -1 }\n").unwrap_err();
+        assert!(e.to_string().contains("material alpha_cutoff: out of range >= 0, got -1"), "{e}");
     }
 
     #[test]
