@@ -48,7 +48,8 @@
 //! index against the accessor's count; every reference (`/nodes/4/mesh`)
 //! against its array. So every allocation is bounded by the bytes of the
 //! file and its buffers (an accessor without a buffer view, all zeros, by
-//! [`buffers::MAX_UNBACKED_ELEMENTS`]); texture sizes are checked by
+//! [`buffers::MAX_UNBACKED_ELEMENTS`]), and what the nodes instantiate by
+//! [`MAX_VERTICES`], [`MAX_TRIANGLES`] and [`MAX_PRIMITIVES`]; texture sizes are checked by
 //! [`crate::texture`] before their texels are. Every violation is a
 //! [`MeshError`] naming the file and the JSON pointer (`/accessors/3`).
 //!
@@ -71,6 +72,15 @@ use gltf::json::mesh::{Mode, Semantic};
 use gltf::json::validation::Checked;
 use std::borrow::Cow;
 use std::path::Path;
+
+/// The most vertices and triangles a file's nodes may instantiate: every
+/// accessor is bounded by the bytes behind it, but a mesh used by many
+/// nodes is copied once per node, so the whole is bounded here.
+pub(super) const MAX_VERTICES: usize = 1 << 26;
+pub(super) const MAX_TRIANGLES: usize = 1 << 27;
+/// The most primitives the nodes may instantiate (each costs its
+/// accessors' checks, even when it has no vertices).
+pub(super) const MAX_PRIMITIVES: usize = 1 << 20;
 
 /// The extensions lumina reads; a file may require these and no others.
 const SUPPORTED: &[&str] = &["KHR_lights_punctual", "KHR_materials_emissive_strength"];
@@ -123,6 +133,8 @@ struct Loader<'a, 'n> {
     uvs: Vec<[f32; 2]>,
     any_normals: bool,
     any_uvs: bool,
+    /// Primitives instantiated so far.
+    instances: usize,
 }
 
 impl<'a, 'n> Loader<'a, 'n> {
@@ -165,6 +177,7 @@ impl<'a, 'n> Loader<'a, 'n> {
             uvs: vec![],
             any_normals: false,
             any_uvs: false,
+            instances: 0,
         })
     }
 
@@ -260,6 +273,13 @@ impl<'a, 'n> Loader<'a, 'n> {
         let root = self.root;
         let mesh =
             root.meshes.get(m).ok_or_else(|| fail(format!("/nodes/{node}/mesh"), format!("there is no mesh {m}")))?;
+        self.instances += mesh.primitives.len();
+        if self.instances > MAX_PRIMITIVES {
+            return Err(fail(
+                format!("/nodes/{node}/mesh"),
+                format!("the nodes instance more than {MAX_PRIMITIVES} primitives"),
+            ));
+        }
         for (p, prim) in mesh.primitives.iter().enumerate() {
             self.primitive(&format!("/meshes/{m}/primitives/{p}"), prim, matrix)?;
         }
@@ -287,8 +307,8 @@ impl<'a, 'n> Loader<'a, 'n> {
         positions.expect_float(false, "POSITION")?;
         let n = positions.count;
         let base = self.mesh.positions.len();
-        if (base + n) as u64 >= u64::from(u32::MAX) {
-            return Err(fail(pointer, "the file has more vertices than lumina indexes (2^32 − 1)"));
+        if base + n > MAX_VERTICES {
+            return Err(fail(pointer, format!("the nodes instance more than {MAX_VERTICES} vertices")));
         }
         let same_count = |a: &Accessor<'_>, what: &str| {
             if a.count != n {
@@ -300,6 +320,7 @@ impl<'a, 'n> Loader<'a, 'n> {
         // The vertex attributes, straight into the mesh's vectors.
         let identity = *matrix == DMat4::IDENTITY;
         let out = &mut self.mesh.positions;
+        out.try_reserve_exact(n).map_err(|_| fail(pointer, "not enough memory for the vertices"))?;
         out.resize(base + n, DVec3::ZERO);
         positions.floats(|i, [x, y, z]| {
             let p = DVec3::new(widen(x), widen(y), widen(z));
@@ -384,6 +405,9 @@ impl<'a, 'n> Loader<'a, 'n> {
         };
         let count = indices.as_ref().map_or(n, |a| a.count);
         let reserve = if mode == Mode::Triangles { count / 3 } else { count.saturating_sub(2) };
+        if tris.len() + reserve > MAX_TRIANGLES {
+            return Err(fail(pointer, format!("the nodes instance more than {MAX_TRIANGLES} triangles")));
+        }
         tris.try_reserve_exact(reserve).map_err(|_| fail(pointer, "not enough memory for the triangles"))?;
         match (&indices, mode) {
             // Indexed triangles go straight from the buffer into the mesh.
