@@ -21,8 +21,11 @@ run() {
     mkdir -p "corpus/$t" "artifacts/$t"
     cp -n seeds/"$t"/* regressions/"$t"/* "corpus/$t"/ 2>/dev/null
     # Inputs up to 64 KiB; a run over 10 s or 2 GiB of memory is a finding.
+    # A target with a dictionary (dicts/TARGET.dict) is given it.
+    dict=()
+    [ -f "dicts/$t.dict" ] && dict=(-dict="dicts/$t.dict")
     nice -n 10 cargo +nightly fuzz run --release "$t" "corpus/$t" -- -max_total_time="$secs" -timeout=10 \
-        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 > "logs/$t.log" 2>&1
+        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "${dict[@]}" > "logs/$t.log" 2>&1
     echo "$t exit=$?"
 }
 export -f run
