@@ -64,8 +64,15 @@ pub fn bpt(data: &[u8]) {
     }
 }
 
+/// A `.gltf` (JSON) or `.glb` (binary, by its magic) file, in a folder
+/// that does not exist, so that no URI reaches a real file.
+pub fn gltf(data: &[u8]) {
+    parse(MeshFormat::Gltf, "fuzz/none/fuzz.gltf", data);
+}
+
 pub fn mtl(data: &[u8]) {
-    let _ = mesh::parse_mtl(Path::new("fuzz.mtl"), data);
+    // In a folder that does not exist: no map reaches a real file.
+    let _ = mesh::parse_mtl(Path::new("fuzz/none/fuzz.mtl"), data, &mut Vec::new());
 }
 
 pub fn ply(data: &[u8]) {
