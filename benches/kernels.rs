@@ -67,7 +67,7 @@ fn kernels(c: &mut Criterion) {
         b.iter(|| {
             fb.clear(Color::BLACK);
             for s in &set {
-                reference::draw(s, &mut fb, None, |bary, _| Color::new(bary.x, bary.y, bary.z));
+                reference::draw(s, &mut fb, None, |bary, _| Some(Color::new(bary.x, bary.y, bary.z)));
             }
         })
     });

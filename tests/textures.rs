@@ -201,3 +201,49 @@ fn an_srgb_texture_is_decoded_once() {
     let want: Vec<u8> = rgba.chunks(4).flat_map(|t| [t[0], t[1], t[2]]).collect();
     assert_eq!(image.rgb, want);
 }
+
+#[test]
+fn an_alpha_mask_discards_the_fragments_below_its_cutoff() {
+    // Left half of the texture transparent, right half opaque; behind the
+    // quad a second, plain one shows where the first is discarded.
+    let rgba: Vec<u8> = (0..8 * 8).flat_map(|i| [200u8, 100, 50, if i % 8 < 4 { 0 } else { 255 }]).collect();
+    let mut material = glowing(Texture::from_rgba8(8, 8, &rgba, false).unwrap(), Wrap::Clamp);
+    material.maps.diffuse = material.maps.emission.clone();
+    material.alpha_cutoff = Some(0.5);
+    let mut mesh = facing_quad(material);
+    let n = mesh.positions.len() as u32;
+    let p = |x: f64, y: f64| DVec3::new(x, y, -0.5);
+    mesh.positions.extend([p(-2.0, 2.0), p(-2.0, -2.0), p(2.0, -2.0), p(2.0, 2.0)]);
+    mesh.triangles.extend([[n, n + 1, n + 2], [n, n + 2, n + 3]]);
+    mesh.triangle_materials.extend([lumina::mesh::NO_MATERIAL; 2]);
+    let uvs = mesh.uvs.as_mut().unwrap();
+    uvs.corners.extend([[0, 1, 2], [0, 2, 3]]);
+    let f = frame(&facing(16, "nearest"), mesh);
+    assert_eq!(f.drawn_by(Rasterizer::Tiled), Rasterizer::Reference);
+    let fb = f.draw_with(Rasterizer::Tiled).unwrap();
+    let behind = fb.color[8 * 16 + 2];
+    let front = fb.color[8 * 16 + 13];
+    assert!((front.r - 200.0 / 255.0).abs() < 1e-6, "the opaque half shows the texel: {front:?}");
+    assert!(behind.r != front.r && behind != lumina::lighting::Color::BLACK, "the far quad shows through: {behind:?}");
+    assert!(fb.depth[8 * 16 + 2] > fb.depth[8 * 16 + 13], "a discarded fragment writes no depth");
+}
+
+#[test]
+fn a_double_sided_material_lights_its_back_under_a_one_sided_model() {
+    // The quad's front faces away from the camera; a light from the camera.
+    let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+    let centre = |double_sided: Option<bool>| {
+        let material = MaterialPatch { double_sided, ..MaterialPatch::default() };
+        let mut mesh = quad([p(-1.0, 1.0), p(1.0, 1.0), p(1.0, -1.0), p(-1.0, -1.0)], material);
+        mesh.uvs = None;
+        let scene = facing(16, "nearest").replace(
+            "[render]",
+            "[lighting]\ntwo_sided = false\n[[light]]\ntype = \"directional\"\ndirection = [0, 0, -1]\n[render]",
+        );
+        let f = frame(&scene, mesh);
+        assert_eq!(f.drawn_by(Rasterizer::Tiled) == Rasterizer::Reference, double_sided == Some(true));
+        f.draw_with(Rasterizer::Tiled).unwrap().color[8 * 16 + 8]
+    };
+    let (one, two) = (centre(None), centre(Some(true)));
+    assert!(two.r > one.r + 0.5, "lit from behind: {two:?} against {one:?}");
+}

@@ -196,11 +196,24 @@ impl Frame {
         self.objects.iter().any(|g| !g.uvs.is_empty())
     }
 
+    /// Whether the frame needs what only the reference rasterizer reads:
+    /// textures, a material's alpha mask, or a material lit two-sided
+    /// under a one-sided light model.
+    pub fn needs_reference(&self) -> bool {
+        let one_sided = !self.env.model.two_sided;
+        self.textured()
+            || self
+                .objects
+                .iter()
+                .flat_map(|g| &g.materials)
+                .any(|m| m.alpha_cutoff.is_some() || (one_sided && m.double_sided))
+    }
+
     /// The rasterizer that draws the frame when `rasterizer` is asked for:
-    /// textures are read by the reference rasterizer only, so a textured
-    /// frame is drawn by it whichever is asked for.
+    /// the reference one for a frame that [needs it](Frame::needs_reference),
+    /// whichever is asked for.
     pub fn drawn_by(&self, rasterizer: Rasterizer) -> Rasterizer {
-        if self.textured() { Rasterizer::Reference } else { rasterizer }
+        if self.needs_reference() { Rasterizer::Reference } else { rasterizer }
     }
 
     /// Draws the frame into `target` (of the frame's sample grid), whatever
@@ -254,7 +267,7 @@ impl Frame {
                     g,
                     &clip,
                     fb,
-                    Flat { geometry: g, env: &self.env, color: Default::default(), textured: None },
+                    Flat { geometry: g, env: &self.env, color: Default::default(), textured: None, kept: true },
                     aux,
                 ),
                 Shading::Gouraud => {

@@ -70,9 +70,11 @@ fn scoped<T>(gpu: &Gpu, what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
 
 impl<'g> GpuFrame<'g> {
     pub(super) fn new(gpu: &'g Gpu, frame: &Frame) -> Result<GpuFrame<'g>, Error> {
-        if frame.textured() {
+        if frame.needs_reference() {
             return Err(Error::Gpu(
-                "the GPU backend does not read textures: use --backend cpu for a scene with textured materials".into(),
+                "the GPU backend does not read textures, alpha masks or materials' own two-sided lighting: \
+                 use --backend cpu for this scene"
+                    .into(),
             ));
         }
         let grid = frame.sample_grid();

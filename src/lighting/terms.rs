@@ -353,11 +353,20 @@ pub struct Texels {
     pub diffuse: Color,
     /// Multiplies the specular reflectance.
     pub specular: Color,
+    /// The diffuse map's texel's alpha (1 without one), which multiplies
+    /// the material's for its alpha mask.
+    pub alpha: f32,
 }
 
 impl Default for Texels {
     fn default() -> Self {
-        Texels { emission: Color::WHITE, ambient: Color::WHITE, diffuse: Color::WHITE, specular: Color::WHITE }
+        Texels {
+            emission: Color::WHITE,
+            ambient: Color::WHITE,
+            diffuse: Color::WHITE,
+            specular: Color::WHITE,
+            alpha: 1.0,
+        }
     }
 }
 

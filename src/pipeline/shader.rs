@@ -13,7 +13,7 @@
 //! pipeline's `GL_MODULATE` of the lit color).
 
 use super::geometry::ObjectGeometry;
-use crate::lighting::{Color, Environment, Texels, shade};
+use crate::lighting::{Color, Environment, Material, Texels, shade};
 use crate::scene::Shading;
 use crate::texture::{TextureMap, level_of_detail};
 use glam::{DMat4, DVec3, DVec4, Vec3};
@@ -32,9 +32,25 @@ pub struct Quad {
 /// What the rasterizer calls: `begin` once per (clipped) triangle, then
 /// `fragment` for each covered pixel that passes the depth test, with its
 /// barycentric coordinates and, where a texture needs them, its quad's.
+/// `None` discards the fragment (a material's alpha mask): neither its
+/// color nor its depth is written.
 pub trait FragmentShader {
     fn begin(&mut self, triangle: usize, front: bool);
-    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Color;
+    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Option<Color>;
+}
+
+/// Whether material `m` keeps a fragment of alpha `texel` (its diffuse
+/// texel's; 1 without one): glTF's alpha mode MASK keeps those whose alpha,
+/// the material's times the texel's, is at least the cutoff.
+fn kept(m: &Material, texel: f32) -> bool {
+    m.alpha_cutoff.is_none_or(|cutoff| m.alpha * texel >= cutoff)
+}
+
+/// Whether a back face of material `m` is lit with the negated normal:
+/// the light model's two-sided rule, or the material's own (glTF's
+/// `doubleSided`).
+fn two_sided(m: &Material, env: &Environment) -> bool {
+    env.model.two_sided || m.double_sided
 }
 
 /// The texels of material `material`'s textures at a fragment of a
@@ -58,25 +74,27 @@ pub fn texels(
     let ([x0, x1], [y0, y1]) = (q.x.map(uv), q.y.map(uv));
     let (d_dx, d_dy) = ([x1[0] - x0[0], x1[1] - x0[1]], [y1[0] - y0[0], y1[1] - y0[1]]);
     let read = |map: &Option<TextureMap>| match map {
-        None => Color::WHITE,
+        None => [1.0; 4],
         Some(m) => {
             let lod = level_of_detail(m.texture.size(), d_dx, d_dy);
-            let [r, g_, b, _] = m.texture.sample(g.filter, m.wrap, at, lod);
-            Color::new(r, g_, b)
+            m.texture.sample(g.filter, m.wrap, at, lod)
         }
     };
+    let rgb = |[r, g, b, _]: [f32; 4]| Color::new(r, g, b);
+    let diffuse = read(&maps.diffuse);
     Some(Texels {
-        emission: read(&maps.emission),
-        ambient: read(&maps.ambient),
-        diffuse: read(&maps.diffuse),
-        specular: read(&maps.specular),
+        emission: rgb(read(&maps.emission)),
+        ambient: rgb(read(&maps.ambient)),
+        diffuse: rgb(diffuse),
+        specular: rgb(read(&maps.specular)),
+        alpha: diffuse[3],
     })
 }
 
 /// The two-sided rule: a back-facing fragment is lit with the negated
-/// normal, if the light model is two-sided.
-fn facing_normal(n: Vec3, front: bool, env: &Environment) -> Vec3 {
-    if front || !env.model.two_sided { n } else { -n }
+/// normal, if the light model (or the material) is two-sided.
+fn facing_normal(n: Vec3, front: bool, two_sided: bool) -> Vec3 {
+    if front || !two_sided { n } else { -n }
 }
 
 /// Flat: the equation once per triangle, at its centroid, with its
@@ -89,6 +107,9 @@ pub struct Flat<'a> {
     /// The triangle, for a textured material's fragments: its corners,
     /// material, centroid and facing normal.
     pub textured: Option<([u32; 3], usize, Vec3, Vec3)>,
+    /// Whether the triangle's material keeps its fragments (without a
+    /// texture, its alpha is the material's alone).
+    pub kept: bool,
 }
 
 impl FragmentShader for Flat<'_> {
@@ -96,9 +117,11 @@ impl FragmentShader for Flat<'_> {
         let g = self.geometry;
         let [a, b, c] = g.triangles[triangle].map(|i| g.positions[i as usize]);
         let centroid = (a + b + c) / 3.0;
-        let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, self.env);
         let material = g.triangle_materials[triangle] as usize;
+        let two_sided = two_sided(&g.materials[material], self.env);
+        let normal = facing_normal((b - a).cross(c - a).normalize_or_zero(), front, two_sided);
         let terms = &g.terms[material];
+        self.kept = kept(&g.materials[material], 1.0);
         self.textured = (!g.uvs.is_empty() && !g.materials[material].maps.is_empty()).then_some((
             g.triangles[triangle],
             material,
@@ -115,17 +138,22 @@ impl FragmentShader for Flat<'_> {
         };
     }
 
-    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Color {
-        let Some((corners, material, centroid, normal)) = self.textured else { return self.color };
+    fn fragment(&self, bary: Vec3, quad: &dyn Fn() -> Quad) -> Option<Color> {
+        let Some((corners, material, centroid, normal)) = self.textured else {
+            return self.kept.then_some(self.color);
+        };
         let g = self.geometry;
         let t = texels(g, material, corners, bary, quad).expect("a textured material");
+        if !kept(&g.materials[material], t.alpha) {
+            return None;
+        }
         let terms = &g.terms[material];
-        if g.colors.is_empty() {
+        Some(if g.colors.is_empty() {
             shade(centroid, normal, &terms.modulated(&t), self.env)
         } else {
             let corners = corners.map(|i| i as usize);
             shade(centroid, normal, &terms.with_vertex(&g.vertex_terms.mean(corners)).modulated(&t), self.env)
-        }
+        })
     }
 }
 
@@ -148,12 +176,13 @@ impl FragmentShader for Gouraud<'_> {
         self.triangle = (self.geometry.triangles[triangle], self.geometry.triangle_materials[triangle] as usize);
     }
 
-    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Color {
+    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Option<Color> {
         let s = self.side;
         let c = self.corners[0][s] * b.x + self.corners[1][s] * b.y + self.corners[2][s] * b.z;
+        let material = &self.geometry.materials[self.triangle.1];
         match texels(self.geometry, self.triangle.1, self.triangle.0, b, quad) {
-            Some(t) => c * t.diffuse,
-            None => c,
+            Some(t) => kept(material, t.alpha).then_some(c * t.diffuse),
+            None => kept(material, 1.0).then_some(c),
         }
     }
 }
@@ -175,15 +204,19 @@ impl FragmentShader for Phong<'_> {
         self.front = front;
     }
 
-    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Color {
+    fn fragment(&self, b: Vec3, quad: &dyn Fn() -> Quad) -> Option<Color> {
         let g = self.geometry;
         let [i, j, k] = self.corners.map(|c| c as usize);
         let p = g.positions[i] * b.x + g.positions[j] * b.y + g.positions[k] * b.z;
         let n = (g.normals[i] * b.x + g.normals[j] * b.y + g.normals[k] * b.z).normalize_or_zero();
         let terms = &g.terms[self.material];
-        let n = facing_normal(n, self.front, self.env);
+        let material = &g.materials[self.material];
+        let n = facing_normal(n, self.front, two_sided(material, self.env));
         let texels = texels(g, self.material, self.corners, b, quad);
-        match (g.colors.is_empty(), texels) {
+        if !kept(material, texels.map_or(1.0, |t| t.alpha)) {
+            return None;
+        }
+        Some(match (g.colors.is_empty(), texels) {
             (true, None) => shade(p, n, terms, self.env),
             (true, Some(t)) => shade(p, n, &terms.modulated(&t), self.env),
             (false, t) => {
@@ -191,7 +224,7 @@ impl FragmentShader for Phong<'_> {
                 let vertex = terms.with_vertex(&g.vertex_terms.blend([i, j, k], b.to_array()));
                 shade(p, n, &t.map_or(vertex.clone(), |t| vertex.modulated(&t)), self.env)
             }
-        }
+        })
     }
 }
 
@@ -336,7 +369,8 @@ impl AuxTriangle {
             Shading::Flat => [(p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(); 3],
             _ => corners.map(|i| g.normals[i]),
         };
-        let side = if front || !env.model.two_sided { 1.0 } else { -1.0 };
+        let material = &g.materials[g.triangle_materials[t] as usize];
+        let side = if front || !two_sided(material, env) { 1.0 } else { -1.0 };
         let [a, b, c] = p.map(|p| p.as_dvec3());
         AuxTriangle {
             normals: normals.map(|n| n * side),

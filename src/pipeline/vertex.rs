@@ -37,7 +37,8 @@ pub fn gouraud_colors(g: &ObjectGeometry, env: &Environment) -> Vec<[Color; 2]> 
                 &colored
             };
             let front = shade(p, n, terms, env);
-            let back = if env.model.two_sided { shade(p, -n, terms, env) } else { front };
+            let two_sided = env.model.two_sided || g.materials[g.vertex_materials[i] as usize].double_sided;
+            let back = if two_sided { shade(p, -n, terms, env) } else { front };
             [front, back]
         })
         .collect()

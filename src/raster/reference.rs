@@ -59,7 +59,8 @@ pub fn draw_object(
 }
 
 /// Rasterizes `tri` into `fb`: every covered sample that passes the depth
-/// test (less than what is stored) gets `shade(bary, quad)`, with `bary`
+/// test (less than what is stored) gets `shade(bary, quad)` (unless that
+/// discards it), with `bary`
 /// the fragment's barycentric coordinates in the original triangle and
 /// `quad` its 2×2 quad's ([`Quad`], from the edge functions one column and
 /// one row over), and where `fb` has [`Aux`](crate::framebuffer::Aux)
@@ -68,7 +69,7 @@ pub fn draw(
     tri: &SetupTriangle,
     fb: &mut Framebuffer,
     aux: Option<(&AuxTriangle, &Rays)>,
-    mut shade: impl FnMut(Vec3, &dyn Fn() -> Quad) -> Color,
+    mut shade: impl FnMut(Vec3, &dyn Fn() -> Quad) -> Option<Color>,
 ) {
     // The edge functions at column 0 of the current scanline.
     let mut row = tri.edges.map(|edge| edge.at(0, tri.y0));
@@ -86,7 +87,6 @@ pub fn draw(
             let z = tri.depth_at(x, y);
             let i = first + x as usize;
             if z < fb.depth[i] {
-                fb.depth[i] = z;
                 let bary = tri.barycentrics(e);
                 let quad = || {
                     // This sample and its neighbour in the quad: the one
@@ -99,11 +99,15 @@ pub fn draw(
                         y: pair(y % 2 != 0).map(|by| tri.barycentrics(shifted(sy, by))),
                     }
                 };
-                fb.color[i] = shade(bary, &quad);
-                if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
-                    planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
-                    planes.normal[i] = a.normal_at(bary).to_array();
-                    [planes.object[i], planes.triangle[i]] = a.ids;
+                // A discarded fragment writes nothing.
+                if let Some(color) = shade(bary, &quad) {
+                    fb.depth[i] = z;
+                    fb.color[i] = color;
+                    if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
+                        planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
+                        planes.normal[i] = a.normal_at(bary).to_array();
+                        [planes.object[i], planes.triangle[i]] = a.ids;
+                    }
                 }
             }
             for (v, edge) in e.iter_mut().zip(&tri.edges) {

@@ -158,8 +158,8 @@ mod tests {
         // Beyond the last level, that level alone (bilinear over its one
         // texel: the four weights sum to 1 within rounding).
         let top = t.sample(Filter::Trilinear, [Wrap::Clamp; 2], uv, 9.0);
-        for c in 0..4 {
-            assert!((top[c] - t.levels[3].texels[0][c]).abs() < 1e-6);
+        for (got, want) in top.iter().zip(t.levels[3].texels[0]) {
+            assert!((got - want).abs() < 1e-6);
         }
     }
 }
