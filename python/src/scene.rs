@@ -153,10 +153,17 @@ fn load_path(input: &Path) -> Result<PyScene, String> {
     } else if MeshFormat::of(input).is_some() {
         Scene::for_mesh(input)
     } else {
-        return Err(format!("{}: not a scene (.toml) or a mesh (.obj, .ply, .stl, .ply.gz, .stl.gz)", input.display()));
+        return Err(format!(
+            "{}: not a scene (.toml) or a mesh (.obj, .ply, .stl, .ply.gz, .stl.gz, .gltf, .glb)",
+            input.display()
+        ));
     };
     let mut warnings = scene.warnings.clone();
     let meshes = scene.load_meshes(&mut warnings).map_err(|e| e.to_string())?;
+    // A glTF file's lights light a scene without lights of its own, as in
+    // `lumina render`.
+    let mut scene = scene;
+    scene.use_file_lights(&meshes);
     Ok(PyScene::new(scene, meshes, false, warnings, None))
 }
 
