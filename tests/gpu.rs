@@ -208,13 +208,21 @@ fn toml_files(dir: &str) -> Vec<std::path::PathBuf> {
     files
 }
 
-/// Every scene of `dir` drawn on both paths: ≥ 99.9 % of pixels within ±1.
+/// Every scene of `dir` drawn on both paths: ≥ 99.9 % of pixels within ±1
+/// (a scene the backend does not draw refused with its reason).
 fn agrees_with_the_cpu(dir: &str) {
     let Some(gpu) = gpu(Options::default()) else { return };
     let files = toml_files(dir);
     assert!(files.len() >= 8, "{dir} has its scenes");
     for path in files {
         let (_, frame) = load(&path);
+        if frame.needs_reference() {
+            // Textures (examples/textured.toml): the backend says it does
+            // not read them, rather than drawing something else.
+            let e = gpu.render(&frame).unwrap_err().to_string();
+            assert!(e.contains("does not read textures"), "{}: {e}", path.display());
+            continue;
+        }
         let cpu = frame.render().unwrap();
         let on_gpu = gpu.render(&frame).unwrap();
         let (within, worst) = agreement(&cpu, &on_gpu);
