@@ -12,7 +12,7 @@ pub use probe::Probe;
 
 use crate::Error;
 use crate::framebuffer::{BYTES_PER_SAMPLE, Encoder, Framebuffer, Image};
-use crate::lighting::{Color, Environment, Light, Spectra, Viewer};
+use crate::lighting::{Color, Environment, Light, LightKind, Spectra, Viewer};
 use crate::mesh::Meshes;
 use crate::pipeline::geometry::ObjectGeometry;
 use crate::pipeline::shader::{Flat, Gouraud, Phong, Rays};
@@ -94,6 +94,50 @@ impl Frame {
             image: scene.image,
             spectra,
         })
+    }
+
+    /// The world bounding box of every object, `(min, max)`: what the auto
+    /// camera frames (infinite, min above max, for a frame with no
+    /// vertices).
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        let lo = self.objects.iter().fold(DVec3::INFINITY, |a, o| a.min(o.bounds.0));
+        let hi = self.objects.iter().fold(DVec3::NEG_INFINITY, |a, o| a.max(o.bounds.1));
+        (lo, hi)
+    }
+
+    /// The frame seen from `camera` (a perspective or orthographic camera of
+    /// the frame's aspect), its geometry left where it was placed: the
+    /// projection and the viewer follow the camera, and with
+    /// `lights_follow` the lights turn and move with it, keeping where they
+    /// were relative to the old camera (so a headlight stays a headlight);
+    /// otherwise they stay in the world. Drawing it gives what
+    /// [`Frame::new`] gives of the scene with that camera and those lights.
+    pub fn set_camera(&mut self, camera: Camera, lights_follow: bool) {
+        if lights_follow {
+            // World to world: from the old camera's view into the new one's.
+            let moved = camera.view_from_world.inverse() * self.camera.view_from_world;
+            let origin = self.origin;
+            let point = |p: &mut glam::Vec3| *p = (moved.transform_point3(p.as_dvec3() + origin) - origin).as_vec3();
+            let vector = |v: &mut glam::Vec3| *v = moved.transform_vector3(v.as_dvec3()).normalize_or_zero().as_vec3();
+            for light in &mut self.env.lights {
+                match &mut light.kind {
+                    LightKind::Directional { direction } => vector(direction),
+                    LightKind::Point { position } => point(position),
+                    LightKind::Spot { position, direction, .. } => {
+                        point(position);
+                        vector(direction);
+                    }
+                }
+            }
+        }
+        self.env.viewer = match self.env.viewer {
+            Viewer::Local { .. } => Viewer::Local { eye: (camera.eye - self.origin).as_vec3() },
+            Viewer::Infinite { .. } => Viewer::Infinite { toward_viewer: (-camera.forward).as_vec3() },
+        };
+        self.clip_from_world = (camera.clip_from_world() * DMat4::from_translation(self.origin)).as_mat4();
+        self.camera = camera;
+        let (env, spectra) = (&self.env, &self.spectra);
+        self.objects.par_iter_mut().for_each(|g| g.light(env, spectra));
     }
 
     /// The number of triangles over all objects, after the fan split and
@@ -373,6 +417,37 @@ mod tests {
             ..Mesh::default()
         };
         Frame::new(&scene, &HashMap::from([(path.to_path_buf(), mesh)])).unwrap()
+    }
+
+    /// A frame turned to another camera draws what a frame placed for that
+    /// camera draws: the headlight follows (within a level of rounding),
+    /// or stays.
+    #[test]
+    fn set_camera_draws_the_frame_of_that_camera() {
+        let path = Path::new("t.obj");
+        let mesh = Mesh {
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(0.2, 0.3, 0.8)],
+            triangles: vec![[0, 1, 2], [0, 1, 3], [1, 2, 3]],
+            triangle_materials: vec![NO_MATERIAL; 3],
+            ..Mesh::default()
+        };
+        let meshes = HashMap::from([(path.to_path_buf(), mesh)]);
+        let mut scene = Scene::for_mesh(path);
+        (scene.image.width, scene.image.height) = (48, 40);
+        let mut moved = Frame::new(&scene, &meshes).unwrap();
+        let first = moved.render().unwrap();
+        scene.camera.position = Some(DVec3::new(1.5, 1.0, 2.0));
+        let there = Frame::new(&scene, &meshes).unwrap();
+        moved.set_camera(there.camera, true);
+        let (a, b) = (moved.render().unwrap(), there.render().unwrap());
+        assert_ne!(a.rgb, first.rgb);
+        assert!(a.rgb.iter().zip(&b.rgb).all(|(x, y)| x.abs_diff(*y) <= 1));
+        // Lights left in the world: the headlight of the first camera.
+        let mut stays = Frame::new(&Scene::for_mesh(path), &meshes).unwrap();
+        stays.image = there.image;
+        stays.set_camera(there.camera, false);
+        assert_eq!(stays.env.lights[0].kind, LightKind::Directional { direction: glam::Vec3::NEG_Z });
+        assert_eq!(moved.bounds(), (DVec3::ZERO, DVec3::new(1.0, 1.0, 0.8)));
     }
 
     /// A one-sample image from the fast rasterizer needs no framebuffer;
