@@ -1,7 +1,9 @@
 //! The `lumina` command line: flags are parsed here (clap), validated into
 //! the library's types, and every failure leaves through one place, [`main`],
-//! as one line on stderr and exit code 2.
+//! as one line on stderr and exit code 2 (`lumina batch` exits with 1 when
+//! some of its objects failed, each recorded).
 
+mod batch;
 mod color;
 mod explain;
 mod export;
@@ -32,6 +34,10 @@ enum Command {
     Color(color::ColorCommand),
     /// Render a scene file or a bare mesh to PNG.
     Render(render::RenderArgs),
+    /// Render many objects from many views each, for datasets: images,
+    /// camera files, resumable, sharded for Slurm arrays and Kubernetes
+    /// Indexed Jobs (docs/BATCH.md).
+    Batch(batch::BatchArgs),
     /// The shading models side by side, labelled, on one sheet.
     Compare(pictures::CompareArgs),
     /// The luminance along one image row for each shading model.
@@ -113,7 +119,7 @@ pub(crate) fn warn(msg: impl fmt::Display) {
     eprintln!("lumina: warning: {msg}");
 }
 
-/// Set by Ctrl-C (SIGINT).
+/// Set by Ctrl-C (SIGINT), SIGTERM or SIGHUP.
 pub(crate) static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 /// Set by commands that stop cleanly on Ctrl-C themselves (turntable);
 /// otherwise the process ends at once, outside any file write.
@@ -141,6 +147,12 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Color(cmd) => color::run(cmd),
         Command::Render(args) => render::run(args),
+        Command::Batch(args) => match batch::run(args) {
+            Ok(true) => Ok(()),
+            // Some object failed: recorded, and said by the exit code.
+            Ok(false) => return ExitCode::from(1),
+            Err(e) => Err(e),
+        },
         Command::Compare(args) => pictures::compare(args),
         Command::Profile(args) => pictures::profile_cmd(args),
         Command::Turntable(args) => pictures::turntable(args),

@@ -65,10 +65,20 @@ pub(super) struct RenderArgs {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
-enum ShadingArg {
+pub(super) enum ShadingArg {
     Flat,
     Gouraud,
     Phong,
+}
+
+impl ShadingArg {
+    pub(super) fn shading(self) -> Shading {
+        match self {
+            ShadingArg::Flat => Shading::Flat,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -99,9 +109,18 @@ enum ColorArg {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
-enum GammaArg {
+pub(super) enum GammaArg {
     Linear,
     Srgb,
+}
+
+impl GammaArg {
+    pub(super) fn gamma(self) -> Gamma {
+        match self {
+            GammaArg::Linear => Gamma::Linear,
+            GammaArg::Srgb => Gamma::Srgb,
+        }
+    }
 }
 
 fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
@@ -244,20 +263,13 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
         scene.image.samples = s;
     }
     if let Some(g) = args.gamma {
-        scene.image.gamma = match g {
-            GammaArg::Linear => Gamma::Linear,
-            GammaArg::Srgb => Gamma::Srgb,
-        };
+        scene.image.gamma = g.gamma();
     }
     if let Some(c) = args.color {
         scene.color.spectral = matches!(c, ColorArg::Spectral);
     }
     if let Some(s) = args.shading {
-        let shading = match s {
-            ShadingArg::Flat => Shading::Flat,
-            ShadingArg::Gouraud => Shading::Gouraud,
-            ShadingArg::Phong => Shading::Phong,
-        };
+        let shading = s.shading();
         scene.objects.iter_mut().for_each(|o| o.shading = shading);
     }
 }
