@@ -208,7 +208,8 @@ fn reruns_skip_complete_objects() {
     let manifest = data.path().join("list.txt");
     let out = data.path().join("out");
     let (m, o) = (manifest.to_str().unwrap(), out.to_str().unwrap());
-    assert_eq!(batch(&args(m, o, &[]), &[]).code, 0);
+    // One worker: the two stages must not wait on each other for it.
+    assert_eq!(batch(&args(m, o, &["--threads", "1"]), &[]).code, 0);
     let first = tree(&out);
     let again = batch(&args(m, o, &[]), &[]);
     assert_eq!(again.code, 0, "{}", again.stderr);
@@ -532,4 +533,48 @@ fn lights_follow_the_camera_or_stay() {
     };
     let (camera, world) = (mean("camera"), mean("world"));
     assert!(camera > 2.0 * world, "camera {camera}, world {world}");
+}
+
+/// SIGTERM (a scheduler's preemption) ends the batch after the file being
+/// written, with exit code 130: every file under its own name is whole, no
+/// temporary file is left, the object being drawn has no `meta.json`, and
+/// a rerun completes the same bytes.
+#[cfg(target_os = "linux")]
+#[test]
+fn sigterm_stops_after_the_current_file() {
+    let data = dataset(6);
+    let manifest = data.path().join("list.txt");
+    let m = manifest.to_str().unwrap();
+    let extra = ["--views", "6", "--size", "64x48"];
+    let whole = data.path().join("whole");
+    let t0 = Instant::now();
+    assert_eq!(batch(&[&[m, "-o", whole.to_str().unwrap()][..], &extra].concat(), &[]).code, 0);
+    let full = t0.elapsed();
+    let reference = tree(&whole);
+    let mut stopped = 0;
+    for (round, share) in [0.3, 0.5, 0.7].into_iter().enumerate() {
+        let out = data.path().join(format!("term{round}"));
+        let a = [&[m, "-o", out.to_str().unwrap()][..], &extra].concat();
+        let child = command(&a, &[]).spawn().unwrap();
+        std::thread::sleep(full.mul_f64(share));
+        // SAFETY: kill(2) on the child this test started and has not reaped.
+        unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+        let out_put = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out_put.stderr);
+        match out_put.status.code() {
+            Some(0) => continue, // it finished first
+            Some(130) => stopped += 1,
+            other => panic!("round {round}: exit {other:?}: {stderr}"),
+        }
+        assert!(stderr.contains("interrupted"), "{stderr}");
+        let left = tree(&out);
+        for (path, bytes) in &left {
+            assert!(!path.to_string_lossy().ends_with(".tmp"), "round {round}: {} left", path.display());
+            assert!(reference.get(path) == Some(bytes), "round {round}: {} is not whole", path.display());
+        }
+        let rerun = batch(&a, &[]);
+        assert_eq!(rerun.code, 0, "{}", rerun.stderr);
+        assert!(tree(&out) == reference, "round {round}: the rerun's files differ");
+    }
+    assert!(stopped > 0, "every run finished before its SIGTERM");
 }

@@ -37,7 +37,7 @@ use std::io::{IsTerminal, Write};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[derive(Debug, Args)]
 pub(super) struct BatchArgs {
@@ -316,13 +316,15 @@ fn complete(dir: &Path, entry: &Entry, plan: &Plan) -> bool {
 enum Prepared {
     /// Complete from an earlier run.
     Skip,
+    /// Placed, after `load` of loading (what the object's time-out counts,
+    /// not its wait for the drawing stage).
     Ready {
         frame: Box<Frame>,
-        started: Instant,
+        load: Duration,
     },
     Failed {
         reason: String,
-        started: Instant,
+        load: Duration,
     },
 }
 
@@ -394,10 +396,12 @@ fn prepare(entry: &Entry, plan: &Plan) -> Prepared {
         frame.check_memory(bytes, available_memory()).map_err(|e| e.to_string())?;
         Ok(frame)
     };
-    match catch_unwind(AssertUnwindSafe(load)) {
-        Ok(Ok(frame)) => Prepared::Ready { frame: Box::new(frame), started },
-        Ok(Err(reason)) => Prepared::Failed { reason, started },
-        Err(_) => Prepared::Failed { reason: "internal error (a panic, reported above)".into(), started },
+    let result = catch_unwind(AssertUnwindSafe(load));
+    let load = started.elapsed();
+    match result {
+        Ok(Ok(frame)) => Prepared::Ready { frame: Box::new(frame), load },
+        Ok(Err(reason)) => Prepared::Failed { reason, load },
+        Err(_) => Prepared::Failed { reason: "internal error (a panic, reported above)".into(), load },
     }
 }
 
@@ -587,7 +591,7 @@ pub(super) fn run(args: BatchArgs) -> Result<bool, CliError> {
     let mine: Vec<&Entry> = entries.iter().enumerate().filter(|(p, _)| shard.takes(*p)).map(|(_, e)| e).collect();
     STOPS_ON_INTERRUPT.store(true, Ordering::SeqCst);
     let status = Status::open(&plan.out.join(format!("status-{}.jsonl", shard.name())))?;
-    pool.install(|| batch(&plan, &mine, shard, status, &pool))
+    batch(&plan, &mine, shard, status, &pool)
 }
 
 #[derive(Default)]
@@ -622,16 +626,25 @@ fn batch(
             }
         });
         for (entry, prepared) in mine.iter().zip(rx.iter()) {
+            // Both stages call into the pool from threads of their own, so
+            // that neither holds a worker while it waits for the other.
             let (state, reason, seconds, views) = match prepared {
                 Prepared::Skip => ("skipped", Some("complete".to_string()), 0.0, 0),
-                Prepared::Failed { reason, started } => ("failed", Some(reason), started.elapsed().as_secs_f64(), 0),
-                Prepared::Ready { mut frame, started } => {
+                Prepared::Failed { reason, load } => {
+                    let _ = std::fs::remove_dir_all(plan.out.join(&entry.id));
+                    ("failed", Some(reason), load.as_secs_f64(), 0)
+                }
+                Prepared::Ready { mut frame, load } => {
+                    let started = Instant::now().checked_sub(load).unwrap_or_else(Instant::now);
                     let timed_out = plan.timeout_s.filter(|t| started.elapsed().as_secs_f64() > *t);
-                    let result = match timed_out {
-                        Some(t) => Err(Stop::Failed(format!("timed out: more than --timeout-s {t} to load"))),
-                        None => catch_unwind(AssertUnwindSafe(|| draw(entry, &mut frame, started, plan)))
+                    let result =
+                        match timed_out {
+                            Some(t) => Err(Stop::Failed(format!("timed out: more than --timeout-s {t} to load"))),
+                            None => catch_unwind(AssertUnwindSafe(|| {
+                                pool.install(|| draw(entry, &mut frame, started, plan))
+                            }))
                             .unwrap_or_else(|_| Err(Stop::Failed("internal error (a panic, reported above)".into()))),
-                    };
+                        };
                     match result {
                         Ok(views) => ("ok", None, started.elapsed().as_secs_f64(), views),
                         Err(Stop::Interrupted) => {
