@@ -45,7 +45,7 @@ pub(super) struct BatchArgs {
     /// JSONL (.jsonl) with {"id", "path", "scene"} per line; paths are
     /// relative to the manifest.
     manifest: PathBuf,
-    /// The folder for OUT_DIR/<id>/ and the status records (created if
+    /// The folder for OUT_DIR/ID/ and the status records (created if
     /// needed).
     #[arg(short, long, value_name = "OUT_DIR")]
     output: PathBuf,
