@@ -293,6 +293,7 @@ fn killed_runs_resume_to_the_same_bytes() {
         assert_eq!(ids_with(&new, "ok").len() + skipped.len(), 8, "{context}: {new:?}");
     }
     eprintln!("{partial_rounds} of 6 rounds were killed between objects' completions");
+    assert!(partial_rounds > 0, "no kill landed while some objects were finished and others not (seed {first_seed})");
 }
 
 /// Missing, corrupt and too large entries are recorded and skipped; every
