@@ -1,7 +1,10 @@
-//! Texture mapping against GL's formulas, computed here: a texture at one
-//! texel per pixel comes back exactly, magnification is the bilinear
-//! formula per pixel, a plane receding to the horizon reads the mip levels
-//! GL's level of detail gives, and an sRGB texture is decoded once.
+//! Texture mapping against GL's formulas, computed here, on both
+//! rasterizers: a texture at one texel per pixel comes back exactly,
+//! magnification is the bilinear formula per pixel, a plane receding to
+//! the horizon reads the mip levels GL's level of detail gives, and an sRGB
+//! texture is decoded once. And the fast rasterizer against the reference
+//! on textured scenes: every filter, wrap mode and shading model, vertex
+//! colors, screen-linear interpolation, clipped pieces and supersampling.
 
 use glam::DVec3;
 use lumina::lighting::{MaterialPatch, Paint, TextureMaps};
@@ -108,18 +111,20 @@ fn magnification_is_the_bilinear_formula_at_every_pixel() {
     let texture = Texture::from_rgba8(4, 4, &rgba, false).unwrap();
     let level = texture.levels[0].clone();
     let f = frame(&facing(32, "bilinear"), facing_quad(glowing(texture, Wrap::Clamp)));
-    let fb = f.draw_with(Rasterizer::Reference).unwrap();
-    let mut worst = 0.0f64;
-    for y in 0..32 {
-        for x in 0..32 {
-            let want = bilinear(&level, (x as f64 + 0.5) / 32.0, (y as f64 + 0.5) / 32.0);
-            let got = fb.color[(y * 32 + x) as usize].to_array();
-            for c in 0..3 {
-                worst = worst.max((f64::from(got[c]) - want[c]).abs());
+    for rasterizer in [Rasterizer::Reference, Rasterizer::Tiled] {
+        let fb = f.draw_with(rasterizer).unwrap();
+        let mut worst = 0.0f64;
+        for y in 0..32 {
+            for x in 0..32 {
+                let want = bilinear(&level, (x as f64 + 0.5) / 32.0, (y as f64 + 0.5) / 32.0);
+                let got = fb.color[(y * 32 + x) as usize].to_array();
+                for c in 0..3 {
+                    worst = worst.max((f64::from(got[c]) - want[c]).abs());
+                }
             }
         }
+        assert!(worst < 1e-5, "{rasterizer:?}: largest difference from the bilinear formula: {worst}");
     }
-    assert!(worst < 1e-5, "largest difference from the bilinear formula: {worst}");
 }
 
 #[test]
@@ -143,7 +148,15 @@ fn a_receding_plane_reads_the_levels_gls_formula_gives() {
         "[image]\nwidth = {w}\nheight = {h}\n[camera]\nposition = [0, 0, 4]\ntarget = [0, 0, -1]\nfov_y = 60\n\
          near = 0.1\nfar = 100\n[[object]]\nmesh = \"quad.obj\"\n"
     );
-    let fb = frame(&scene, mesh).draw_with(Rasterizer::Reference).unwrap();
+    let f = frame(&scene, mesh);
+    for rasterizer in [Rasterizer::Reference, Rasterizer::Tiled] {
+        receding_levels(&f.draw_with(rasterizer).unwrap(), (w, h), side, q, rasterizer);
+    }
+}
+
+/// [`a_receding_plane_reads_the_levels_gls_formula_gives`]'s check of one
+/// rasterizer's framebuffer `fb`.
+fn receding_levels(fb: &lumina::framebuffer::Framebuffer, (w, h): (u32, u32), side: u32, q: f64, r: Rasterizer) {
     // The floor's texture coordinates where the ray through sample (x, y)
     // meets it, u = (X + 4) · 2/8 and v = (Z + 60) · 16/64, from the
     // camera's own geometry, not lumina's.
@@ -180,7 +193,7 @@ fn a_receding_plane_reads_the_levels_gls_formula_gives() {
             let ry = ((dy1[0] - dy0[0]) * s).hypot((dy1[1] - dy0[1]) * s);
             let lambda = rx.max(ry).log2().clamp(0.0, q);
             let got = f64::from(c.r) * 10.0;
-            assert!((got - lambda).abs() < 0.02, "pixel ({x}, {y}): level {got:.3}, GL's formula {lambda:.3}");
+            assert!((got - lambda).abs() < 0.02, "{r:?}, pixel ({x}, {y}): level {got:.3}, GL's formula {lambda:.3}");
             checked += 1;
             (lo, hi) = (lo.min(lambda), hi.max(lambda));
         }
@@ -197,9 +210,10 @@ fn an_srgb_texture_is_decoded_once() {
     let texture = Texture::from_rgba8(8, 8, &rgba, true).unwrap();
     let scene = facing(8, "nearest").replace("height = 8\n", "height = 8\ngamma = \"srgb\"\n");
     let f = frame(&scene, facing_quad(glowing(texture, Wrap::Repeat)));
-    let image = f.render_with(Rasterizer::Reference).unwrap();
     let want: Vec<u8> = rgba.chunks(4).flat_map(|t| [t[0], t[1], t[2]]).collect();
-    assert_eq!(image.rgb, want);
+    for rasterizer in [Rasterizer::Reference, Rasterizer::Tiled] {
+        assert_eq!(f.render_with(rasterizer).unwrap().rgb, want, "{rasterizer:?}");
+    }
 }
 
 #[test]
@@ -246,4 +260,100 @@ fn a_double_sided_material_lights_its_back_under_a_one_sided_model() {
     };
     let (one, two) = (centre(None), centre(Some(true)));
     assert!(two.r > one.r + 0.5, "lit from behind: {two:?} against {one:?}");
+}
+
+/// A material lit by the scene's lights whose ambient and diffuse colors
+/// are texture `diffuse`'s and whose specular color is texture
+/// `specular`'s, both with wrap mode `wrap`.
+fn lit(diffuse: Texture, specular: Texture, wrap: Wrap) -> MaterialPatch {
+    let map = |t: Texture| Some(TextureMap { texture: Arc::new(t), wrap: [wrap; 2] });
+    let diffuse = map(diffuse);
+    MaterialPatch {
+        specular: Some(Paint::WHITE),
+        shininess: Some(24.0),
+        maps: TextureMaps { ambient: diffuse.clone(), diffuse, specular: map(specular), ..TextureMaps::default() },
+        ..MaterialPatch::default()
+    }
+}
+
+/// A floor y = -1, x in -6..6 and z in -40..12, in `n × n` squares, with
+/// texture coordinates 5 repeats across and 12 along (so the wrap modes
+/// differ) and, if `colored`, vertex colors. Seen from (0, 0, 4), its near
+/// end lies behind the camera: its triangles there are clipped.
+fn floor(n: u32, material: MaterialPatch, colored: bool) -> Mesh {
+    let mut mesh = Mesh { materials: vec![material], ..Mesh::default() };
+    let mut uvs = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (s, t) = (f64::from(i) / f64::from(n), f64::from(j) / f64::from(n));
+            mesh.positions.push(DVec3::new(-6.0 + 12.0 * s, -1.0, -40.0 + 52.0 * t));
+            uvs.push([(5.0 * s - 1.5) as f32, (12.0 * t - 3.0) as f32]);
+        }
+    }
+    let at = |i: u32, j: u32| j * (n + 1) + i;
+    for j in 0..n {
+        for i in 0..n {
+            mesh.triangles.push([at(i, j), at(i, j + 1), at(i + 1, j + 1)]);
+            mesh.triangles.push([at(i, j), at(i + 1, j + 1), at(i + 1, j)]);
+        }
+    }
+    mesh.triangle_materials = vec![0; mesh.triangles.len()];
+    if colored {
+        let c = |k: usize| lumina::lighting::Color::new(0.5 + 0.5 * (k as f32 * 0.7).sin().abs(), 0.8, 0.6);
+        mesh.colors = Some((0..mesh.positions.len()).map(c).collect());
+    }
+    mesh.uvs = Some(FileUvs { uvs, corners: mesh.triangles.clone() });
+    mesh
+}
+
+/// The share of channels (in percent) on which two images differ by more
+/// than 1, and the largest difference.
+fn disagreement(a: &lumina::Image, b: &lumina::Image) -> (f64, u8) {
+    let d: Vec<u8> = a.rgb.iter().zip(&b.rgb).map(|(x, y)| x.abs_diff(*y)).collect();
+    let over = d.iter().filter(|&&d| d > 1).count();
+    (100.0 * over as f64 / d.len() as f64, d.iter().copied().max().unwrap_or(0))
+}
+
+#[test]
+fn the_fast_rasterizer_agrees_with_the_reference_on_textured_scenes() {
+    let checker: Vec<u8> = (0..64 * 64)
+        .flat_map(|i| {
+            let (x, y) = (i % 64, i / 64);
+            if (x / 8 + y / 8) % 2 == 0 { [230u8, 200, 40, 255] } else { [30, 60, 160, 255] }
+        })
+        .collect();
+    let noise = random_rgba(32 * 32 * 4, 0x1234_5678_9abc_def1);
+    let cases = [
+        ("phong", "perspective", "trilinear", Wrap::Repeat, false, 1),
+        ("phong", "perspective", "bilinear", Wrap::Mirror, false, 1),
+        ("phong", "perspective", "nearest", Wrap::Clamp, false, 1),
+        ("gouraud", "perspective", "trilinear", Wrap::Mirror, false, 1),
+        ("flat", "perspective", "trilinear", Wrap::Repeat, false, 1),
+        ("phong", "perspective", "trilinear", Wrap::Repeat, true, 2),
+        ("flat", "perspective", "bilinear", Wrap::Repeat, true, 1),
+        ("phong", "screen", "trilinear", Wrap::Repeat, false, 1),
+        ("gouraud", "screen", "nearest", Wrap::Repeat, true, 3),
+    ];
+    for (shading, interpolation, filter, wrap, colored, samples) in cases {
+        let diffuse = Texture::from_rgba8(64, 64, &checker, true).unwrap();
+        let specular = Texture::from_rgba8(32, 32, &noise, false).unwrap();
+        let scene = format!(
+            "[image]\nwidth = 160\nheight = 120\nsamples = {samples}\n[camera]\nposition = [0, 0, 4]\n\
+             target = [0, -0.6, -1]\nfov_y = 70\nnear = 0.5\nfar = 100\n[render]\nshading = \"{shading}\"\n\
+             interpolation = \"{interpolation}\"\nfilter = \"{filter}\"\n[[light]]\ntype = \"point\"\n\
+             position = [2, 3, -6]\n[[light]]\ntype = \"directional\"\ndirection = [-0.3, -1, -0.4]\n\
+             diffuse = [0.4, 0.4, 0.4]\n[[object]]\nmesh = \"floor.obj\"\n"
+        );
+        let f = frame(&scene, floor(12, lit(diffuse, specular, wrap), colored));
+        assert_eq!(f.drawn_by(Rasterizer::Tiled), Rasterizer::Tiled, "textures are drawn by the fast path");
+        let (reference, tiled) =
+            (f.render_with(Rasterizer::Reference).unwrap(), f.render_with(Rasterizer::Tiled).unwrap());
+        let what = format!("{shading}, {interpolation}, {filter}, {wrap:?}, colored {colored}, samples {samples}");
+        // The floor shows in most of the picture, in more than one color.
+        let shown = reference.rgb.chunks(3).filter(|p| *p != &reference.rgb[..3]).count();
+        assert!(shown > 160 * 120 / 3, "{what}: the floor shows ({shown} pixels)");
+        let (over, worst) = disagreement(&reference, &tiled);
+        println!("{what}: {over:.4} % of channels differ by more than 1, max {worst}");
+        assert!(worst <= 1, "{what}: {over:.4} % of channels differ by more than 1 (max {worst})");
+    }
 }

@@ -240,17 +240,17 @@ impl Frame {
         self.objects.iter().any(|g| !g.uvs.is_empty())
     }
 
-    /// Whether the frame needs what only the reference rasterizer reads:
-    /// textures, a material's alpha mask, or a material lit two-sided
-    /// under a one-sided light model.
+    /// Whether the frame needs what only the reference rasterizer reads: a
+    /// material's alpha mask (whose discards change which triangle a
+    /// sample shows, where the fast path resolves visibility before any
+    /// texel is read), or a material lit two-sided under a one-sided light
+    /// model.
     pub fn needs_reference(&self) -> bool {
         let one_sided = !self.env.model.two_sided;
-        self.textured()
-            || self
-                .objects
-                .iter()
-                .flat_map(|g| &g.materials)
-                .any(|m| m.alpha_cutoff.is_some() || (one_sided && m.double_sided))
+        self.objects
+            .iter()
+            .flat_map(|g| &g.materials)
+            .any(|m| m.alpha_cutoff.is_some() || (one_sided && m.double_sided))
     }
 
     /// The rasterizer that draws the frame when `rasterizer` is asked for:

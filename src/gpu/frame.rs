@@ -70,7 +70,7 @@ fn scoped<T>(gpu: &Gpu, what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
 
 impl<'g> GpuFrame<'g> {
     pub(super) fn new(gpu: &'g Gpu, frame: &Frame) -> Result<GpuFrame<'g>, Error> {
-        if frame.needs_reference() {
+        if frame.needs_reference() || frame.textured() {
             return Err(Error::Gpu(
                 "the GPU backend does not read textures, alpha masks or materials' own two-sided lighting: \
                  use --backend cpu for this scene"

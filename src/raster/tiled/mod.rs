@@ -15,7 +15,10 @@
 //!    methods as the reference rasterizer, so the two agree exactly.
 //! 4. **Shading** (`shade`), per tile, once per visible sample, the
 //!    lighting equation on 32 or 64 samples at a time, into a tile buffer
-//!    streamed out to the framebuffer.
+//!    streamed out to the framebuffer. A triangle whose material reads
+//!    textures is shaded apart, one sample at a time, by the reference's
+//!    own fragment shader, at the barycentric coordinates of the sample and
+//!    its 2×2 quad rebuilt from the triangle's weight planes.
 //!
 //! Why deferred: the workloads this is built for are setup-bound (a few
 //! fragments per triangle, the file's face order running back to front), so
@@ -82,6 +85,10 @@ pub(crate) struct ObjectVertices<'a> {
     /// object that takes them, not Gouraud-shaded: Gouraud's were lit with
     /// them in the vertex stage).
     pub colored: bool,
+    /// Whether some material of the object has a texture that it reads
+    /// (the object has texture coordinates): its triangles of such a
+    /// material are shaded by the reference's fragment shaders.
+    pub textured: bool,
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
@@ -151,7 +158,8 @@ fn draw_bands<'o>(
                 colors.clear();
             }
             let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
-            ObjectVertices { geometry: g, window, outcodes, colors, colored }
+            let textured = !g.uvs.is_empty() && g.materials.iter().any(|m| !m.maps.is_empty());
+            ObjectVertices { geometry: g, window, outcodes, colors, colored, textured }
         })
         .collect();
     let vertex = start.elapsed();
@@ -161,6 +169,7 @@ fn draw_bands<'o>(
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let any_colored = vertices.iter().any(|v| v.colored);
+    let any_textured = vertices.iter().any(|v| v.textured);
     out.enumerate().for_each_init(
         || (tile::Scratch::default(), shade::ShadeScratch::default()),
         |(scratch, shade_scratch), (band, mut out)| {
@@ -178,6 +187,7 @@ fn draw_bands<'o>(
                     background,
                     tile: t,
                     any_colored,
+                    any_textured,
                     rays,
                 };
                 shade::shade_tile(&job, shade_scratch, &mut out);

@@ -19,7 +19,7 @@ use super::{ObjectVertices, TILE};
 use crate::framebuffer::AUX_BACKGROUND;
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
-use crate::pipeline::shader::{Rays, SurfaceDepth};
+use crate::pipeline::shader::{Flat, FragmentShader, Gouraud, Phong, Quad, Rays, SurfaceDepth};
 use crate::scene::Shading;
 use crate::wide::{F32s, F32x8, I32x8, LANES, Vec3s, Vec3x8, kernel, prefetch, prefetch_at, stream_copy, stream_fence};
 #[cfg(target_arch = "x86_64")]
@@ -37,6 +37,8 @@ pub(super) struct TileJob<'a> {
     pub tile: TileRect,
     /// Whether some object's shading interpolates vertex colors.
     pub any_colored: bool,
+    /// Whether some object reads textures.
+    pub any_textured: bool,
     /// The rays through the samples, for the extra outputs' depth.
     pub rays: &'a Rays,
 }
@@ -211,10 +213,7 @@ struct AuxOf {
 fn aux_of(job: &TileJob, visible: &Visible, resolved: &Resolved) -> AuxOf {
     let Visible { obj, chunk, key, .. } = *visible;
     let g = obj.geometry;
-    let triangle = match key.piece() {
-        Some(p) => chunk.piece_triangles[p] as usize,
-        None => chunk.first + key.offset().expect("a whole triangle") as usize,
-    };
+    let triangle = mesh_triangle(visible);
     let corners = match (g.shading, key.piece()) {
         (Shading::Phong, None) => resolved.a.map(Vec3::from),
         _ => key.vertices.map(|v| g.positions[v as usize]),
@@ -231,6 +230,123 @@ fn aux_of(job: &TileJob, visible: &Visible, resolved: &Resolved) -> AuxOf {
         };
     }
     AuxOf { ids: [chunk.object as u32 + 1, triangle as u32 + 1], depth, normals }
+}
+
+/// The index in its object of the mesh triangle that `visible` is (or is
+/// a clipped piece of).
+#[inline(always)]
+fn mesh_triangle(visible: &Visible) -> usize {
+    let Visible { chunk, key, .. } = *visible;
+    match key.piece() {
+        Some(p) => chunk.piece_triangles[p] as usize,
+        None => chunk.first + key.offset().expect("a whole triangle") as usize,
+    }
+}
+
+/// The samples of a visible triangle whose material reads textures,
+/// shaded one at a time by the reference's own fragment shader
+/// ([`crate::pipeline::shader`]) at each sample's barycentric coordinates
+/// in the mesh triangle and those of its 2×2 quad, rebuilt here from the
+/// triangle's weight planes (f32, where the reference's come from the
+/// exact edge functions in f64: the two agree to a few units in the last
+/// place, so the texels they read agree within 1/255). Not in the
+/// lighting's lanes: a texel changes every lane's material.
+#[inline(never)]
+fn shade_textured<const AUX: bool>(
+    job: &TileJob,
+    visible: &Visible,
+    group: &Group,
+    start: usize,
+    local: &mut TileColors,
+    aux: &mut TileAux,
+) {
+    let Visible { obj, chunk, key, .. } = *visible;
+    let (g, env, t) = (obj.geometry, job.env, mesh_triangle(visible));
+    match g.shading {
+        Shading::Flat => {
+            let mut s = Flat { geometry: g, env, color: Color::BLACK, textured: None, kept: true };
+            s.begin(t, key.front());
+            textured_fragments::<AUX, _>(job, &s, group, chunk, key, start, local, aux);
+        }
+        Shading::Gouraud => {
+            let (corners, triangle) = (Default::default(), ([0; 3], 0));
+            let mut s = Gouraud { geometry: g, colors: &obj.colors, corners, side: 0, triangle };
+            s.begin(t, key.front());
+            textured_fragments::<AUX, _>(job, &s, group, chunk, key, start, local, aux);
+        }
+        Shading::Phong => {
+            let mut s = Phong { geometry: g, env, corners: [0; 3], material: 0, front: true };
+            s.begin(t, key.front());
+            textured_fragments::<AUX, _>(job, &s, group, chunk, key, start, local, aux);
+        }
+    }
+}
+
+/// [`shade_textured`]'s loop over the samples, with the triangle's shader
+/// begun.
+#[allow(clippy::too_many_arguments)]
+fn textured_fragments<const AUX: bool, S: FragmentShader>(
+    job: &TileJob,
+    shader: &S,
+    group: &Group,
+    chunk: &Chunk,
+    key: &ShadingKey,
+    start: usize,
+    local: &mut TileColors,
+    aux: &mut TileAux,
+) {
+    let Group { resolved, aux: of, grouped, end, column, row, .. } = *group;
+    let pieces = key.piece().map(|p| chunk.pieces[p]);
+    // The barycentric coordinates in the mesh triangle at (dx, dy) from
+    // the planes' corner: those of the rasterized triangle, mapped through
+    // a clipped piece's corners.
+    let bary = |dx: f32, dy: f32| {
+        let w = lambda_weight(&resolved.lambda, dx, dy);
+        match pieces {
+            Some(c) => c[0] * w[0] + c[1] * w[1] + c[2] * w[2],
+            None => Vec3::from_array(w),
+        }
+    };
+    let (x0, y0) = (job.tile.x0, job.tile.y0);
+    for first in (start..end).step_by(LANES) {
+        let count = (end - first).min(LANES);
+        let target: &[u16; LANES] = grouped[first..first + LANES].try_into().expect("eight lanes");
+        if AUX {
+            let (dx, dy) = group.lane_offsets(target);
+            let w = resolved.weights(dx, dy);
+            let n = match resolved.shading {
+                Shading::Flat => Vec3x8::splat(resolved.b[0].into()),
+                Shading::Gouraud => blend_lanes(&of.normals, w).normalize_or_zero(),
+                Shading::Phong => blend_lanes(&resolved.b, w).normalize_or_zero(),
+            };
+            aux.put(count, target, n, of);
+        }
+        for &s in &target[..count] {
+            let (tx, ty) = ((s as usize % TILE) as i32, (s as usize / TILE) as i32);
+            let (dx, dy) = ((tx + column) as f32, (ty + row) as f32);
+            // The quad's pairs: this sample and the one after it where its
+            // column (row) is even, the one before it where odd, as the
+            // reference's.
+            let pair = |odd: bool| if odd { [-1.0, 0.0] } else { [0.0, 1.0] };
+            let quad = || Quad {
+                x: pair((x0 + tx) % 2 != 0).map(|by| bary(dx + by, dy)),
+                y: pair((y0 + ty) % 2 != 0).map(|by| bary(dx, dy + by)),
+            };
+            // A frame with an alpha mask is drawn by the reference
+            // rasterizer (a discard changes visibility), so none is
+            // discarded here.
+            local[usize::from(s)] = shader.fragment(bary(dx, dy), &quad).unwrap_or(job.background);
+        }
+    }
+}
+
+/// [`lambda_weights`] of one sample: the same operations, so the same
+/// bits as its lane.
+fn lambda_weight(lambda: &Planes, dx: f32, dy: f32) -> [f32; 3] {
+    let Planes { at, step_x, step_y } = *lambda;
+    let l = [0, 1, 2].map(|k| (at[k] + dx * step_x[k]) + dy * step_y[k]);
+    let inv = 1.0 / (l[0] + l[1] + l[2]);
+    l.map(|l| l * inv)
 }
 
 /// Finds the drawn triangles that some sample still shows, and how many
@@ -823,6 +939,18 @@ struct Group<'r, 'a> {
 }
 
 impl<'a> Group<'_, 'a> {
+    /// The columns and rows of eight samples `target` of the tile from the
+    /// first pixel of the triangle's bounds.
+    #[inline(always)]
+    fn lane_offsets(&self, target: &[u16; LANES]) -> (F32x8, F32x8) {
+        let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
+        for i in 0..LANES {
+            (dx[i], dy[i]) =
+                ((target[i] as usize % TILE) as i32 + self.column, (target[i] as usize / TILE) as i32 + self.row);
+        }
+        (I32x8(dx).to_f32(), I32x8(dy).to_f32())
+    }
+
     /// Shades the eight samples from `start` (those before `end`), into a
     /// batch with vertex colors or one without; `AUX`: and writes their
     /// extra outputs into `aux`, the normals from the same weights.
@@ -835,16 +963,12 @@ impl<'a> Group<'_, 'a> {
         local: &mut TileColors,
         aux: &mut TileAux,
     ) {
-        let Group { resolved, material, products, aux: of, grouped, end, column, row } = *self;
+        let Group { resolved, material, products, aux: of, grouped, end, .. } = *self;
         // Eight samples' positions; lanes past the triangle's samples take
         // the next ones' (`grouped` has eight more) and are not written.
         let count = (end - start).min(LANES);
         let target: &[u16; LANES] = grouped[start..start + LANES].try_into().expect("eight lanes");
-        let (mut dx, mut dy) = ([0i32; LANES], [0i32; LANES]);
-        for i in 0..LANES {
-            (dx[i], dy[i]) = ((target[i] as usize % TILE) as i32 + column, (target[i] as usize / TILE) as i32 + row);
-        }
-        let (dx, dy) = (I32x8(dx).to_f32(), I32x8(dy).to_f32());
+        let (dx, dy) = self.lane_offsets(target);
         match resolved.shading {
             Shading::Flat => {
                 let (p, n) = (Vec3x8::splat(resolved.a[0].into()), Vec3x8::splat(resolved.b[0].into()));
@@ -962,6 +1086,11 @@ fn shade_visible<const AVX2: bool, const ANY_COLORED: bool, const AUX: bool>(
         let material = &v.obj.geometry.terms[resolved.material as usize];
         let (end, column, row) = (first[r + 1] as usize, t.x0 - resolved.x0, t.y0 - resolved.y0);
         let of = &if AUX { aux_of(job, v, resolved) } else { AuxOf::default() };
+        if job.any_textured && v.obj.textured && !v.obj.geometry.materials[resolved.material as usize].maps.is_empty() {
+            let group = Group { resolved, material, products: &[], aux: of, grouped, end, column, row };
+            shade_textured::<AUX>(job, v, &group, first[r] as usize, local, aux);
+            continue;
+        }
         if ANY_COLORED && v.obj.colored {
             vertex_products(v, &mut products);
             if colored_batch.is_none() {
