@@ -39,50 +39,115 @@ pub struct Framebuffer {
 }
 
 /// What each sample shows besides its color: the extra outputs, written by
-/// the rasterizers with the color, of the fragment that won the sample.
+/// the rasterizers with the color, of the fragment that won the sample,
+/// in 16 bytes a sample: the planes are written for every sample of a
+/// frame that asks for any output, so their bytes are most of what the
+/// outputs cost (docs/PERFORMANCE.md). [`PixelAux`] holds them per pixel,
+/// decoded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aux {
     /// The eye-space distance along the view axis, in scene units, of the
     /// surface at the sample's centre ([`crate::pipeline::shader::Rays`]);
     /// infinity for the background.
     pub depth: Samples<f32>,
-    /// The shading normal, world space, unit length: the interpolated
-    /// vertex normal (flat: the face normal), negated on the back of a
-    /// two-sided surface, as the lighting used it; zero for the background.
-    pub normal: Samples<[f32; 3]>,
-    /// The object's index in the scene plus one; 0 for the background.
-    pub object: Samples<u32>,
-    /// The triangle's index in its object's mesh (polygons fanned, in file
-    /// order) plus one; 0 for the background.
-    pub triangle: Samples<u32>,
+    /// The shading normal, world space: the interpolated vertex normal
+    /// (flat: the face normal), renormalized, negated on the back of a
+    /// two-sided surface, as the lighting used it; as its octahedral pair
+    /// ([`encode_normal`]; [`Aux::normal_at`] decodes it).
+    pub normal: Samples<[f32; 2]>,
+    /// The triangle's index among all the frame's triangles (each object's
+    /// in its mesh's order, polygons fanned, the objects in scene order)
+    /// plus one; 0 for the background. [`Aux::ids_at`] splits it.
+    pub id: Samples<u32>,
+    /// Each object's first triangle in that count.
+    pub first_triangles: Vec<u32>,
 }
 
-/// [`Aux`]'s values for a sample no triangle covers.
-pub const AUX_BACKGROUND: (f32, [f32; 3], u32, u32) = (f32::INFINITY, [0.0; 3], 0, 0);
+/// [`Aux::normal`]'s pair for the zero vector (the background, a
+/// degenerate normal): outside the octahedron's square.
+pub const NO_NORMAL: [f32; 2] = [2.0, 0.0];
+
+/// [`Aux`]'s depth, normal and id for a sample no triangle covers.
+pub const AUX_BACKGROUND: (f32, [f32; 2], u32) = (f32::INFINITY, NO_NORMAL, 0);
+
+/// A unit vector as its octahedral pair: projected onto the octahedron
+/// |x| + |y| + |z| = 1, the lower half folded over the upper, (x, y) kept,
+/// in f32 (its decoding comes back within a few units in the last place,
+/// 3e-7, not quantized). The zero vector is [`NO_NORMAL`].
+#[inline(always)]
+pub fn encode_normal(n: [f32; 3]) -> [f32; 2] {
+    let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+    if l1 == 0.0 || l1.is_nan() {
+        return NO_NORMAL;
+    }
+    let (x, y) = (n[0] / l1, n[1] / l1);
+    if n[2] >= 0.0 { [x, y] } else { [(1.0 - y.abs()).copysign(x), (1.0 - x.abs()).copysign(y)] }
+}
+
+/// The unit vector of an octahedral pair ([`encode_normal`]); zero for
+/// [`NO_NORMAL`].
+#[inline]
+pub fn decode_normal([u, v]: [f32; 2]) -> [f32; 3] {
+    if u > 1.5 {
+        return [0.0; 3];
+    }
+    let z = 1.0 - u.abs() - v.abs();
+    let (x, y) = if z >= 0.0 { (u, v) } else { ((1.0 - v.abs()).copysign(u), (1.0 - u.abs()).copysign(v)) };
+    let k = 1.0 / (x * x + y * y + z * z).sqrt();
+    [x * k, y * k, z * k]
+}
 
 impl Aux {
-    fn new(n: usize) -> Result<Aux, ()> {
+    /// The planes of `n` samples, every one the background, for objects
+    /// whose first triangles (in the frame's count) are `first_triangles`.
+    fn new(n: usize, first_triangles: Vec<u32>) -> Result<Aux, ()> {
         fn plane<T: Copy>(n: usize, v: T) -> Result<Samples<T>, ()> {
             let mut p = Samples::new(64);
             p.try_reserve_exact(n).map_err(|_| ())?;
             p.resize(n, v);
             Ok(p)
         }
-        let (d, n_, o, t) = AUX_BACKGROUND;
-        Ok(Aux { depth: plane(n, d)?, normal: plane(n, n_)?, object: plane(n, o)?, triangle: plane(n, t)? })
+        let (d, n_, i) = AUX_BACKGROUND;
+        Ok(Aux { depth: plane(n, d)?, normal: plane(n, n_)?, id: plane(n, i)?, first_triangles })
     }
 
     fn clear(&mut self) {
-        let (d, n, o, t) = AUX_BACKGROUND;
+        let (d, n, i) = AUX_BACKGROUND;
         self.depth.fill(d);
         self.normal.fill(n);
-        self.object.fill(o);
-        self.triangle.fill(t);
+        self.id.fill(i);
+    }
+
+    /// Sample `i`'s normal, unit length (zero for the background).
+    #[inline]
+    pub fn normal_at(&self, i: usize) -> [f32; 3] {
+        decode_normal(self.normal[i])
+    }
+
+    /// Sample `i`'s object index plus one and its triangle's index in the
+    /// object's mesh plus one; both 0 for the background.
+    #[inline]
+    pub fn ids_at(&self, i: usize) -> [u32; 2] {
+        split_id(&self.first_triangles, self.id[i])
     }
 }
 
+/// An [`Aux::id`] split into the object's index plus one and the
+/// triangle's in its mesh plus one.
+#[inline]
+fn split_id(first_triangles: &[u32], id: u32) -> [u32; 2] {
+    if id == 0 {
+        return [0, 0];
+    }
+    let t = id - 1;
+    // The last object that starts at or before t (objects without
+    // triangles start where the next one does, and are passed over).
+    let object = first_triangles.partition_point(|&f| f <= t) - 1;
+    [object as u32 + 1, t - first_triangles[object] + 1]
+}
+
 /// Bytes per sample of [`Aux`].
-pub const AUX_BYTES_PER_SAMPLE: u64 = 24;
+pub const AUX_BYTES_PER_SAMPLE: u64 = 16;
 
 /// The extra outputs per pixel: of the pixel's sample nearest its centre
 /// (the top-left of the middle four with an even number of samples per
@@ -96,11 +161,12 @@ pub struct PixelAux {
     pub height: u32,
     /// As [`Aux::depth`], per pixel, row-major.
     pub depth: Vec<f32>,
-    /// As [`Aux::normal`].
+    /// As [`Aux::normal`], decoded: unit length, zero for the background.
     pub normal: Vec<[f32; 3]>,
-    /// As [`Aux::object`].
+    /// The object's index in the scene plus one; 0 for the background.
     pub object: Vec<u32>,
-    /// As [`Aux::triangle`].
+    /// The triangle's index in its object's mesh (polygons fanned, in file
+    /// order) plus one; 0 for the background.
     pub triangle: Vec<u32>,
     /// Covered samples over all samples: k / N² with samples = N.
     pub alpha: Vec<f32>,
@@ -134,12 +200,22 @@ impl Framebuffer {
     }
 
     /// [`Framebuffer::new`] with the [`Aux`] planes, which the rasterizers
-    /// then fill too.
-    pub fn with_aux(width: u32, height: u32, background: Color) -> Result<Framebuffer, String> {
+    /// then fill too, for objects of `triangles` triangles each.
+    pub fn with_aux(width: u32, height: u32, background: Color, triangles: &[usize]) -> Result<Framebuffer, String> {
+        let mut first = Vec::with_capacity(triangles.len());
+        let mut total = 0u64;
+        for &n in triangles {
+            first.push(total as u32);
+            total += n as u64;
+        }
+        if total >= u64::from(u32::MAX) {
+            return Err(format!("{total} triangles are more than the triangle ids' 32 bits can count"));
+        }
         let mut fb = Framebuffer::new(width, height, background)?;
         let n = width as usize * height as usize;
         fb.aux = Some(
-            Aux::new(n).map_err(|_| format!("cannot allocate the extra outputs of a {width}×{height} framebuffer"))?,
+            Aux::new(n, first)
+                .map_err(|_| format!("cannot allocate the extra outputs of a {width}×{height} framebuffer"))?,
         );
         Ok(fb)
     }
@@ -160,18 +236,6 @@ impl Framebuffer {
         let aux = self.aux.as_ref()?;
         let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
         let middle = (s - 1) / 2;
-        if s == 1 {
-            // One sample a pixel: the planes themselves, alpha its coverage.
-            return Some(PixelAux {
-                width: w,
-                height: h,
-                depth: aux.depth.to_vec(),
-                normal: aux.normal.to_vec(),
-                object: aux.object.to_vec(),
-                triangle: aux.triangle.to_vec(),
-                alpha: aux.object.par_iter().map(|&o| if o == 0 { 0.0 } else { 1.0 }).collect(),
-            });
-        }
         let row = self.width as usize;
         let n = w as usize * h as usize;
         let mut out = PixelAux {
@@ -191,12 +255,12 @@ impl Framebuffer {
             |(y, (((depth, normal), (object, triangle)), alpha))| {
                 for x in 0..wide {
                     let at = (y * s + middle) * row + x * s + middle;
-                    (depth[x], normal[x], object[x], triangle[x]) =
-                        (aux.depth[at], aux.normal[at], aux.object[at], aux.triangle[at]);
+                    (depth[x], normal[x]) = (aux.depth[at], aux.normal_at(at));
+                    [object[x], triangle[x]] = aux.ids_at(at);
                     let mut covered = 0;
                     for sy in 0..s {
                         let first = (y * s + sy) * row + x * s;
-                        covered += aux.object[first..first + s].iter().filter(|&&o| o != 0).count();
+                        covered += aux.id[first..first + s].iter().filter(|&&i| i != 0).count();
                     }
                     alpha[x] = covered as f32 / (s * s) as f32;
                 }
@@ -212,7 +276,7 @@ impl Framebuffer {
     pub fn resolve_linear(&self, samples: u32, straight: bool) -> Vec<[f32; 3]> {
         let (w, h, s) = (self.width / samples, self.height / samples, samples as usize);
         let row = self.width as usize;
-        let covered = |i: usize| !straight || self.aux.as_ref().is_none_or(|a| a.object[i] != 0);
+        let covered = |i: usize| !straight || self.aux.as_ref().is_none_or(|a| a.id[i] != 0);
         let mut out = Vec::with_capacity(w as usize * h as usize);
         for y in 0..h as usize {
             for x in 0..w as usize {
@@ -291,5 +355,56 @@ mod tests {
         let img = fb.resolve(2, Gamma::Linear);
         // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
         assert_eq!(img.rgb, vec![128, 128, 128]);
+    }
+
+    /// Unit vectors of every octant, the axes, the octahedron's edges and
+    /// random ones come back from their octahedral pairs within 3e-7 and
+    /// unit length within 2e-7; zero comes back zero.
+    #[test]
+    fn octahedral_pairs_decode_to_their_normals() {
+        let mut rng = crate::test_rng::XorShift(0x0c7a_4ed2);
+        let mut unit = || (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0;
+        let mut normals: Vec<[f32; 3]> = vec![
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+            [0.0, -0.0, -1.0],
+            [0.6, 0.8, 0.0],
+            [-0.6, 0.0, -0.8],
+            [0.0, -0.8, -0.6],
+        ];
+        for _ in 0..100_000 {
+            let v = [unit(), unit(), unit()];
+            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if l > 1e-3 {
+                normals.push(v.map(|c| c / l));
+            }
+        }
+        for n in normals {
+            let back = decode_normal(encode_normal(n));
+            let err = (0..3).map(|k| (back[k] - n[k]).abs()).fold(0.0, f32::max);
+            assert!(err <= 3e-7, "{n:?} came back as {back:?}");
+            let len = (back[0] * back[0] + back[1] * back[1] + back[2] * back[2]).sqrt();
+            assert!((len - 1.0).abs() <= 2e-7, "{n:?}: length {len}");
+        }
+        assert_eq!(encode_normal([0.0; 3]), NO_NORMAL);
+        assert_eq!(decode_normal(NO_NORMAL), [0.0; 3]);
+    }
+
+    /// Frame-wide triangle ids split into objects and triangles, past
+    /// objects without triangles.
+    #[test]
+    fn ids_split_into_objects_and_triangles() {
+        let fb = Framebuffer::with_aux(1, 1, Color::BLACK, &[3, 0, 2, 0, 0, 4]).unwrap();
+        let first = &fb.aux.as_ref().unwrap().first_triangles;
+        assert_eq!(first, &[0, 3, 3, 5, 5, 5]);
+        let want = [[0, 0], [1, 1], [1, 2], [1, 3], [3, 1], [3, 2], [6, 1], [6, 2], [6, 3], [6, 4]];
+        for (id, want) in want.into_iter().enumerate() {
+            assert_eq!(split_id(first, id as u32), want, "id {id}");
+        }
+        assert!(Framebuffer::with_aux(1, 1, Color::BLACK, &[u32::MAX as usize]).is_err());
     }
 }

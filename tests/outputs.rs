@@ -197,17 +197,18 @@ fn both_rasterizers_give_the_same_outputs() {
         let dir = folder(&[("scene.toml", &scene), ("s.obj", &sphere_obj(12, 16)), ("sq.obj", &square_obj(1.0))]);
         let [(fa, _), (fb_, _)]: [(Framebuffer, PixelAux); 2] = outputs(dir.path()).try_into().ok().unwrap();
         let (a, b) = (fa.aux.clone().unwrap(), fb_.aux.clone().unwrap());
-        assert_eq!(a.object, b.object, "{shading}: object ids");
-        assert_eq!(a.triangle, b.triangle, "{shading}: triangle ids");
-        assert!(a.object.contains(&2) && a.object.contains(&1));
+        assert_eq!(a.id, b.id, "{shading}: triangle ids");
+        let objects: Vec<u32> = (0..a.id.len()).map(|i| a.ids_at(i)[0]).collect();
+        assert!(objects.contains(&2) && objects.contains(&1));
         assert_eq!(fa.depth, fb_.depth, "{shading}: the same depth tests");
         for i in 0..a.normal.len() {
-            if a.object[i] == 0 {
+            if a.id[i] == 0 {
                 continue;
             }
             assert_eq!(a.depth[i], b.depth[i], "{shading}, sample {i}: depth");
+            let (na, nb) = (a.normal_at(i), b.normal_at(i));
             for k in 0..3 {
-                assert!((a.normal[i][k] - b.normal[i][k]).abs() < 1e-4, "{shading}, sample {i}: normal");
+                assert!((na[k] - nb[k]).abs() < 1e-4, "{shading}, sample {i}: normal");
             }
         }
     }

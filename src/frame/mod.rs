@@ -213,7 +213,8 @@ impl Frame {
     /// depth, normals and ids drawn with the color.
     pub fn aux_target(&self) -> Result<Target, Error> {
         let (w, h) = self.sample_grid();
-        let framebuffer = Framebuffer::with_aux(w, h, self.image.background).map_err(Error::Memory)?;
+        let triangles: Vec<usize> = self.objects.iter().map(|g| g.triangles.len()).collect();
+        let framebuffer = Framebuffer::with_aux(w, h, self.image.background, &triangles).map_err(Error::Memory)?;
         Ok(Target { framebuffer, workspace: tiled::Workspace::default(), stages: None })
     }
 
@@ -303,8 +304,11 @@ impl Frame {
     /// The reference path: each object, each triangle, in order.
     fn draw_reference(&self, fb: &mut Framebuffer) {
         let rays = self.rays();
-        for (object, g) in self.objects.iter().enumerate() {
-            let aux = AuxFrame { object, env: &self.env, rays: &rays };
+        let mut first = 0u32;
+        for g in &self.objects {
+            let aux = AuxFrame { first, env: &self.env, rays: &rays };
+            // Within u32: an aux target is refused beyond it.
+            first = first.wrapping_add(g.triangles.len() as u32);
             let clip = vertex::clip_positions(g, self.clip_from_world);
             match g.shading {
                 Shading::Flat => reference::draw_object(

@@ -346,23 +346,18 @@ pub struct AuxTriangle {
     /// Each corner's normal, facing as the two-sided rule says; for flat
     /// shading all three the face normal.
     pub normals: [Vec3; 3],
-    /// The object's index plus one, and the triangle's plus one.
-    pub ids: [u32; 2],
+    /// The triangle's index in the frame's count plus one
+    /// ([`Aux::id`](crate::framebuffer::Aux::id)).
+    pub id: u32,
     /// A corner and the (unnormalized) normal of its plane, in f64.
     pub plane: (DVec3, DVec3),
 }
 
 impl AuxTriangle {
-    /// Triangle `t` of object `object` (geometry `g`), facing `front`.
-    /// (Its vertices are `vertices`, as the caller has them at hand.)
-    pub fn new(
-        g: &ObjectGeometry,
-        vertices: [u32; 3],
-        object: usize,
-        t: usize,
-        front: bool,
-        env: &Environment,
-    ) -> Self {
+    /// Triangle `t` of an object (geometry `g`) whose first triangle is
+    /// `first` in the frame's count, facing `front`. (Its vertices are
+    /// `vertices`, as the caller has them at hand.)
+    pub fn new(g: &ObjectGeometry, vertices: [u32; 3], first: u32, t: usize, front: bool, env: &Environment) -> Self {
         let corners = vertices.map(|i| i as usize);
         let p = corners.map(|i| g.positions[i]);
         let normals = match g.shading {
@@ -372,11 +367,7 @@ impl AuxTriangle {
         let material = &g.materials[g.triangle_materials[t] as usize];
         let side = if front || !two_sided(material, env) { 1.0 } else { -1.0 };
         let [a, b, c] = p.map(|p| p.as_dvec3());
-        AuxTriangle {
-            normals: normals.map(|n| n * side),
-            ids: [object as u32 + 1, t as u32 + 1],
-            plane: (a, (b - a).cross(c - a)),
-        }
+        AuxTriangle { normals: normals.map(|n| n * side), id: first + t as u32 + 1, plane: (a, (b - a).cross(c - a)) }
     }
 
     /// The normal at barycentric coordinates `b`.

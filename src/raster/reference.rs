@@ -9,7 +9,7 @@
 //! to the next (along the edges) and by `step_x` from one pixel to the next
 //! (along the span). The increments are integers, so the walk is exact.
 
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{Framebuffer, encode_normal};
 use crate::lighting::Color;
 use crate::lighting::Environment;
 use crate::pipeline::clip;
@@ -23,7 +23,9 @@ use glam::{Vec3, Vec4};
 /// light model (its two-sided rule) and the rays through the samples.
 #[derive(Clone, Copy)]
 pub struct AuxFrame<'a> {
-    pub object: usize,
+    /// The object's first triangle in the frame's count of triangles
+    /// ([`Aux::id`](crate::framebuffer::Aux::id)).
+    pub first: u32,
     pub env: &'a Environment,
     pub rays: &'a Rays,
 }
@@ -51,7 +53,7 @@ pub fn draw_object(
             };
             if !g.cull.culls(s.front) {
                 shader.begin(t, s.front);
-                let aux = with_aux.then(|| AuxTriangle::new(g, *tri, aux.object, t, s.front, aux.env));
+                let aux = with_aux.then(|| AuxTriangle::new(g, *tri, aux.first, t, s.front, aux.env));
                 draw(&s, fb, aux.as_ref().map(|a| (a, rays)), |bary, quad| shader.fragment(bary, quad));
             }
         });
@@ -105,8 +107,8 @@ pub fn draw(
                     fb.color[i] = color;
                     if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
                         planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
-                        planes.normal[i] = a.normal_at(bary).to_array();
-                        [planes.object[i], planes.triangle[i]] = a.ids;
+                        planes.normal[i] = encode_normal(a.normal_at(bary).to_array());
+                        planes.id[i] = a.id;
                     }
                 }
             }

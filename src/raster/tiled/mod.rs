@@ -89,6 +89,9 @@ pub(crate) struct ObjectVertices<'a> {
     /// (the object has texture coordinates): its triangles of such a
     /// material are shaded by the reference's fragment shaders.
     pub textured: bool,
+    /// The object's first triangle in the frame's count of triangles
+    /// ([`Aux::id`](crate::framebuffer::Aux::id)).
+    pub first_triangle: u32,
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
@@ -102,10 +105,9 @@ pub fn draw(scene: &SceneRef, workspace: &mut Workspace, fb: &mut Framebuffer) -
     let mut out: Vec<shade::Out> = bands.map(|(color, depth)| shade::Out::Planes { color, depth, aux: None }).collect();
     if let Some(aux) = &mut fb.aux {
         let planes = aux.depth.chunks_mut(band_samples).zip(aux.normal.chunks_mut(band_samples));
-        let ids = aux.object.chunks_mut(band_samples).zip(aux.triangle.chunks_mut(band_samples));
-        for (o, ((depth, normal), (object, triangle))) in out.iter_mut().zip(planes.zip(ids)) {
+        for (o, ((depth, normal), id)) in out.iter_mut().zip(planes.zip(aux.id.chunks_mut(band_samples))) {
             if let shade::Out::Planes { aux, .. } = o {
-                *aux = Some(shade::AuxBand { depth, normal, object, triangle });
+                *aux = Some(shade::AuxBand { depth, normal, id });
             }
         }
     }
@@ -147,10 +149,15 @@ fn draw_bands<'o>(
     let start = Instant::now();
     let mut buffers = std::mem::take(&mut workspace.vertices);
     buffers.resize_with(objects.len(), Default::default);
+    let mut first_triangle = 0u32;
     let vertices: Vec<ObjectVertices> = objects
         .iter()
         .zip(buffers.drain(..))
         .map(|(g, (mut window, mut outcodes, mut colors))| {
+            let first = first_triangle;
+            // Within u32 where there are extra outputs: their target is
+            // refused beyond it.
+            first_triangle = first_triangle.wrapping_add(g.triangles.len() as u32);
             vertex::window_vertices(g, clip_from_world, w, h, &mut window, &mut outcodes);
             if g.shading == Shading::Gouraud {
                 vertex::gouraud_colors_wide(g, env, &mut colors);
@@ -159,7 +166,7 @@ fn draw_bands<'o>(
             }
             let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
             let textured = !g.uvs.is_empty() && g.materials.iter().any(|m| !m.maps.is_empty());
-            ObjectVertices { geometry: g, window, outcodes, colors, colored, textured }
+            ObjectVertices { geometry: g, window, outcodes, colors, colored, textured, first_triangle: first }
         })
         .collect();
     let vertex = start.elapsed();

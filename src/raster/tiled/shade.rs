@@ -16,7 +16,7 @@ use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
-use crate::framebuffer::AUX_BACKGROUND;
+use crate::framebuffer::{AUX_BACKGROUND, encode_normal};
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
 use crate::pipeline::shader::{Flat, FragmentShader, Gouraud, Phong, Quad, Rays, SurfaceDepth};
@@ -140,25 +140,24 @@ struct TileAux {
     x0: u32,
     y0: u32,
     depth: Vec<f32>,
-    normal: Vec<[f32; 3]>,
-    object: Vec<u32>,
-    triangle: Vec<u32>,
+    /// Octahedral pairs ([`encode_normal`]).
+    normal: Vec<[f32; 2]>,
+    id: Vec<u32>,
 }
 
 /// A band's planes of extra outputs (each starting at the band's first
 /// row).
 pub(super) struct AuxBand<'a> {
     pub depth: &'a mut [f32],
-    pub normal: &'a mut [[f32; 3]],
-    pub object: &'a mut [u32],
-    pub triangle: &'a mut [u32],
+    pub normal: &'a mut [[f32; 2]],
+    pub id: &'a mut [u32],
 }
 
 impl TileAux {
     /// Starts tile `t`: every sample the background (unless the last tile
     /// left only the background there).
     fn start(&mut self, t: TileRect, shows_any: bool) {
-        let (d0, n0, o0, t0) = AUX_BACKGROUND;
+        let (d0, n0, i0) = AUX_BACKGROUND;
         let n = TILE * TILE;
         (self.x0, self.y0) = (t.x0 as u32, t.y0 as u32);
         let clean = std::mem::replace(&mut self.clean, !shows_any);
@@ -169,10 +168,8 @@ impl TileAux {
         self.depth.resize(n, d0);
         self.normal.clear();
         self.normal.resize(n, n0);
-        self.object.clear();
-        self.object.resize(n, o0);
-        self.triangle.clear();
-        self.triangle.resize(n, t0);
+        self.id.clear();
+        self.id.resize(n, i0);
     }
 
     /// Writes the first `count` of eight samples `target` of one triangle,
@@ -183,11 +180,12 @@ impl TileAux {
         let depth = of
             .depth
             .at_lanes(target.map(|s| (self.x0 + u32::from(s) % TILE as u32, self.y0 + u32::from(s) / TILE as u32)));
+        let normal: [[f32; 2]; LANES] = std::array::from_fn(|i| encode_normal([n.x.0[i], n.y.0[i], n.z.0[i]]));
         for (i, &s) in target[..count].iter().enumerate() {
             let s = usize::from(s);
-            self.normal[s] = [n.x.0[i], n.y.0[i], n.z.0[i]];
+            self.normal[s] = normal[i];
             self.depth[s] = depth[i];
-            [self.object[s], self.triangle[s]] = of.ids;
+            self.id[s] = of.id;
         }
     }
 }
@@ -197,7 +195,7 @@ impl TileAux {
 /// where the shading's resolve already has the triangle at hand.
 #[derive(Clone, Copy, Default)]
 struct AuxOf {
-    ids: [u32; 2],
+    id: u32,
     depth: SurfaceDepth,
     /// Gouraud only (whose resolve has colors, not normals): the corners'
     /// normals, facing as the two-sided rule says.
@@ -229,7 +227,7 @@ fn aux_of(job: &TileJob, visible: &Visible, resolved: &Resolved) -> AuxOf {
             None => mesh,
         };
     }
-    AuxOf { ids: [chunk.object as u32 + 1, triangle as u32 + 1], depth, normals }
+    AuxOf { id: obj.first_triangle + triangle as u32 + 1, depth, normals }
 }
 
 /// The index in its object of the mesh triangle that `visible` is (or is
@@ -1167,15 +1165,14 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
                 stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
             }
             if let Some(band) = aux {
-                // Streamed out too: the four planes are half again the
-                // bytes of the color and depth.
+                // Streamed out too: the three planes are as many bytes
+                // as the color and depth.
                 let a = &shade.aux;
                 for row in 0..(t.y1 - t.y0) as usize {
                     let (from, to) = (row * TILE, row * width + t.x0 as usize);
                     stream_copy(&mut band.depth[to..to + samples], &a.depth[from..from + samples]);
                     stream_copy(&mut band.normal[to..to + samples], &a.normal[from..from + samples]);
-                    stream_copy(&mut band.object[to..to + samples], &a.object[from..from + samples]);
-                    stream_copy(&mut band.triangle[to..to + samples], &a.triangle[from..from + samples]);
+                    stream_copy(&mut band.id[to..to + samples], &a.id[from..from + samples]);
                 }
             }
             stream_fence();
