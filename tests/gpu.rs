@@ -7,10 +7,16 @@
 #![cfg(feature = "gpu")]
 
 mod common;
+use common::textures::{checkerboard, facing, facing_quad, frame, glowing, map, quad, random_rgba};
 use common::{V, dot, folder, lumina_with, norm, sphere_obj, square_obj, sub};
+use glam::DVec3;
+use lumina::Rasterizer;
 use lumina::frame::Frame;
 use lumina::gpu::{Gpu, NO_ADAPTER, Options};
+use lumina::lighting::{Color, MaterialPatch, Paint, TextureMaps};
+use lumina::mesh::{FileUvs, Mesh};
 use lumina::scene::{Scene, parse_scene};
+use lumina::texture::{Texture, Wrap};
 use std::io::Write;
 use std::path::Path;
 
@@ -209,20 +215,13 @@ fn toml_files(dir: &str) -> Vec<std::path::PathBuf> {
 }
 
 /// Every scene of `dir` drawn on both paths: ≥ 99.9 % of pixels within ±1
-/// (a scene the backend does not draw refused with its reason).
+/// (textured ones, examples/textured.toml, too).
 fn agrees_with_the_cpu(dir: &str) {
     let Some(gpu) = gpu(Options::default()) else { return };
     let files = toml_files(dir);
     assert!(files.len() >= 8, "{dir} has its scenes");
     for path in files {
         let (_, frame) = load(&path);
-        if frame.needs_reference() {
-            // Textures (examples/textured.toml): the backend says it does
-            // not read them, rather than drawing something else.
-            let e = gpu.render(&frame).unwrap_err().to_string();
-            assert!(e.contains("does not read textures"), "{}: {e}", path.display());
-            continue;
-        }
         let cpu = frame.render().unwrap();
         let on_gpu = gpu.render(&frame).unwrap();
         let (within, worst) = agreement(&cpu, &on_gpu);
@@ -239,6 +238,238 @@ fn the_examples_agree_with_the_cpu_path() {
 #[test]
 fn the_conformance_scenes_agree_with_the_cpu_path() {
     agrees_with_the_cpu("tests/data/conformance");
+}
+
+// ---------------------------------------------------------------------
+// Textures: read from storage buffers with sample.rs's arithmetic, so
+// within 1/255 of the CPU's reference rasterizer everywhere.
+
+/// The GPU's image of `frame` against the reference rasterizer's, printed
+/// as `what`: the share within ±1 and the largest difference.
+fn against_the_reference(gpu: &Gpu, frame: &Frame, what: &str) -> (f64, u8) {
+    let cpu = frame.render_with(Rasterizer::Reference).unwrap();
+    let on_gpu = gpu.render(frame).unwrap();
+    let (within, worst) = agreement(&cpu, &on_gpu);
+    let rows: Vec<usize> = (0..cpu.height as usize)
+        .filter(|&y| {
+            let row = 3 * cpu.width as usize;
+            cpu.rgb[y * row..][..row].iter().zip(&on_gpu.rgb[y * row..][..row]).any(|(a, b)| a.abs_diff(*b) > 1)
+        })
+        .collect();
+    println!("{what}: {within:.4} % within ±1, max {worst} (rows {rows:?})");
+    (within, worst)
+}
+
+/// As [`against_the_reference`], asserting ≥ 99.9 % within ±1 and no
+/// difference over 1.
+fn assert_agrees(gpu: &Gpu, frame: &Frame, what: &str) {
+    let (within, worst) = against_the_reference(gpu, frame, what);
+    assert!(within >= 99.9 && worst <= 1, "{what}: {within:.4} % within ±1, max {worst}");
+}
+
+#[test]
+fn a_texture_at_one_texel_per_pixel_comes_back_exactly() {
+    let Some(gpu) = gpu(Options::default()) else { return };
+    let rgba = random_rgba(16 * 16 * 4, 0x2545_f491_4f6c_dd1d);
+    let rgb: Vec<u8> = rgba.chunks(4).flat_map(|t| [t[0], t[1], t[2]]).collect();
+    for filter in ["nearest", "bilinear", "trilinear"] {
+        let texture = Texture::from_rgba8(16, 16, &rgba, false).unwrap();
+        let f = frame(&facing(16, filter), facing_quad(glowing(texture, Wrap::Repeat)));
+        assert_eq!(gpu.render(&f).unwrap().rgb, rgb, "{filter}");
+        assert_eq!(f.render_with(Rasterizer::Reference).unwrap().rgb, rgb, "{filter}: the CPU");
+    }
+}
+
+/// A floor y = −1 from x = −4..4, z = `z.0`..`z.1`, seen from (0, 0, 4)
+/// along −z, showing `texture`'s emission: u from −1.5 to 2.5 across
+/// (outside 0..1, where the wrap modes differ) and v from −3 to 5 along.
+/// `render` adds to `[render]`.
+fn receding(texture: Texture, z: (f64, f64), filter: &str, wrap: Wrap, render: &str) -> Frame {
+    let p = |x: f64, z: f64| DVec3::new(x, -1.0, z);
+    let mut mesh = quad([p(-4.0, z.1), p(-4.0, z.0), p(4.0, z.0), p(4.0, z.1)], glowing(texture, wrap));
+    mesh.uvs.as_mut().unwrap().uvs = vec![[-1.5, -3.0], [-1.5, 5.0], [2.5, 5.0], [2.5, -3.0]];
+    let scene = format!(
+        "[image]\nwidth = 96\nheight = 72\n[camera]\nposition = [0, 0, 4]\ntarget = [0, 0, -1]\nfov_y = 60\n\
+         near = 0.1\nfar = 100\n[render]\nfilter = \"{filter}\"\n{render}[[object]]\nmesh = \"quad.obj\"\n"
+    );
+    frame(&scene, mesh)
+}
+
+fn board() -> Texture {
+    checkerboard(64, 8, [200, 40, 30], [20, 90, 220])
+}
+
+/// Each filter and wrap mode on the floor from z = `z.0` to `z.1`,
+/// against the reference: all results printed, then each asserted.
+fn filters_and_wraps(z: (f64, f64), render: &str) {
+    let Some(gpu) = gpu(Options::default()) else { return };
+    let mut results = Vec::new();
+    for filter in ["nearest", "bilinear", "trilinear"] {
+        for wrap in [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror] {
+            let f = receding(board(), z, filter, wrap, render);
+            let what = format!("{}{filter}, {wrap:?}", render.replace('\n', ", "));
+            results.push((against_the_reference(&gpu, &f, &what), what));
+        }
+    }
+    for ((within, worst), what) in results {
+        assert!(within >= 99.9 && worst <= 1, "{what}: {within:.4} % within ±1, max {worst}");
+    }
+}
+
+#[test]
+fn every_filter_and_wrap_mode_agrees_with_the_reference_on_a_receding_plane() {
+    // From under the eye (clipped by the near plane) to near the horizon:
+    // λ from below 0 to past the last level, nearest and bilinear aliasing
+    // far off, where 1/512 of a sample in where a vertex lands would move
+    // the texture by texels (`clip` in draw.wgsl snaps as the CPU does).
+    filters_and_wraps((4.0, -60.0), "");
+}
+
+#[test]
+fn screen_linear_texture_coordinates_agree_with_the_reference() {
+    // `interpolation = "screen"`: the texture bends where the floor's two
+    // triangles meet, on both paths alike. (The floor stops short of the
+    // near plane: there the two paths make their new vertices differently.)
+    let screen = "interpolation = \"screen\"\n";
+    filters_and_wraps((2.0, -60.0), screen);
+    let Some(gpu) = gpu(Options::default()) else { return };
+    // And it is not the perspective-correct picture.
+    let f = |render| gpu.render(&receding(board(), (2.0, -60.0), "bilinear", Wrap::Repeat, render)).unwrap();
+    let (within, _) = agreement(&f(screen), &f(""));
+    assert!(within < 90.0, "{within:.2} % like the perspective-correct picture");
+}
+
+#[test]
+fn textures_larger_than_the_device_buffers_are_refused_with_the_reason() {
+    // 64×64 texels, their levels and 7 headers: 87 KiB, over 16 KiB buffers.
+    let Some(small) = gpu(Options { max_buffer_bytes: Some(16 << 10) }) else { return };
+    let f = receding(board(), (2.0, -60.0), "trilinear", Wrap::Repeat, "");
+    let e = small.upload(&f).err().expect("refused").to_string();
+    assert!(e.contains("textures and their mip levels take 87488 bytes"), "{e}");
+}
+
+#[test]
+fn the_textured_example_agrees_with_the_reference() {
+    let Some(gpu) = gpu(Options::default()) else { return };
+    let (_, f) = load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/textured.toml"));
+    assert!(f.textured());
+    let (within, worst) = against_the_reference(&gpu, &f, "examples/textured.toml");
+    assert!(within >= 99.9, "{within:.4} % within ±1 (max {worst})");
+}
+
+/// A wavy sheet of `n`×`n` quads over [−1, 1]², z = 0.25 sin(2x) cos(3y),
+/// texture coordinates 0..2 (twice across), a color per vertex, and
+/// `material` on every triangle.
+fn sheet(n: usize, material: MaterialPatch) -> Mesh {
+    let side = n + 1;
+    let mut positions = Vec::new();
+    let mut uvs = Vec::new();
+    let mut colors = Vec::new();
+    for j in 0..side {
+        for i in 0..side {
+            let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+            let (x, y) = (2.0 * s - 1.0, 1.0 - 2.0 * t);
+            positions.push(DVec3::new(x, y, 0.25 * (2.0 * x).sin() * (3.0 * y).cos()));
+            uvs.push([2.0 * s as f32, 2.0 * t as f32]);
+            colors.push(Color::new(s as f32, 1.0 - t as f32, 0.5 + 0.5 * (s * t) as f32));
+        }
+    }
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let v = (j * side + i) as u32;
+            let s = side as u32;
+            triangles.push([v, v + s, v + s + 1]);
+            triangles.push([v, v + s + 1, v + 1]);
+        }
+    }
+    Mesh {
+        positions,
+        triangle_materials: vec![0; triangles.len()],
+        uvs: Some(FileUvs { uvs, corners: triangles.clone() }),
+        triangles,
+        colors: Some(colors),
+        materials: vec![material],
+        ..Mesh::default()
+    }
+}
+
+/// A material with a texture on each of its four terms.
+fn mapped() -> MaterialPatch {
+    let texture =
+        |seed: u64, side: u32| Texture::from_rgba8(side, side, &random_rgba((side * side * 4) as usize, seed), true);
+    MaterialPatch {
+        emission: Some(Paint::Rgb(Color::new(0.1, 0.05, 0.0))),
+        specular: Some(Paint::Rgb(Color::new(0.6, 0.6, 0.6))),
+        shininess: Some(24.0),
+        maps: TextureMaps {
+            emission: Some(map(texture(1, 8).unwrap(), Wrap::Repeat)),
+            ambient: Some(map(checkerboard(32, 4, [250, 250, 250], [60, 60, 60]), Wrap::Mirror)),
+            diffuse: Some(map(checkerboard(64, 8, [230, 180, 40], [40, 120, 230]), Wrap::Repeat)),
+            specular: Some(map(texture(2, 16).unwrap(), Wrap::Clamp)),
+        },
+        ..MaterialPatch::default()
+    }
+}
+
+#[test]
+fn each_shading_model_modulates_its_terms_with_and_without_vertex_colors() {
+    // Flat and Phong multiply each term's products by its texel (flat per
+    // fragment, at the centroid); Gouraud the lit color by the diffuse
+    // texel; vertex colors replace the ambient and diffuse colors first.
+    let Some(gpu) = gpu(Options::default()) else { return };
+    for shading in ["flat", "gouraud", "phong"] {
+        for color in ["color = \"vertex\"", ""] {
+            let scene = format!(
+                "[image]\nwidth = 96\nheight = 80\n[camera]\nposition = [0.4, -1.2, 3]\ntarget = [0, 0, 0]\nfov_y = 50\n\
+                 [render]\nshading = \"{shading}\"\nfilter = \"trilinear\"\n{}{}\
+                 [[object]]\nmesh = \"sheet.obj\"\nmaterial = {{ {color} }}\n",
+                LIGHTS[0].toml, LIGHTS[1].toml
+            );
+            let f = frame(&scene, sheet(12, mapped()));
+            assert!(f.textured());
+            assert_agrees(&gpu, &f, &format!("{shading} {color}"));
+        }
+    }
+}
+
+#[test]
+fn alpha_masks_and_double_sided_materials_agree_with_the_reference() {
+    // A masked quad (its diffuse texture's alpha in stripes) in front of a
+    // double-sided one that faces away from the camera, under a one-sided
+    // light model, for each shading model.
+    let Some(gpu) = gpu(Options::default()) else { return };
+    let rgba: Vec<u8> = (0..8 * 8).flat_map(|i| [200u8, 100, 50, if (i % 8) % 3 == 0 { 40 } else { 255 }]).collect();
+    let mut masked = glowing(Texture::from_rgba8(8, 8, &rgba, false).unwrap(), Wrap::Repeat);
+    masked.maps.diffuse = masked.maps.emission.clone();
+    masked.diffuse = Some(Paint::WHITE);
+    masked.alpha_cutoff = Some(0.5);
+    let mut mesh = facing_quad(masked);
+    let n = mesh.positions.len() as u32;
+    // Clockwise as seen from the camera: its front faces away.
+    let p = |x: f64, y: f64| DVec3::new(x, y, -0.5);
+    mesh.positions.extend([p(-2.0, 2.0), p(2.0, 2.0), p(2.0, -2.0), p(-2.0, -2.0)]);
+    mesh.triangles.extend([[n, n + 1, n + 2], [n, n + 2, n + 3]]);
+    mesh.triangle_materials.extend([1, 1]);
+    mesh.materials.push(MaterialPatch { double_sided: Some(true), ..MaterialPatch::default() });
+    mesh.uvs.as_mut().unwrap().corners.extend([[0, 1, 2], [0, 2, 3]]);
+    for shading in ["flat", "gouraud", "phong"] {
+        let scene = facing(32, "nearest").replace(
+            "[render]",
+            &format!(
+                "[lighting]\ntwo_sided = false\n[[light]]\ntype = \"point\"\nposition = [0.3, 0.2, 2]\n\
+                 [render]\nshading = \"{shading}\"\ncull = \"none\""
+            ),
+        );
+        let f = frame(&scene, mesh.clone());
+        assert_agrees(&gpu, &f, &format!("mask and double-sided, {shading}"));
+        // The far quad shows through the mask, lit from behind.
+        let image = gpu.render(&f).unwrap();
+        let at = |x: usize, y: usize| &image.rgb[3 * (y * 32 + x)..][..3];
+        // Texel column 0 (pixels 0..4) is masked, column 1 (4..8) kept.
+        assert_ne!(at(2, 16), at(5, 16), "{shading}: the mask's stripes");
+        assert!(at(2, 16).iter().any(|&c| c > 40), "{shading}: the double-sided back is lit: {:?}", at(2, 16));
+    }
 }
 
 #[test]

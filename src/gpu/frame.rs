@@ -70,13 +70,6 @@ fn scoped<T>(gpu: &Gpu, what: &str, f: impl FnOnce() -> T) -> Result<T, Error> {
 
 impl<'g> GpuFrame<'g> {
     pub(super) fn new(gpu: &'g Gpu, frame: &Frame) -> Result<GpuFrame<'g>, Error> {
-        if frame.needs_reference() {
-            return Err(Error::Gpu(
-                "the GPU backend does not read textures, alpha masks or materials' own two-sided lighting: \
-                 use --backend cpu for this scene"
-                    .into(),
-            ));
-        }
         let grid = frame.sample_grid();
         let max = gpu.limits.max_texture_dimension_2d;
         if grid.0 > max || grid.1 > max {
@@ -86,10 +79,20 @@ impl<'g> GpuFrame<'g> {
                 grid.0, grid.1, frame.image.samples, gpu.info.name
             )));
         }
-        scoped(gpu, "cannot upload the scene", || GpuFrame::upload(gpu, frame, grid))
+        let textures = pack::Textures::new(&frame.objects);
+        let bytes = textures.bytes.len() as u64;
+        if bytes > gpu.max_buffer() {
+            return Err(Error::Gpu(format!(
+                "the scene's textures and their mip levels take {bytes} bytes, more than {}'s largest storage buffer, \
+                 {} bytes: use smaller textures or --backend cpu",
+                gpu.info.name,
+                gpu.max_buffer()
+            )));
+        }
+        scoped(gpu, "cannot upload the scene", || GpuFrame::upload(gpu, frame, grid, &textures))
     }
 
-    fn upload(gpu: &'g Gpu, frame: &Frame, grid: (u32, u32)) -> GpuFrame<'g> {
+    fn upload(gpu: &'g Gpu, frame: &Frame, grid: (u32, u32), textures: &pack::Textures) -> GpuFrame<'g> {
         let device = &gpu.device;
         let buffer = |label: &str, bytes: &[u8], usage: wgpu::BufferUsages| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytes, usage })
@@ -99,6 +102,7 @@ impl<'g> GpuFrame<'g> {
         let lights = buffer("lights", &pack::lights(frame), storage);
         let tables = pack::Tables::new(&frame.objects);
         let table_buffer = buffer("fresnel tables", &tables.bytes, storage);
+        let texture_buffer = buffer("textures", &textures.bytes, storage);
         let scene = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene"),
             layout: &gpu.layouts.scene,
@@ -106,6 +110,7 @@ impl<'g> GpuFrame<'g> {
                 wgpu::BindGroupEntry { binding: 0, resource: env.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: table_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: texture_buffer.as_entire_binding() },
             ],
         });
 
@@ -121,9 +126,10 @@ impl<'g> GpuFrame<'g> {
                 screen_linear: g.interpolation == Interpolation::Screen,
                 cull: g.cull,
                 colored,
+                textured: !g.uvs.is_empty(),
             };
             let pipeline = gpu.pipeline(key);
-            let (materials, light_terms) = pack::materials(&g.terms, &tables);
+            let (materials, light_terms) = pack::materials(g, &tables, textures);
             let materials = buffer("materials", &materials, storage);
             let light_terms = buffer("light terms", &light_terms, storage);
             let vertex_bytes =
@@ -191,6 +197,7 @@ impl<'g> GpuFrame<'g> {
         let vertices = buffer("vertices", &pack::vertices(g, chunk), U::STORAGE | U::VERTEX);
         let indices = buffer("indices", &pack::indices(chunk), U::STORAGE | U::INDEX);
         let vertex_terms = buffer("vertex terms", &pack::vertex_terms(g, chunk), U::STORAGE);
+        let uvs = buffer("texture coordinates", &pack::uvs(g, chunk), U::STORAGE);
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("object"),
             layout: &gpu.layouts.object,
@@ -200,6 +207,7 @@ impl<'g> GpuFrame<'g> {
                 wgpu::BindGroupEntry { binding: 2, resource: vertex_terms.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: vertices.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 4, resource: indices.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 5, resource: uvs.as_entire_binding() },
             ],
         });
         let corners = 3 * chunk.triangles.len() as u32;

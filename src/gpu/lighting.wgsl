@@ -25,8 +25,8 @@ struct Env {
     clamp_attenuation: u32,
     // Colors of a vertex's products in `vertex_terms` (1 + 2 lights).
     vertex_stride: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // The sample grid's size, for `clip`'s snapping.
+    grid: vec2<f32>,
 }
 
 const DIRECTIONAL: u32 = 0u;
@@ -52,9 +52,15 @@ struct Material {
     // a_m A_global.
     global: vec4<f32>,
     shininess: f32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    // The material's alpha and its mask's cutoff (texture.wgsl's `kept`).
+    alpha: f32,
+    cutoff: f32,
+    // MASK, DOUBLE_SIDED, and the object's filter in bits 2..3.
+    flags: u32,
+    // Its emission, ambient, diffuse and specular maps: the first header
+    // of the texture in `texture_words`, its levels (0: no map), and its
+    // wrap along u and along v.
+    maps: array<vec4<u32>, 4>,
 }
 
 const CONSTANT: u32 = 0u;
@@ -149,14 +155,16 @@ fn fifth(c: f32) -> f32 {
     return m2 * m2 * m;
 }
 
-// w(i) s_i at an angle of incidence of cosine `cos_i` (`Specular::at`).
-fn specular_product(t: LightTerms, cos_i: f32) -> vec3<f32> {
+// w(i) s_i at an angle of incidence of cosine `cos_i` (`Specular::at`),
+// the products with a color multiplied by the specular texel `texel`
+// first (`Terms::modulated`; a table keeps its own).
+fn specular_product(t: LightTerms, cos_i: f32, texel: vec3<f32>) -> vec3<f32> {
     switch t.kind {
         case CONSTANT: {
-            return t.specular.xyz;
+            return t.specular.xyz * texel;
         }
         case SCHLICK: {
-            return t.specular.xyz + t.rest.xyz * fifth(cos_i);
+            return t.specular.xyz * texel + (t.rest.xyz * texel) * fifth(cos_i);
         }
         default: {
             let x = clamp(cos_i, 0.0, 1.0) * TABLE_INTERVALS;
@@ -242,24 +250,27 @@ fn specular_factor(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, n_dot_l: f32, shini
 }
 
 // The color of point p with unit normal n (world space, measured from the
-// scene's centre), as `r` reflects: `lighting::shade`.
-fn shade(p: vec3<f32>, n: vec3<f32>, r: Reflector) -> vec3<f32> {
+// scene's centre), as `r` reflects with its colors times the texels `t`
+// (`white()` without textures): `lighting::shade` of
+// `Terms::modulated`, each product multiplied by its term's texel before
+// the equation's factors of geometry, as there.
+fn shade(p: vec3<f32>, n: vec3<f32>, r: Reflector, t: Texels) -> vec3<f32> {
     var v = env.toward_viewer.xyz;
     if env.local_viewer != 0u {
         v = normalize_or_zero(env.eye.xyz - p);
     }
     let m = materials[r.material];
-    var color = m.emission.xyz + global_product(r);
+    var color = m.emission.xyz * t.emission + global_product(r) * t.ambient;
     for (var i = 0u; i < env.lights; i++) {
         let inc = incidence(lights[i], p);
         if inc.reach == 0.0 {
             continue;
         }
         let n_dot_l = dot(n, inc.l);
-        var term = ambient_product(r, i) + diffuse_product(r, i) * max(n_dot_l, 0.0);
+        var term = ambient_product(r, i) * t.ambient + (diffuse_product(r, i) * t.diffuse) * max(n_dot_l, 0.0);
         if n_dot_l > 0.0 {
             let spec = specular_factor(n, inc.l, v, n_dot_l, m.shininess);
-            term += specular_product(light_terms[r.material * env.lights + i], n_dot_l) * spec;
+            term += specular_product(light_terms[r.material * env.lights + i], n_dot_l, t.specular) * spec;
         }
         color += term * inc.reach;
     }

@@ -147,6 +147,7 @@ struct PipelineKey {
     screen_linear: bool,
     cull: crate::scene::Cull,
     colored: bool,
+    textured: bool,
 }
 
 /// The color target: linear f32 samples, as the CPU's framebuffer holds.
@@ -209,11 +210,19 @@ impl Gpu {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("lumina"),
             source: wgpu::ShaderSource::Wgsl(
-                format!("{}\n{}", include_str!("lighting.wgsl"), include_str!("draw.wgsl")).into(),
+                format!(
+                    "{}\n{}\n{}",
+                    include_str!("lighting.wgsl"),
+                    include_str!("texture.wgsl"),
+                    include_str!("draw.wgsl")
+                )
+                .into(),
             ),
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(gpu_error("the shaders do not compile", e));
+            let info = pollster::block_on(module.get_compilation_info());
+            let messages: Vec<String> = info.messages.iter().map(|m| m.message.clone()).collect();
+            return Err(gpu_error("the shaders do not compile", format!("{e}: {}", messages.join("; "))));
         }
         Ok(Gpu {
             device,
@@ -282,7 +291,8 @@ impl Gpu {
         let layouts = [Some(layout)];
         let buffers = if indexed { &layouts[..] } else { &[] };
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
-        let constants = [("COLORED", flag(key.colored)), ("SCREEN", flag(key.screen_linear))];
+        let constants =
+            [("COLORED", flag(key.colored)), ("SCREEN", flag(key.screen_linear)), ("TEXTURED", flag(key.textured))];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("lumina draw"),
@@ -337,28 +347,30 @@ fn uses_index_buffer(shading: crate::scene::Shading, colored: bool) -> bool {
 
 impl Layouts {
     fn new(device: &wgpu::Device) -> Layouts {
-        let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
-        let entry = |binding: u32, uniform: bool| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: stages,
-            ty: wgpu::BindingType::Buffer {
-                ty: if uniform {
-                    wgpu::BufferBindingType::Uniform
-                } else {
-                    wgpu::BufferBindingType::Storage { read_only: true }
-                },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let both = wgpu::ShaderStages::VERTEX_FRAGMENT;
+        let entry = |binding: u32, uniform: bool| stage_entry(binding, uniform, both);
+        // The textures are read by fragments only and the texture
+        // coordinates by vertices only: each stage then reads 8 storage
+        // buffers, WebGPU's default limit.
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lumina scene"),
-            entries: &[entry(0, true), entry(1, false), entry(2, false)],
+            entries: &[
+                entry(0, true),
+                entry(1, false),
+                entry(2, false),
+                stage_entry(3, false, wgpu::ShaderStages::FRAGMENT),
+            ],
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lumina object"),
-            entries: &[entry(0, false), entry(1, false), entry(2, false), entry(3, false), entry(4, false)],
+            entries: &[
+                entry(0, false),
+                entry(1, false),
+                entry(2, false),
+                entry(3, false),
+                entry(4, false),
+                stage_entry(5, false, wgpu::ShaderStages::VERTEX),
+            ],
         });
         let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("lumina"),
@@ -366,5 +378,23 @@ impl Layouts {
             immediate_size: 0,
         });
         Layouts { scene, object, pipeline }
+    }
+}
+
+/// A buffer binding seen by `visibility`.
+fn stage_entry(binding: u32, uniform: bool, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: if uniform {
+                wgpu::BufferBindingType::Uniform
+            } else {
+                wgpu::BufferBindingType::Storage { read_only: true }
+            },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
     }
 }

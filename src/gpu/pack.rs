@@ -5,8 +5,9 @@
 //! without a GPU.
 
 use crate::frame::Frame;
-use crate::lighting::{Color, LightKind, Specular, SpecularModel, Terms, Viewer};
+use crate::lighting::{Color, LightKind, Material, Specular, SpecularModel, Viewer};
 use crate::pipeline::geometry::ObjectGeometry;
+use crate::texture::{Filter, Texture, TextureMap, Wrap};
 use glam::{DMat4, DVec4, Mat4};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -16,7 +17,7 @@ pub const VERTEX_BYTES: u64 = 32;
 /// Bytes of one `LightTerms` of `lighting.wgsl`.
 pub const LIGHT_TERMS_BYTES: usize = 80;
 /// Bytes of one `Material`.
-pub const MATERIAL_BYTES: usize = 48;
+pub const MATERIAL_BYTES: usize = 112;
 /// Bytes of one `Light`.
 pub const LIGHT_BYTES: usize = 64;
 /// Bytes of `Env`.
@@ -91,9 +92,9 @@ pub fn env(frame: &Frame) -> Vec<u8> {
         .u32(u32::from(e.model.specular == SpecularModel::Phong))
         .u32(u32::from(e.model.two_sided))
         .u32(u32::from(e.model.clamp_attenuation))
-        .u32(1 + 2 * e.lights.len() as u32)
-        .u32(0)
-        .u32(0);
+        .u32(1 + 2 * e.lights.len() as u32);
+    let (width, height) = frame.sample_grid();
+    w.f32(width as f32).f32(height as f32);
     debug_assert_eq!(w.0.len(), ENV_BYTES);
     w.0
 }
@@ -153,13 +154,98 @@ impl Tables {
     }
 }
 
-/// An object's materials (`array<Material>`) and their products with the
-/// lights (`array<LightTerms>`, material m's light i at m × lights + i).
-pub fn materials(terms: &[Terms], tables: &Tables) -> (Vec<u8>, Vec<u8>) {
+/// Every texture of `objects`' materials, each once, as `texture.wgsl`
+/// reads them (`array<vec4<u32>>`): first one header per mip level of
+/// every texture, (where its texels start, width, height, 0), then the
+/// texels themselves, linear RGBA f32 by their bits, level after level.
+pub struct Textures {
+    /// The words.
+    pub bytes: Vec<u8>,
+    /// Per texture (by its address): its first level's header and its
+    /// number of levels.
+    starts: HashMap<*const Texture, (u32, u32)>,
+}
+
+impl Textures {
+    /// The textures of `objects` whose texture coordinates they read.
+    pub fn new(objects: &[ObjectGeometry]) -> Textures {
+        let mut order: Vec<&Arc<Texture>> = Vec::new();
+        let mut starts = HashMap::new();
+        let mut headers = 0u32;
+        for g in objects.iter().filter(|g| !g.uvs.is_empty()) {
+            for map in g.materials.iter().flat_map(maps).flatten() {
+                starts.entry(Arc::as_ptr(&map.texture)).or_insert_with(|| {
+                    order.push(&map.texture);
+                    let at = (headers, map.texture.levels.len() as u32);
+                    headers += at.1;
+                    at
+                });
+            }
+        }
+        let texels: usize = order.iter().flat_map(|t| &t.levels).map(|l| l.texels.len()).sum();
+        let mut w = Words(Vec::with_capacity((headers as usize + texels) * 16));
+        let mut offset = headers;
+        for level in order.iter().flat_map(|t| &t.levels) {
+            w.u32(offset).u32(level.width).u32(level.height).u32(0);
+            offset += level.texels.len() as u32;
+        }
+        for level in order.iter().flat_map(|t| &t.levels) {
+            level.texels.iter().for_each(|&t| {
+                w.vec4(t);
+            });
+        }
+        Textures { bytes: w.at_least(16), starts }
+    }
+
+    /// A map as `Material.maps` holds it: its texture's first header, its
+    /// levels (0: no map) and its wrap along u and v.
+    fn map(&self, map: &Option<TextureMap>) -> [u32; 4] {
+        let wrap = |w: Wrap| match w {
+            Wrap::Repeat => 0,
+            Wrap::Clamp => 1,
+            Wrap::Mirror => 2,
+        };
+        match map.as_ref().and_then(|m| Some((m, self.starts.get(&Arc::as_ptr(&m.texture))?))) {
+            Some((m, &(first, levels))) => [first, levels, wrap(m.wrap[0]), wrap(m.wrap[1])],
+            None => [0; 4],
+        }
+    }
+}
+
+/// A material's maps in `Material.maps`'s order: emission, ambient,
+/// diffuse, specular.
+fn maps(m: &Material) -> [&Option<TextureMap>; 4] {
+    [&m.maps.emission, &m.maps.ambient, &m.maps.diffuse, &m.maps.specular]
+}
+
+/// `Material.flags`: the alpha mask applies.
+const MASK: u32 = 1;
+/// `Material.flags`: lit on both sides whatever the light model.
+const DOUBLE_SIDED: u32 = 2;
+
+/// An object's materials (`array<Material>`: each one's terms, its alpha
+/// mask, whether it is double-sided, the object's filter and its maps) and
+/// their products with the lights (`array<LightTerms>`, material m's light
+/// i at m × lights + i).
+pub fn materials(g: &ObjectGeometry, tables: &Tables, textures: &Textures) -> (Vec<u8>, Vec<u8>) {
     let mut m = Words::default();
     let mut l = Words::default();
-    for t in terms {
-        m.color(t.emission).color(t.global).f32(t.shininess).u32(0).u32(0).u32(0);
+    let filter = match g.filter {
+        Filter::Nearest => 0,
+        Filter::Bilinear => 1,
+        Filter::Trilinear => 2,
+    };
+    for (t, material) in g.terms.iter().zip(&g.materials) {
+        let flags = u32::from(material.alpha_cutoff.is_some()) * MASK
+            + u32::from(material.double_sided) * DOUBLE_SIDED
+            + (filter << 2);
+        m.color(t.emission).color(t.global);
+        m.f32(t.shininess).f32(material.alpha).f32(material.alpha_cutoff.unwrap_or(0.0)).u32(flags);
+        for map in maps(material) {
+            textures.map(map).iter().for_each(|&v| {
+                m.u32(v);
+            });
+        }
         for lt in &t.lights {
             l.color(lt.ambient).color(lt.diffuse);
             let (kind, specular, rest, table) = match &lt.specular {
@@ -230,6 +316,20 @@ pub fn vertices(g: &ObjectGeometry, c: &Chunk) -> Vec<u8> {
     w.at_least(VERTEX_BYTES as usize)
 }
 
+/// A chunk's texture coordinates (`array<vec2<f32>>`), or one zero entry
+/// for an object without them.
+pub fn uvs(g: &ObjectGeometry, c: &Chunk) -> Vec<u8> {
+    let mut w = Words::default();
+    if !g.uvs.is_empty() {
+        w.0.reserve(c.vertices.len() * 8);
+        for &v in &c.vertices {
+            let [u, v] = g.uvs[v as usize];
+            w.f32(u).f32(v);
+        }
+    }
+    w.at_least(8)
+}
+
 /// A chunk's triangles, three indices each.
 pub fn indices(c: &Chunk) -> Vec<u8> {
     let mut w = Words(Vec::with_capacity(c.triangles.len() * 12));
@@ -260,6 +360,7 @@ pub fn vertex_terms(g: &ObjectGeometry, c: &Chunk) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lighting::Terms;
     use crate::mesh::{Mesh, NO_MATERIAL};
     use crate::scene::Scene;
     use glam::DVec3;
@@ -298,9 +399,10 @@ mod tests {
 
     #[test]
     fn layouts_have_the_shaders_sizes() {
-        let g = strip(2);
+        let mut g = strip(2);
         let c = &chunks(&g, 100, 100)[0];
         assert_eq!(vertices(&g, c).len(), 4 * VERTEX_BYTES as usize);
+        assert_eq!(uvs(&g, c).len(), 8, "one zero entry without texture coordinates");
         assert_eq!(indices(c).len(), 2 * 12);
         let tables = Tables::new(std::slice::from_ref(&g));
         let t = Terms::new(
@@ -309,7 +411,28 @@ mod tests {
             &crate::lighting::Paint::BLACK,
             &Default::default(),
         );
-        let (m, l) = materials(std::slice::from_ref(&t), &tables);
+        g.terms = vec![t];
+        let (m, l) = materials(&g, &tables, &Textures::new(std::slice::from_ref(&g)));
         assert_eq!((m.len(), l.len()), (MATERIAL_BYTES, LIGHT_TERMS_BYTES));
+    }
+
+    #[test]
+    fn textures_are_headers_then_texels_each_texture_once() {
+        use crate::texture::Level;
+        let mut g = strip(2);
+        g.uvs = vec![[0.0, 0.0]; g.positions.len()];
+        let texels = (0..8).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
+        let texture = Arc::new(Texture::from_level(Level { width: 4, height: 2, texels }));
+        let map = TextureMap { texture, wrap: [Wrap::Mirror, Wrap::Clamp] };
+        g.materials[0].maps.diffuse = Some(map.clone());
+        g.materials[0].maps.emission = Some(map);
+        let t = Textures::new(std::slice::from_ref(&g));
+        let word = |k: usize| u32::from_le_bytes(t.bytes[4 * k..4 * k + 4].try_into().unwrap());
+        // Levels 4×2, 2×1, 1×1: three headers, then 8 + 2 + 1 texels.
+        assert_eq!(t.bytes.len(), (3 + 11) * 16);
+        assert_eq!((0..12).map(word).collect::<Vec<_>>(), [3, 4, 2, 0, 11, 2, 1, 0, 13, 1, 1, 0]);
+        assert_eq!(f32::from_bits(word(4 * (3 + 5))), 5.0, "level 0's texel 5");
+        assert_eq!(t.map(&g.materials[0].maps.diffuse), [0, 3, 2, 1]);
+        assert_eq!(t.map(&None), [0; 4]);
     }
 }

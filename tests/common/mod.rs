@@ -130,3 +130,5 @@ pub fn read_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
     buf.truncate(info.buffer_size());
     (info.width, info.height, buf)
 }
+
+pub mod textures;
