@@ -24,9 +24,37 @@
 //! - **Interpolation** `perspective` is the hardware's; `screen` carries
 //!   each attribute as a·w beside w, both perspective-correct, and divides
 //!   (lavapipe loses `@interpolate(linear)` attributes on the triangles it
-//!   clips: `draw.wgsl` explains). Depth is the CPU's clip matrix with z mapped from −w..w to 0..w (`pack`), so near
-//!   and far clip where the CPU's do, and the x, y, w rows are the CPU's
-//!   own f32s.
+//!   clips: `draw.wgsl` explains). On a triangle the near plane clips the
+//!   two paths part: the CPU gives the new vertices the attributes linear
+//!   in clip space, this construction continues the whole triangle's
+//!   screen-linear ones. Depth is the CPU's clip matrix with z mapped from
+//!   −w..w to 0..w (`pack`), so near and far clip where the CPU's do, and
+//!   the x, y, w rows are the CPU's own f32s.
+//! - **Snapping**: the vertex stage moves each vertex to the window
+//!   position the CPU's setup snaps it to (1/256 of a sample, rounded half
+//!   away from zero). The device snaps for coverage as well, but may
+//!   interpolate from the unsnapped position, and where a texture is
+//!   minified 1/512 of a sample moves the texels read by whole texels.
+//! - **Textures** are not read through the device's sampler: its level of
+//!   detail and its filter weights are computed at a precision each device
+//!   picks (Vulkan's `subTexelPrecisionBits`: 8 fraction bits for the
+//!   weights on common hardware), far from 1/255 of
+//!   the CPU's. Every mip level of every texture goes up in one storage
+//!   buffer instead (`pack::Textures`: a header per level, then the linear
+//!   f32 texels), and `texture.wgsl` is [`crate::texture`]'s sampling —
+//!   wrap, nearest, bilinear, trilinear — in the same arithmetic, with
+//!   products that f32 would round taken exactly (`fma`), as the CPU takes
+//!   them in f64. The level of detail is GL's formula over the texture
+//!   coordinates' `dpdxFine` and `dpdyFine`: the differences along the 2×2
+//!   quad's row and column, which the CPU's reference rasterizer takes
+//!   (helper invocations are the quad's samples outside the triangle).
+//!   Each term is multiplied by its texel where `Terms::modulated` does —
+//!   `shade` takes the texels — so flat lights the centroid per fragment
+//!   with the fragment's texels, Phong (with vertex colors too) per
+//!   fragment, and Gouraud multiplies the interpolated color by the diffuse
+//!   texel. An alpha mask discards the fragment (the material's alpha
+//!   times the diffuse texel's below its cutoff); a `double_sided`
+//!   material is lit by the two-sided rule under a one-sided light model.
 //! - **Samples**: the frame is drawn at N×N the image's size into an f32
 //!   target, read back, and resolved by [`crate::framebuffer`]: the same
 //!   box filter and the same encoding as the CPU path, in the same code.
@@ -35,7 +63,7 @@
 //! An object larger than the device's buffers is split into chunks, drawn
 //! in order (`pack::chunks`). Errors — no adapter, a device lost, a
 //! validation or out-of-memory error, an image larger than the device's
-//! textures — come back as [`Error::Gpu`], never as a panic.
+//! textures, textures larger than its storage buffers — come back as [`Error::Gpu`], never as a panic.
 
 mod frame;
 mod pack;
