@@ -12,6 +12,10 @@ override COLORED: bool = false;
 // quad's differences along its row and its column that the CPU takes.
 override TEXTURED: bool = false;
 
+// Whether a material of the object has an alpha mask (texture.wgsl's
+// `kept` looks at it only then).
+override MASKED: bool = false;
+
 // Whether attributes are interpolated linearly in window coordinates
 // (`interpolation = "screen"`) rather than perspective-correct. Not with
 // `@interpolate(linear)`: Mesa's lavapipe (22.3) loses no-perspective
@@ -93,14 +97,20 @@ struct VertexIn {
 // rounded half away from zero (`setup::WinVertex::new`). The device snaps
 // for coverage too, but may interpolate from the unsnapped position; a
 // 1/512-sample shift there moves a minified texture by texels.
+// A vertex behind the near plane is left as it is (the CPU snaps the
+// vertices its clipping makes instead), and so is one whose position is
+// too far out for 1/256 steps in f32.
 fn clip(p: vec3<f32>) -> vec4<f32> {
     let c = env.clip_from_world * vec4<f32>(p, 1.0);
-    if !(c.w > 0.0) {
+    if !(c.w > 0.0 && c.z >= 0.0) {
         return c;
     }
     let half = env.grid * 0.5;
     let inv_w = 1.0 / c.w;
     let win = vec2<f32>((c.x * inv_w) * half.x + half.x, -(c.y * inv_w) * half.y + half.y) * 256.0;
+    if !all(abs(win) < vec2<f32>(16777216.0)) {
+        return c;
+    }
     let snapped = sign(win) * floor(abs(win) + 0.5) * (1.0 / 256.0);
     let ndc = vec2<f32>((snapped.x - half.x) / half.x, -(snapped.y - half.y) / half.y);
     return vec4<f32>(ndc * c.w, c.z, c.w);
@@ -322,8 +332,8 @@ fn flat_vertex(@builtin(vertex_index) index: u32) -> FlatOut {
 @fragment
 fn flat_fragment(f: FlatOut, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
     let uv = quad_uv(f.uv, f.w);
-    let material = vertices[indices[3u * f.triangle]].material;
     if TEXTURED {
+        let material = vertices[indices[3u * f.triangle]].material;
         let s = surface(material, uv);
         if !s.kept {
             discard;
@@ -332,7 +342,7 @@ fn flat_fragment(f: FlatOut, @builtin(front_facing) is_front: bool) -> @location
         let n = facing(face.normal, is_front, material);
         return vec4<f32>(shade(face.centroid, n, face.r, s.texels), 1.0);
     }
-    if !kept(material, 1.0) {
+    if MASKED && !kept(vertices[indices[3u * f.triangle]].material, 1.0) {
         discard;
     }
     return vec4<f32>(side(f.front, f.back, is_front), 1.0);

@@ -127,6 +127,7 @@ impl<'g> GpuFrame<'g> {
                 cull: g.cull,
                 colored,
                 textured: !g.uvs.is_empty(),
+                masked: g.materials.iter().any(|m| m.alpha_cutoff.is_some()),
             };
             let pipeline = gpu.pipeline(key);
             let (materials, light_terms) = pack::materials(g, &tables, textures);

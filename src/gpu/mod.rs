@@ -30,8 +30,8 @@
 //!   screen-linear ones. Depth is the CPU's clip matrix with z mapped from
 //!   −w..w to 0..w (`pack`), so near and far clip where the CPU's do, and
 //!   the x, y, w rows are the CPU's own f32s.
-//! - **Snapping**: the vertex stage moves each vertex to the window
-//!   position the CPU's setup snaps it to (1/256 of a sample, rounded half
+//! - **Snapping**: the vertex stage moves each vertex in front of the
+//!   near plane to the window position the CPU's setup snaps it to (1/256 of a sample, rounded half
 //!   away from zero). The device snaps for coverage as well, but may
 //!   interpolate from the unsnapped position, and where a texture is
 //!   minified 1/512 of a sample moves the texels read by whole texels.
@@ -176,6 +176,7 @@ struct PipelineKey {
     cull: crate::scene::Cull,
     colored: bool,
     textured: bool,
+    masked: bool,
 }
 
 /// The color target: linear f32 samples, as the CPU's framebuffer holds.
@@ -319,8 +320,12 @@ impl Gpu {
         let layouts = [Some(layout)];
         let buffers = if indexed { &layouts[..] } else { &[] };
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
-        let constants =
-            [("COLORED", flag(key.colored)), ("SCREEN", flag(key.screen_linear)), ("TEXTURED", flag(key.textured))];
+        let constants = [
+            ("COLORED", flag(key.colored)),
+            ("SCREEN", flag(key.screen_linear)),
+            ("TEXTURED", flag(key.textured)),
+            ("MASKED", flag(key.masked)),
+        ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("lumina draw"),

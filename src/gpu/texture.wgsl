@@ -179,6 +179,9 @@ fn texels_at(material: u32, uv: vec2<f32>, d_dx: vec2<f32>, d_dy: vec2<f32>) -> 
 // `alpha` (glTF's alpha mode MASK: the material's alpha times the texel's
 // at least the cutoff).
 fn kept(material: u32, alpha: f32) -> bool {
+    if !MASKED {
+        return true;
+    }
     let m = materials[material];
     return (m.flags & MASK) == 0u || m.alpha * alpha >= m.cutoff;
 }
