@@ -434,6 +434,30 @@ fn each_shading_model_modulates_its_terms_with_and_without_vertex_colors() {
 }
 
 #[test]
+fn a_textured_mesh_split_into_chunks_draws_the_same_image() {
+    // 256 KiB buffers hold the four textures (114 KiB) but not the sheet's
+    // 16.6k vertices: each chunk reads its own texture coordinates.
+    let Some(whole) = gpu(Options::default()) else { return };
+    let Some(split) = gpu(Options { max_buffer_bytes: Some(256 << 10) }) else { return };
+    for shading in ["flat", "gouraud", "phong"] {
+        for color in ["color = \"vertex\"", ""] {
+            let scene = format!(
+                "[image]\nwidth = 64\nheight = 48\n[camera]\nposition = [0.4, -1.2, 3]\ntarget = [0, 0, 0]\nfov_y = 50\n\
+                 [render]\nshading = \"{shading}\"\n{}[[object]]\nmesh = \"sheet.obj\"\nmaterial = {{ {color} }}\n",
+                LIGHTS[1].toml
+            );
+            let f = frame(&scene, sheet(128, mapped()));
+            let (chunks, one) = (split.upload(&f).unwrap(), whole.upload(&f).unwrap());
+            assert!(chunks.draws() > one.draws(), "{shading} {color}: {} draws", chunks.draws());
+            let image = one.render().unwrap();
+            assert_eq!(chunks.render().unwrap().rgb, image.rgb, "{shading} {color}");
+            let (within, worst) = agreement(&f.render_with(Rasterizer::Reference).unwrap(), &image);
+            assert!(within >= 99.9 && worst <= 1, "{shading} {color}: {within:.4} % within ±1 (max {worst})");
+        }
+    }
+}
+
+#[test]
 fn alpha_masks_and_double_sided_materials_agree_with_the_reference() {
     // A masked quad (its diffuse texture's alpha in stripes) in front of a
     // double-sided one that faces away from the camera, under a one-sided

@@ -98,8 +98,9 @@ struct VertexIn {
 // for coverage too, but may interpolate from the unsnapped position; a
 // 1/512-sample shift there moves a minified texture by texels.
 // A vertex behind the near plane is left as it is (the CPU snaps the
-// vertices its clipping makes instead), and so is one whose position is
-// too far out for 1/256 steps in f32.
+// vertices its clipping makes instead), and so is one 32768 samples or
+// more out, where f32 no longer rounds the position exactly (the CPU's
+// guard band clips such triangles first).
 fn clip(p: vec3<f32>) -> vec4<f32> {
     let c = env.clip_from_world * vec4<f32>(p, 1.0);
     if !(c.w > 0.0 && c.z >= 0.0) {
@@ -108,7 +109,7 @@ fn clip(p: vec3<f32>) -> vec4<f32> {
     let half = env.grid * 0.5;
     let inv_w = 1.0 / c.w;
     let win = vec2<f32>((c.x * inv_w) * half.x + half.x, -(c.y * inv_w) * half.y + half.y) * 256.0;
-    if !all(abs(win) < vec2<f32>(16777216.0)) {
+    if !all(abs(win) < vec2<f32>(8388608.0)) {
         return c;
     }
     let snapped = sign(win) * floor(abs(win) + 0.5) * (1.0 / 256.0);
