@@ -24,9 +24,37 @@
 //! - **Interpolation** `perspective` is the hardware's; `screen` carries
 //!   each attribute as a·w beside w, both perspective-correct, and divides
 //!   (lavapipe loses `@interpolate(linear)` attributes on the triangles it
-//!   clips: `draw.wgsl` explains). Depth is the CPU's clip matrix with z mapped from −w..w to 0..w (`pack`), so near
-//!   and far clip where the CPU's do, and the x, y, w rows are the CPU's
-//!   own f32s.
+//!   clips: `draw.wgsl` explains). On a triangle the near plane clips the
+//!   two paths part: the CPU gives the new vertices the attributes linear
+//!   in clip space, this construction continues the whole triangle's
+//!   screen-linear ones. Depth is the CPU's clip matrix with z mapped from
+//!   −w..w to 0..w (`pack`), so near and far clip where the CPU's do, and
+//!   the x, y, w rows are the CPU's own f32s.
+//! - **Snapping**: the vertex stage moves each vertex in front of the
+//!   near plane to the window position the CPU's setup snaps it to (1/256 of a sample, rounded half
+//!   away from zero). The device snaps for coverage as well, but may
+//!   interpolate from the unsnapped position, and where a texture is
+//!   minified 1/512 of a sample moves the texels read by whole texels.
+//! - **Textures** are not read through the device's sampler: its level of
+//!   detail and its filter weights are computed at a precision each device
+//!   picks (Vulkan's `subTexelPrecisionBits`: 8 fraction bits for the
+//!   weights on common hardware), far from 1/255 of
+//!   the CPU's. Every mip level of every texture goes up in one storage
+//!   buffer instead (`pack::Textures`: a header per level, then the linear
+//!   f32 texels), and `texture.wgsl` is [`crate::texture`]'s sampling —
+//!   wrap, nearest, bilinear, trilinear — in the same arithmetic, with
+//!   products that f32 would round taken exactly (`fma`), as the CPU takes
+//!   them in f64. The level of detail is GL's formula over the texture
+//!   coordinates' `dpdxFine` and `dpdyFine`: the differences along the 2×2
+//!   quad's row and column, which the CPU's reference rasterizer takes
+//!   (helper invocations are the quad's samples outside the triangle).
+//!   Each term is multiplied by its texel where `Terms::modulated` does —
+//!   `shade` takes the texels — so flat lights the centroid per fragment
+//!   with the fragment's texels, Phong (with vertex colors too) per
+//!   fragment, and Gouraud multiplies the interpolated color by the diffuse
+//!   texel. An alpha mask discards the fragment (the material's alpha
+//!   times the diffuse texel's below its cutoff); a `double_sided`
+//!   material is lit by the two-sided rule under a one-sided light model.
 //! - **Samples**: the frame is drawn at N×N the image's size into an f32
 //!   target, read back, and resolved by [`crate::framebuffer`]: the same
 //!   box filter and the same encoding as the CPU path, in the same code.
@@ -35,7 +63,7 @@
 //! An object larger than the device's buffers is split into chunks, drawn
 //! in order (`pack::chunks`). Errors — no adapter, a device lost, a
 //! validation or out-of-memory error, an image larger than the device's
-//! textures — come back as [`Error::Gpu`], never as a panic.
+//! textures, textures larger than its storage buffers — come back as [`Error::Gpu`], never as a panic.
 
 mod frame;
 mod pack;
@@ -147,6 +175,8 @@ struct PipelineKey {
     screen_linear: bool,
     cull: crate::scene::Cull,
     colored: bool,
+    textured: bool,
+    masked: bool,
 }
 
 /// The color target: linear f32 samples, as the CPU's framebuffer holds.
@@ -209,11 +239,19 @@ impl Gpu {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("lumina"),
             source: wgpu::ShaderSource::Wgsl(
-                format!("{}\n{}", include_str!("lighting.wgsl"), include_str!("draw.wgsl")).into(),
+                format!(
+                    "{}\n{}\n{}",
+                    include_str!("lighting.wgsl"),
+                    include_str!("texture.wgsl"),
+                    include_str!("draw.wgsl")
+                )
+                .into(),
             ),
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(gpu_error("the shaders do not compile", e));
+            let info = pollster::block_on(module.get_compilation_info());
+            let messages: Vec<String> = info.messages.iter().map(|m| m.message.clone()).collect();
+            return Err(gpu_error("the shaders do not compile", format!("{e}: {}", messages.join("; "))));
         }
         Ok(Gpu {
             device,
@@ -282,7 +320,12 @@ impl Gpu {
         let layouts = [Some(layout)];
         let buffers = if indexed { &layouts[..] } else { &[] };
         let flag = |on: bool| if on { 1.0 } else { 0.0 };
-        let constants = [("COLORED", flag(key.colored)), ("SCREEN", flag(key.screen_linear))];
+        let constants = [
+            ("COLORED", flag(key.colored)),
+            ("SCREEN", flag(key.screen_linear)),
+            ("TEXTURED", flag(key.textured)),
+            ("MASKED", flag(key.masked)),
+        ];
         let options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("lumina draw"),
@@ -337,28 +380,30 @@ fn uses_index_buffer(shading: crate::scene::Shading, colored: bool) -> bool {
 
 impl Layouts {
     fn new(device: &wgpu::Device) -> Layouts {
-        let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
-        let entry = |binding: u32, uniform: bool| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: stages,
-            ty: wgpu::BindingType::Buffer {
-                ty: if uniform {
-                    wgpu::BufferBindingType::Uniform
-                } else {
-                    wgpu::BufferBindingType::Storage { read_only: true }
-                },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let both = wgpu::ShaderStages::VERTEX_FRAGMENT;
+        let entry = |binding: u32, uniform: bool| stage_entry(binding, uniform, both);
+        // The textures are read by fragments only and the texture
+        // coordinates by vertices only: each stage then reads 8 storage
+        // buffers, WebGPU's default limit.
         let scene = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lumina scene"),
-            entries: &[entry(0, true), entry(1, false), entry(2, false)],
+            entries: &[
+                entry(0, true),
+                entry(1, false),
+                entry(2, false),
+                stage_entry(3, false, wgpu::ShaderStages::FRAGMENT),
+            ],
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("lumina object"),
-            entries: &[entry(0, false), entry(1, false), entry(2, false), entry(3, false), entry(4, false)],
+            entries: &[
+                entry(0, false),
+                entry(1, false),
+                entry(2, false),
+                entry(3, false),
+                entry(4, false),
+                stage_entry(5, false, wgpu::ShaderStages::VERTEX),
+            ],
         });
         let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("lumina"),
@@ -366,5 +411,23 @@ impl Layouts {
             immediate_size: 0,
         });
         Layouts { scene, object, pipeline }
+    }
+}
+
+/// A buffer binding seen by `visibility`.
+fn stage_entry(binding: u32, uniform: bool, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: if uniform {
+                wgpu::BufferBindingType::Uniform
+            } else {
+                wgpu::BufferBindingType::Storage { read_only: true }
+            },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
     }
 }
