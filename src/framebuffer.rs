@@ -72,16 +72,29 @@ pub const AUX_BACKGROUND: (f32, [f32; 2], u32) = (f32::INFINITY, NO_NORMAL, 0);
 
 /// A unit vector as its octahedral pair: projected onto the octahedron
 /// |x| + |y| + |z| = 1, the lower half folded over the upper, (x, y) kept,
-/// in f32 (its decoding comes back within a few units in the last place,
-/// 3e-7, not quantized). The zero vector is [`NO_NORMAL`].
+/// in f32: not quantized, its decoding comes back within 5e-7 (four units
+/// in the last place of 1). The zero vector is [`NO_NORMAL`]. Without a
+/// branch, so that [`encode_normals`] runs as vector instructions.
 #[inline(always)]
 pub fn encode_normal(n: [f32; 3]) -> [f32; 2] {
     let l1 = n[0].abs() + n[1].abs() + n[2].abs();
-    if l1 == 0.0 || l1.is_nan() {
-        return NO_NORMAL;
+    let inv = 1.0 / l1;
+    let (x, y) = (n[0] * inv, n[1] * inv);
+    let sign = |v: f32| if v < 0.0 { -1.0 } else { 1.0 };
+    let (u, v) = if n[2] >= 0.0 { (x, y) } else { ((1.0 - y.abs()) * sign(x), (1.0 - x.abs()) * sign(y)) };
+    if l1 > 0.0 { [u, v] } else { NO_NORMAL }
+}
+
+/// [`encode_normal`] of `N` normals given as their coordinates' lanes:
+/// the same operations lane by lane (written for the compiler to
+/// vectorize: the fast path's shading encodes eight at a time).
+#[inline(always)]
+pub fn encode_normals<const N: usize>(x: &[f32; N], y: &[f32; N], z: &[f32; N]) -> [[f32; 2]; N] {
+    let mut out = [NO_NORMAL; N];
+    for i in 0..N {
+        out[i] = encode_normal([x[i], y[i], z[i]]);
     }
-    let (x, y) = (n[0] / l1, n[1] / l1);
-    if n[2] >= 0.0 { [x, y] } else { [(1.0 - y.abs()).copysign(x), (1.0 - x.abs()).copysign(y)] }
+    out
 }
 
 /// The unit vector of an octahedral pair ([`encode_normal`]); zero for
@@ -358,7 +371,7 @@ mod tests {
     }
 
     /// Unit vectors of every octant, the axes, the octahedron's edges and
-    /// random ones come back from their octahedral pairs within 3e-7 and
+    /// random ones come back from their octahedral pairs within 5e-7 and
     /// unit length within 2e-7; zero comes back zero.
     #[test]
     fn octahedral_pairs_decode_to_their_normals() {
@@ -386,12 +399,18 @@ mod tests {
         for n in normals {
             let back = decode_normal(encode_normal(n));
             let err = (0..3).map(|k| (back[k] - n[k]).abs()).fold(0.0, f32::max);
-            assert!(err <= 3e-7, "{n:?} came back as {back:?}");
+            assert!(err <= 5e-7, "{n:?} came back as {back:?}");
             let len = (back[0] * back[0] + back[1] * back[1] + back[2] * back[2]).sqrt();
             assert!((len - 1.0).abs() <= 2e-7, "{n:?}: length {len}");
         }
         assert_eq!(encode_normal([0.0; 3]), NO_NORMAL);
         assert_eq!(decode_normal(NO_NORMAL), [0.0; 3]);
+        let lanes = |k: usize| [0.3, -0.5, 0.0, 0.0, 1.0, -0.2, 0.7, 0.1].map(|v: f32| v * (k as f32 - 1.0));
+        let (x, y, z) = (lanes(0), lanes(1), lanes(3));
+        for (i, pair) in encode_normals(&x, &y, &z).into_iter().enumerate() {
+            let one = encode_normal([x[i], y[i], z[i]]);
+            assert_eq!(pair.map(f32::to_bits), one.map(f32::to_bits), "lane {i}: the same bits as one at a time");
+        }
     }
 
     /// Frame-wide triangle ids split into objects and triangles, past

@@ -6,74 +6,13 @@
 //! on textured scenes: every filter, wrap mode and shading model, vertex
 //! colors, screen-linear interpolation, clipped pieces and supersampling.
 
+mod common;
+use common::textures::{facing, facing_quad, frame, glowing, map, quad, random_rgba};
 use glam::DVec3;
+use lumina::Rasterizer;
 use lumina::lighting::{MaterialPatch, Paint, TextureMaps};
-use lumina::mesh::{FileUvs, Mesh, Meshes};
-use lumina::texture::{Level, Texture, TextureMap, Wrap};
-use lumina::{Frame, Rasterizer};
-use std::path::Path;
-use std::sync::Arc;
-
-/// A material that shows its emission texture's texels and nothing else.
-fn glowing(texture: Texture, wrap: Wrap) -> MaterialPatch {
-    let map = TextureMap { texture: Arc::new(texture), wrap: [wrap; 2] };
-    MaterialPatch {
-        emission: Some(Paint::WHITE),
-        ambient: Some(Paint::BLACK),
-        diffuse: Some(Paint::BLACK),
-        specular: Some(Paint::BLACK),
-        maps: TextureMaps { emission: Some(map), ..TextureMaps::default() },
-        ..MaterialPatch::default()
-    }
-}
-
-/// A quad of corners `p` (counter-clockwise from the one at uv (0, 0)),
-/// with texture coordinates (0, 0), (0, 1), (1, 1), (1, 0).
-fn quad(p: [DVec3; 4], material: MaterialPatch) -> Mesh {
-    Mesh {
-        positions: p.to_vec(),
-        triangles: vec![[0, 1, 2], [0, 2, 3]],
-        triangle_materials: vec![0, 0],
-        materials: vec![material],
-        uvs: Some(FileUvs {
-            uvs: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]],
-            corners: vec![[0, 1, 2], [0, 2, 3]],
-        }),
-        ..Mesh::default()
-    }
-}
-
-fn frame(scene: &str, mesh: Mesh) -> Frame {
-    let scene = lumina::scene::parse_scene(Path::new("scene.toml"), scene).unwrap();
-    let meshes = Meshes::from([(scene.objects[0].mesh.clone(), mesh)]);
-    Frame::new(&scene, &meshes).unwrap()
-}
-
-/// The quad [-1, 1]² at z = 0 seen from (0, 0, 1) with a 90° field of
-/// view: it fills a square image exactly, uv (0, 0) at the top left.
-fn facing(size: u32, filter: &str) -> String {
-    format!(
-        "[image]\nwidth = {size}\nheight = {size}\n[camera]\nposition = [0, 0, 1]\ntarget = [0, 0, 0]\nfov_y = 90\n\
-         near = 0.1\nfar = 10\n[render]\nfilter = \"{filter}\"\n[[object]]\nmesh = \"quad.obj\"\n"
-    )
-}
-
-fn facing_quad(material: MaterialPatch) -> Mesh {
-    let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
-    quad([p(-1.0, 1.0), p(-1.0, -1.0), p(1.0, -1.0), p(1.0, 1.0)], material)
-}
-
-fn random_rgba(n: usize, seed: u64) -> Vec<u8> {
-    let mut s = seed;
-    (0..n)
-        .map(|i| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            if i % 4 == 3 { 255 } else { (s >> 24) as u8 }
-        })
-        .collect()
-}
+use lumina::mesh::{FileUvs, Mesh};
+use lumina::texture::{Level, Texture, Wrap};
 
 #[test]
 fn one_texel_per_pixel_reproduces_the_texture() {
@@ -266,12 +205,16 @@ fn a_double_sided_material_lights_its_back_under_a_one_sided_model() {
 /// are texture `diffuse`'s and whose specular color is texture
 /// `specular`'s, both with wrap mode `wrap`.
 fn lit(diffuse: Texture, specular: Texture, wrap: Wrap) -> MaterialPatch {
-    let map = |t: Texture| Some(TextureMap { texture: Arc::new(t), wrap: [wrap; 2] });
-    let diffuse = map(diffuse);
+    let diffuse = Some(map(diffuse, wrap));
     MaterialPatch {
         specular: Some(Paint::WHITE),
         shininess: Some(24.0),
-        maps: TextureMaps { ambient: diffuse.clone(), diffuse, specular: map(specular), ..TextureMaps::default() },
+        maps: TextureMaps {
+            ambient: diffuse.clone(),
+            diffuse,
+            specular: Some(map(specular, wrap)),
+            ..TextureMaps::default()
+        },
         ..MaterialPatch::default()
     }
 }

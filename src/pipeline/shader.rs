@@ -276,9 +276,15 @@ impl SurfaceDepth {
     /// lane (written for the compiler to vectorize).
     #[inline(always)]
     pub fn at_lanes(&self, xy: [(u32, u32); 8]) -> [f32; 8] {
-        let v: [f64; 8] =
-            std::array::from_fn(|i| (self.at + self.dx * f64::from(xy[i].0)) + self.dy * f64::from(xy[i].1));
-        if self.reciprocal { v.map(|v| (1.0 / v) as f32) } else { v.map(|v| v as f32) }
+        let mut v = [0f64; 8];
+        for i in 0..8 {
+            v[i] = (self.at + self.dx * f64::from(xy[i].0)) + self.dy * f64::from(xy[i].1);
+        }
+        let mut d = [0f32; 8];
+        for i in 0..8 {
+            d[i] = if self.reciprocal { (1.0 / v[i]) as f32 } else { v[i] as f32 };
+        }
+        d
     }
 }
 

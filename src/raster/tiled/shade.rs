@@ -16,7 +16,7 @@ use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
-use crate::framebuffer::{AUX_BACKGROUND, encode_normal};
+use crate::framebuffer::{AUX_BACKGROUND, encode_normals};
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
 use crate::pipeline::shader::{Flat, FragmentShader, Gouraud, Phong, Quad, Rays, SurfaceDepth};
@@ -180,7 +180,7 @@ impl TileAux {
         let depth = of
             .depth
             .at_lanes(target.map(|s| (self.x0 + u32::from(s) % TILE as u32, self.y0 + u32::from(s) / TILE as u32)));
-        let normal: [[f32; 2]; LANES] = std::array::from_fn(|i| encode_normal([n.x.0[i], n.y.0[i], n.z.0[i]]));
+        let normal = encode_normals(&n.x.0, &n.y.0, &n.z.0);
         for (i, &s) in target[..count].iter().enumerate() {
             let s = usize::from(s);
             self.normal[s] = normal[i];
