@@ -40,10 +40,9 @@ pub struct Framebuffer {
 
 /// What each sample shows besides its color: the extra outputs, written by
 /// the rasterizers with the color, of the fragment that won the sample,
-/// in 16 bytes a sample: the planes are written for every sample of a
-/// frame that asks for any output, so their bytes are most of what the
-/// outputs cost (docs/PERFORMANCE.md). [`PixelAux`] holds them per pixel,
-/// decoded.
+/// in 20 bytes a sample (one id for the object and the triangle: the
+/// planes are written for every sample of a frame that asks for any
+/// output). [`PixelAux`] holds them per pixel, the id split.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aux {
     /// The eye-space distance along the view axis, in scene units, of the
@@ -52,9 +51,9 @@ pub struct Aux {
     pub depth: Samples<f32>,
     /// The shading normal, world space: the interpolated vertex normal
     /// (flat: the face normal), renormalized, negated on the back of a
-    /// two-sided surface, as the lighting used it; as its octahedral pair
-    /// ([`encode_normal`]; [`Aux::normal_at`] decodes it).
-    pub normal: Samples<[f32; 2]>,
+    /// two-sided surface, as the lighting used it; zero for the
+    /// background.
+    pub normal: Samples<[f32; 3]>,
     /// The triangle's index among all the frame's triangles (each object's
     /// in its mesh's order, polygons fanned, the objects in scene order)
     /// plus one; 0 for the background. [`Aux::ids_at`] splits it.
@@ -63,52 +62,8 @@ pub struct Aux {
     pub first_triangles: Vec<u32>,
 }
 
-/// [`Aux::normal`]'s pair for the zero vector (the background, a
-/// degenerate normal): outside the octahedron's square.
-pub const NO_NORMAL: [f32; 2] = [2.0, 0.0];
-
 /// [`Aux`]'s depth, normal and id for a sample no triangle covers.
-pub const AUX_BACKGROUND: (f32, [f32; 2], u32) = (f32::INFINITY, NO_NORMAL, 0);
-
-/// A unit vector as its octahedral pair: projected onto the octahedron
-/// |x| + |y| + |z| = 1, the lower half folded over the upper, (x, y) kept,
-/// in f32: not quantized, its decoding comes back within 5e-7 (four units
-/// in the last place of 1). The zero vector is [`NO_NORMAL`]. Without a
-/// branch, so that [`encode_normals`] runs as vector instructions.
-#[inline(always)]
-pub fn encode_normal(n: [f32; 3]) -> [f32; 2] {
-    let l1 = n[0].abs() + n[1].abs() + n[2].abs();
-    let inv = 1.0 / l1;
-    let (x, y) = (n[0] * inv, n[1] * inv);
-    let sign = |v: f32| if v < 0.0 { -1.0 } else { 1.0 };
-    let (u, v) = if n[2] >= 0.0 { (x, y) } else { ((1.0 - y.abs()) * sign(x), (1.0 - x.abs()) * sign(y)) };
-    if l1 > 0.0 { [u, v] } else { NO_NORMAL }
-}
-
-/// [`encode_normal`] of `N` normals given as their coordinates' lanes:
-/// the same operations lane by lane (written for the compiler to
-/// vectorize: the fast path's shading encodes eight at a time).
-#[inline(always)]
-pub fn encode_normals<const N: usize>(x: &[f32; N], y: &[f32; N], z: &[f32; N]) -> [[f32; 2]; N] {
-    let mut out = [NO_NORMAL; N];
-    for i in 0..N {
-        out[i] = encode_normal([x[i], y[i], z[i]]);
-    }
-    out
-}
-
-/// The unit vector of an octahedral pair ([`encode_normal`]); zero for
-/// [`NO_NORMAL`].
-#[inline]
-pub fn decode_normal([u, v]: [f32; 2]) -> [f32; 3] {
-    if u > 1.5 {
-        return [0.0; 3];
-    }
-    let z = 1.0 - u.abs() - v.abs();
-    let (x, y) = if z >= 0.0 { (u, v) } else { ((1.0 - v.abs()).copysign(u), (1.0 - u.abs()).copysign(v)) };
-    let k = 1.0 / (x * x + y * y + z * z).sqrt();
-    [x * k, y * k, z * k]
-}
+pub const AUX_BACKGROUND: (f32, [f32; 3], u32) = (f32::INFINITY, [0.0; 3], 0);
 
 impl Aux {
     /// The planes of `n` samples, every one the background, for objects
@@ -129,12 +84,6 @@ impl Aux {
         self.depth.fill(d);
         self.normal.fill(n);
         self.id.fill(i);
-    }
-
-    /// Sample `i`'s normal, unit length (zero for the background).
-    #[inline]
-    pub fn normal_at(&self, i: usize) -> [f32; 3] {
-        decode_normal(self.normal[i])
     }
 
     /// Sample `i`'s object index plus one and its triangle's index in the
@@ -160,7 +109,7 @@ fn split_id(first_triangles: &[u32], id: u32) -> [u32; 2] {
 }
 
 /// Bytes per sample of [`Aux`].
-pub const AUX_BYTES_PER_SAMPLE: u64 = 16;
+pub const AUX_BYTES_PER_SAMPLE: u64 = 20;
 
 /// The extra outputs per pixel: of the pixel's sample nearest its centre
 /// (the top-left of the middle four with an even number of samples per
@@ -174,7 +123,7 @@ pub struct PixelAux {
     pub height: u32,
     /// As [`Aux::depth`], per pixel, row-major.
     pub depth: Vec<f32>,
-    /// As [`Aux::normal`], decoded: unit length, zero for the background.
+    /// As [`Aux::normal`].
     pub normal: Vec<[f32; 3]>,
     /// The object's index in the scene plus one; 0 for the background.
     pub object: Vec<u32>,
@@ -268,7 +217,7 @@ impl Framebuffer {
             |(y, (((depth, normal), (object, triangle)), alpha))| {
                 for x in 0..wide {
                     let at = (y * s + middle) * row + x * s + middle;
-                    (depth[x], normal[x]) = (aux.depth[at], aux.normal_at(at));
+                    (depth[x], normal[x]) = (aux.depth[at], aux.normal[at]);
                     [object[x], triangle[x]] = aux.ids_at(at);
                     let mut covered = 0;
                     for sy in 0..s {
@@ -368,49 +317,6 @@ mod tests {
         let img = fb.resolve(2, Gamma::Linear);
         // (1 + 0 + 0.5 + 0.5) / 4 = 0.5 -> 128 (127.5 rounds up).
         assert_eq!(img.rgb, vec![128, 128, 128]);
-    }
-
-    /// Unit vectors of every octant, the axes, the octahedron's edges and
-    /// random ones come back from their octahedral pairs within 5e-7 and
-    /// unit length within 2e-7; zero comes back zero.
-    #[test]
-    fn octahedral_pairs_decode_to_their_normals() {
-        let mut rng = crate::test_rng::XorShift(0x0c7a_4ed2);
-        let mut unit = || (rng.next_u64() >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0;
-        let mut normals: Vec<[f32; 3]> = vec![
-            [1.0, 0.0, 0.0],
-            [-1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-            [0.0, -0.0, -1.0],
-            [0.6, 0.8, 0.0],
-            [-0.6, 0.0, -0.8],
-            [0.0, -0.8, -0.6],
-        ];
-        for _ in 0..100_000 {
-            let v = [unit(), unit(), unit()];
-            let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if l > 1e-3 {
-                normals.push(v.map(|c| c / l));
-            }
-        }
-        for n in normals {
-            let back = decode_normal(encode_normal(n));
-            let err = (0..3).map(|k| (back[k] - n[k]).abs()).fold(0.0, f32::max);
-            assert!(err <= 5e-7, "{n:?} came back as {back:?}");
-            let len = (back[0] * back[0] + back[1] * back[1] + back[2] * back[2]).sqrt();
-            assert!((len - 1.0).abs() <= 2e-7, "{n:?}: length {len}");
-        }
-        assert_eq!(encode_normal([0.0; 3]), NO_NORMAL);
-        assert_eq!(decode_normal(NO_NORMAL), [0.0; 3]);
-        let lanes = |k: usize| [0.3, -0.5, 0.0, 0.0, 1.0, -0.2, 0.7, 0.1].map(|v: f32| v * (k as f32 - 1.0));
-        let (x, y, z) = (lanes(0), lanes(1), lanes(3));
-        for (i, pair) in encode_normals(&x, &y, &z).into_iter().enumerate() {
-            let one = encode_normal([x[i], y[i], z[i]]);
-            assert_eq!(pair.map(f32::to_bits), one.map(f32::to_bits), "lane {i}: the same bits as one at a time");
-        }
     }
 
     /// Frame-wide triangle ids split into objects and triangles, past

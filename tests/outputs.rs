@@ -206,7 +206,7 @@ fn both_rasterizers_give_the_same_outputs() {
                 continue;
             }
             assert_eq!(a.depth[i], b.depth[i], "{shading}, sample {i}: depth");
-            let (na, nb) = (a.normal_at(i), b.normal_at(i));
+            let (na, nb) = (a.normal[i], b.normal[i]);
             for k in 0..3 {
                 assert!((na[k] - nb[k]).abs() < 1e-4, "{shading}, sample {i}: normal");
             }

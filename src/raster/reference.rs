@@ -9,7 +9,7 @@
 //! to the next (along the edges) and by `step_x` from one pixel to the next
 //! (along the span). The increments are integers, so the walk is exact.
 
-use crate::framebuffer::{Framebuffer, encode_normal};
+use crate::framebuffer::Framebuffer;
 use crate::lighting::Color;
 use crate::lighting::Environment;
 use crate::pipeline::clip;
@@ -107,7 +107,7 @@ pub fn draw(
                     fb.color[i] = color;
                     if let (Some((a, rays)), Some(planes)) = (aux, fb.aux.as_mut()) {
                         planes.depth[i] = rays.depth(x as u32, y as u32, a.plane);
-                        planes.normal[i] = encode_normal(a.normal_at(bary).to_array());
+                        planes.normal[i] = a.normal_at(bary).to_array();
                         planes.id[i] = a.id;
                     }
                 }

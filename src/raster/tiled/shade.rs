@@ -16,7 +16,7 @@ use super::bin::{Chunk, Grid, TileRect};
 use super::tile::{NONE, Scratch};
 use super::triangle::{Planes, RasterTriangle, ShadingKey, weights};
 use super::{ObjectVertices, TILE};
-use crate::framebuffer::{AUX_BACKGROUND, encode_normals};
+use crate::framebuffer::AUX_BACKGROUND;
 use crate::framebuffer::{Encoder, encode_sample};
 use crate::lighting::{Color, ColorS, ColoredLanes, Environment, MaterialS, OneMaterial, Terms, shade_lanes};
 use crate::pipeline::shader::{Flat, FragmentShader, Gouraud, Phong, Quad, Rays, SurfaceDepth};
@@ -140,8 +140,7 @@ struct TileAux {
     x0: u32,
     y0: u32,
     depth: Vec<f32>,
-    /// Octahedral pairs ([`encode_normal`]).
-    normal: Vec<[f32; 2]>,
+    normal: Vec<[f32; 3]>,
     id: Vec<u32>,
 }
 
@@ -149,7 +148,7 @@ struct TileAux {
 /// row).
 pub(super) struct AuxBand<'a> {
     pub depth: &'a mut [f32],
-    pub normal: &'a mut [[f32; 2]],
+    pub normal: &'a mut [[f32; 3]],
     pub id: &'a mut [u32],
 }
 
@@ -180,10 +179,9 @@ impl TileAux {
         let depth = of
             .depth
             .at_lanes(target.map(|s| (self.x0 + u32::from(s) % TILE as u32, self.y0 + u32::from(s) / TILE as u32)));
-        let normal = encode_normals(&n.x.0, &n.y.0, &n.z.0);
         for (i, &s) in target[..count].iter().enumerate() {
             let s = usize::from(s);
-            self.normal[s] = normal[i];
+            self.normal[s] = [n.x.0[i], n.y.0[i], n.z.0[i]];
             self.depth[s] = depth[i];
             self.id[s] = of.id;
         }
@@ -1165,8 +1163,8 @@ fn shade_tile_body<const AVX2: bool>(job: &TileJob, shade: &mut ShadeScratch, ou
                 stream_copy(&mut depth[to..to + samples], &scratch.depth[from..from + samples]);
             }
             if let Some(band) = aux {
-                // Streamed out too: the three planes are as many bytes
-                // as the color and depth.
+                // Streamed out too: the three planes are a quarter more
+                // bytes than the color and depth.
                 let a = &shade.aux;
                 for row in 0..(t.y1 - t.y0) as usize {
                     let (from, to) = (row * TILE, row * width + t.x0 as usize);
