@@ -17,6 +17,7 @@ use crate::lighting::{Color, Environment, Material, Texels, shade};
 use crate::scene::Shading;
 use crate::texture::{TextureMap, level_of_detail};
 use glam::{DMat4, DVec3, DVec4, Vec3};
+use std::sync::Arc;
 
 /// The barycentric coordinates, in the same triangle, of the fragment's
 /// 2×2 quad: of its row's even and odd columns (`x`), and of its column's
@@ -82,9 +83,16 @@ pub fn texels(
     };
     let rgb = |[r, g, b, _]: [f32; 4]| Color::new(r, g, b);
     let diffuse = read(&maps.diffuse);
+    // A map that is the diffuse one (glTF's base color is the ambient and
+    // the diffuse color) is read once.
+    let same = |m: &Option<TextureMap>| match (m, &maps.diffuse) {
+        (Some(a), Some(d)) => Arc::ptr_eq(&a.texture, &d.texture) && a.wrap == d.wrap,
+        _ => false,
+    };
+    let ambient = if same(&maps.ambient) { diffuse } else { read(&maps.ambient) };
     Some(Texels {
         emission: rgb(read(&maps.emission)),
-        ambient: rgb(read(&maps.ambient)),
+        ambient: rgb(ambient),
         diffuse: rgb(diffuse),
         specular: rgb(read(&maps.specular)),
         alpha: diffuse[3],
