@@ -13,6 +13,8 @@ mod outputs;
 mod pictures;
 mod render;
 mod timing;
+#[cfg(feature = "viewer")]
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::fmt;
@@ -47,6 +49,10 @@ enum Command {
     /// Write a scene's surfaces as OBJ meshes and the scene naming them, to
     /// render with lumina or any other renderer.
     Export(export::ExportArgs),
+    /// The scene in a window: turn it with the mouse, change the shading
+    /// and lighting with keys, save what you see (needs a build with
+    /// `--features viewer`).
+    View(ViewArgs),
     /// What this lumina can draw with: its CPU kernels, and the GPU
     /// adapters it finds.
     Info,
@@ -86,6 +92,28 @@ impl From<crate::color::LiteralError> for CliError {
     fn from(e: crate::color::LiteralError) -> Self {
         CliError::msg(e.to_string())
     }
+}
+
+#[cfg(feature = "viewer")]
+use view::ViewArgs;
+#[cfg(feature = "viewer")]
+fn view_cmd(args: ViewArgs) -> Result<(), CliError> {
+    view::run(args)
+}
+
+/// Without the feature, `lumina view` takes any arguments and says how to
+/// build it.
+#[cfg(not(feature = "viewer"))]
+#[derive(Debug, clap::Args)]
+struct ViewArgs {
+    #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+    rest: Vec<String>,
+}
+#[cfg(not(feature = "viewer"))]
+fn view_cmd(_: ViewArgs) -> Result<(), CliError> {
+    Err(CliError::msg(
+        "this lumina was built without the viewer: build it with `cargo build --release --features viewer`",
+    ))
 }
 
 /// `lumina info`.
@@ -157,6 +185,7 @@ pub fn main() -> ExitCode {
         Command::Profile(args) => pictures::profile_cmd(args),
         Command::Turntable(args) => pictures::turntable(args),
         Command::Export(args) => export::run(args),
+        Command::View(args) => view_cmd(args),
         Command::Info => info(),
     };
     match result {
