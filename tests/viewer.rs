@@ -345,14 +345,16 @@ fn f12_saves_what_the_printed_command_renders() {
     v.key("2", "2");
     v.key("bracketright", "]");
     v.key("minus", "-");
-    let before = v.stderr.lock().unwrap().len();
     v.press("F12");
+    // The command line is the window's only output on stdout.
     let start = Instant::now();
-    while !v.stderr.lock().unwrap()[before..].iter().any(|l| l.contains("saved")) {
-        assert!(start.elapsed() < WAIT, "not saved: {:#?}", v.stderr.lock().unwrap());
+    let line = loop {
+        if let Some(line) = v.stdout.lock().unwrap().first() {
+            break line.clone();
+        }
+        assert!(start.elapsed() < WAIT, "no command on stdout: {:#?}", v.stderr.lock().unwrap());
         std::thread::sleep(Duration::from_millis(20));
-    }
-    let line = v.stdout.lock().unwrap().last().cloned().expect("a command on stdout");
+    };
     let words: Vec<&str> = line.split(' ').collect();
     assert_eq!(&words[..2], ["lumina", "render"], "{line}");
     let (png, toml) = (v.cwd.path().join(words[4]), v.cwd.path().join(words[2]));

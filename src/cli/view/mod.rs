@@ -327,7 +327,7 @@ impl App {
                 let toward = s.light.or(self.scene_light).unwrap_or(camera.target - camera.eye);
                 let mut o = Orbit { eye: -toward, target: glam::DVec3::ZERO, up: camera.up };
                 o.orbit(yaw, pitch);
-                s.light = Some(-o.eye);
+                s.light = Some(-o.eye.normalize());
             }
         } else if button == MouseButton::Left {
             self.orbit().orbit(-dx * 0.01, -dy * 0.01);
