@@ -60,12 +60,14 @@ impl Xvfb {
             .stderr(Stdio::null())
             .spawn()
             .expect("Xvfb starts");
+        // Held at once, so that a failure below still ends the server.
+        let mut x = Xvfb { child, display: String::new(), _dir: dir };
         let start = Instant::now();
         loop {
             let text = std::fs::read_to_string(&fd).unwrap_or_default();
             if text.ends_with('\n') {
-                let display = format!(":{}", text.trim());
-                return Some(Xvfb { child, display, _dir: dir });
+                x.display = format!(":{}", text.trim());
+                return Some(x);
             }
             assert!(start.elapsed() < WAIT, "Xvfb gave no display number");
             std::thread::sleep(Duration::from_millis(20));

@@ -19,6 +19,16 @@ pub(super) const KEYS: &[&str] = &[
     "h          this help    q Esc  quit",
 ];
 
+/// A `--debug-pixel` line for the overlay's width: its column padding
+/// closed up (the indent kept), and the symbols the 8×8 font lacks spelled
+/// in ASCII.
+pub(super) fn compact(line: &str) -> String {
+    let indent = line.len() - line.trim_start().len();
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let text = " ".repeat(indent) + &words.join(" ");
+    text.replace('·', "*").replace('×', "x").replace('—', "-")
+}
+
 /// Draws `lines` from the top-left corner of the `width × height` buffer,
 /// on a box darkened to a quarter.
 pub(super) fn overlay(buffer: &mut [u32], width: usize, height: usize, lines: &[String]) {
@@ -43,5 +53,13 @@ pub(super) fn overlay(buffer: &mut [u32], width: usize, height: usize, lines: &[
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn compact_closes_up_the_columns() {
+        assert_eq!(super::compact("    a_m · A_global        0.1 0.2"), "    a_m * A_global 0.1 0.2");
     }
 }

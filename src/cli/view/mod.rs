@@ -411,7 +411,7 @@ impl App {
             lines.push(String::new());
             lines.push(self.stats.clone());
             if let Some(report) = &self.explained {
-                lines.extend(report.lines().map(str::to_string));
+                lines.extend(report.lines().map(hud::compact));
             }
             hud::overlay(&mut buffer, w, h, &lines);
         }
