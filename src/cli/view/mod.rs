@@ -18,7 +18,7 @@ use super::render::{load_meshes, load_scene, parse_size};
 use crate::framebuffer::Image;
 use crate::scene::{Interpolation, MAX_SAMPLES, Shading};
 use clap::Args;
-use state::{Base, Orbit, Settings, Terms, View};
+use state::{Base, Orbit, Settings, View};
 use std::num::NonZeroU32;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -65,19 +65,7 @@ pub(super) fn run(args: ViewArgs) -> Result<(), CliError> {
     let size = args.size.unwrap_or((scene.image.width, scene.image.height));
     let shininess = scene.objects.first().and_then(|o| o.material.shininess).unwrap_or(32.0);
     let first = scene.objects.first();
-    let home = View {
-        settings: Settings {
-            shading: None,
-            interpolation: None,
-            shininess: None,
-            terms: Terms { ambient: true, diffuse: true, specular: true },
-            blinn: None,
-            light: None,
-        },
-        camera: None,
-        size,
-        samples: scene.image.samples,
-    };
+    let home = View { settings: Settings::default(), camera: None, size, samples: scene.image.samples };
     let event_loop = EventLoop::<Done>::with_user_event().build().map_err(|_| CliError::msg(NO_DISPLAY))?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let proxy = event_loop.create_proxy();

@@ -78,6 +78,20 @@ pub(super) struct Settings {
     pub light: Option<DVec3>,
 }
 
+impl Default for Settings {
+    /// The scene's own: nothing overridden, every term on.
+    fn default() -> Settings {
+        Settings {
+            shading: None,
+            interpolation: None,
+            shininess: None,
+            terms: Terms { ambient: true, diffuse: true, specular: true },
+            blinn: None,
+            light: None,
+        }
+    }
+}
+
 /// The view: settings, camera, size and supersampling.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct View {
@@ -253,15 +267,7 @@ mod tests {
     use super::*;
 
     fn view() -> View {
-        let settings = Settings {
-            shading: None,
-            interpolation: None,
-            shininess: None,
-            terms: Terms { ambient: true, diffuse: true, specular: true },
-            blinn: None,
-            light: None,
-        };
-        View { settings, camera: None, size: (64, 48), samples: 1 }
+        View { settings: Settings::default(), camera: None, size: (64, 48), samples: 1 }
     }
 
     #[test]
