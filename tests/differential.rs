@@ -219,3 +219,57 @@ fn random_triangles() {
         check(&format!("random {shading}"), &frame(&dir.path().join("scene.toml")));
     }
 }
+
+/// Clusters culled whole, by the frustum and by their normal cones, leave
+/// the image as the reference draws it, triangle by triangle: a fine
+/// sphere (65,408 triangles, each cluster an eighth of a ring), the res4
+/// dragon and the bunny, culling back, front or no faces, seen whole, close
+/// up, from inside their bounds and orthographically.
+#[test]
+fn culled_clusters_leave_the_image_unchanged() {
+    use lumina::scene::{Cull, Projection};
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let sphere = folder(&[("scene.toml", "[[object]]\nmesh = \"s.obj\"\n"), ("s.obj", &sphere_obj(64, 512))]);
+    let scenes = [sphere.path().join("scene.toml"), examples.join("dragon.toml"), examples.join("bunny.toml")];
+    let (mut frustum, mut cone, mut kept) = (0, 0, 0);
+    for path in &scenes {
+        let base = parse_scene(path, &std::fs::read_to_string(path).unwrap()).unwrap();
+        let meshes = base.load_meshes(&mut vec![]).unwrap();
+        let (lo, hi) = Frame::new(&base, &meshes).unwrap().bounds();
+        let (centre, size) = ((lo + hi) / 2.0, (hi - lo).length());
+        let views = [
+            ("whole", None, None, Projection::Perspective),
+            (
+                "close",
+                Some(centre + glam::DVec3::new(0.3, 0.1, 0.25) * size),
+                Some(lo + (hi - lo) * 0.8),
+                Projection::Perspective,
+            ),
+            ("inside", Some(centre + glam::DVec3::new(0.0, 0.05, 0.0) * size), Some(hi), Projection::Perspective),
+            ("ortho", None, None, Projection::Orthographic),
+        ];
+        for (view, position, target, projection) in views {
+            for cull in [Cull::None, Cull::Back, Cull::Front] {
+                let mut scene = base.clone();
+                (scene.image.width, scene.image.height, scene.image.samples) = (160, 120, 1);
+                (scene.camera.position, scene.camera.target, scene.camera.projection) = (position, target, projection);
+                scene.objects.iter_mut().for_each(|o| o.cull = cull);
+                let f = Frame::new(&scene, &meshes).unwrap();
+                let what = format!("{} {view} {cull:?}", path.display());
+                let mut target = f.target().unwrap();
+                in_pool(2, || f.draw_into(Rasterizer::Tiled, &mut target));
+                let reference = f.draw_with(Rasterizer::Reference).unwrap();
+                assert_agree(&what, &reference, &target.framebuffer);
+                let c = target.stages().expect("drawn by the tiled rasterizer").culling;
+                assert_eq!(c.set_up + c.frustum.1 + c.cone.1, c.triangles, "{what}");
+                assert!(cull != Cull::None || c.cone.0 == 0, "{what}: no cone culling without culling");
+                (frustum, cone, kept) =
+                    (frustum + c.frustum.0, cone + c.cone.0, kept + c.clusters - c.frustum.0 - c.cone.0);
+            }
+        }
+    }
+    assert!(
+        frustum > 50 && cone > 50 && kept > 500,
+        "{frustum} clusters culled by frustum, {cone} by cone, {kept} kept"
+    );
+}

@@ -486,6 +486,75 @@ mod tests {
         assert_eq!(moved.bounds(), (DVec3::ZERO, DVec3::new(1.0, 1.0, 0.8)));
     }
 
+    /// A random order of `n` indices.
+    fn shuffled(n: usize, rng: &mut crate::test_rng::XorShift) -> Vec<u32> {
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        for i in (1..n).rev() {
+            order.swap(i, rng.below(i as i32 + 1) as usize);
+        }
+        order
+    }
+
+    /// The fast path's image (color, depth, and the extra outputs' planes)
+    /// is the same bits whatever order it sets up and rasterizes the
+    /// triangles in: on the shipped examples, whose res4 dragon has
+    /// duplicated faces, and on coincident faces of two colors, where the
+    /// first in the mesh's order must win every sample.
+    #[test]
+    fn the_image_does_not_depend_on_the_order_triangles_are_processed_in() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut frames: Vec<(String, Frame)> = ["examples/bunny.toml", "examples/teapot.toml", "examples/dragon.toml"]
+            .iter()
+            .map(|name| {
+                let path = root.join(name);
+                let mut scene = crate::scene::parse_scene(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
+                (scene.image.width, scene.image.height, scene.image.samples) = (200, 150, 2);
+                (name.to_string(), Frame::new(&scene, &scene.load_meshes(&mut vec![]).unwrap()).unwrap())
+            })
+            .collect();
+        // Two squares on one plane, one red and one green, each split
+        // into two triangles: the red one's first.
+        let path = Path::new("t.obj");
+        let square = |a: u32| [[a, a + 1, a + 2], [a, a + 2, a + 3]];
+        let corners = [
+            DVec3::new(-1.0, -1.0, 0.0),
+            DVec3::new(1.0, -1.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(-1.0, 1.0, 0.0),
+        ];
+        let mesh = Mesh {
+            positions: corners.iter().chain(&corners).copied().collect(),
+            triangles: [square(0), square(4)].concat(),
+            triangle_materials: vec![0, 0, 1, 1],
+            materials: [Color::new(1.0, 0.0, 0.0), Color::new(0.0, 1.0, 0.0)]
+                .map(|c| {
+                    let paint = Some(crate::lighting::Paint::Rgb(c));
+                    crate::lighting::MaterialPatch { ambient: paint.clone(), diffuse: paint, ..Default::default() }
+                })
+                .to_vec(),
+            ..Mesh::default()
+        };
+        let mut scene = Scene::for_mesh(path);
+        (scene.image.width, scene.image.height) = (40, 30);
+        let coincident = Frame::new(&scene, &HashMap::from([(path.to_path_buf(), mesh)])).unwrap();
+        frames.push(("coincident squares".into(), coincident));
+        let mut rng = crate::test_rng::XorShift(0x0bde_7ca1_5eed);
+        for (name, f) in &frames {
+            let want = f.draw_aux(Rasterizer::Tiled).unwrap();
+            assert!(want.depth.iter().any(|&d| d < 1.0), "{name} draws something");
+            for round in 0..3 {
+                let mut target = f.aux_target().unwrap();
+                target.workspace.orders = f.objects.iter().map(|g| shuffled(g.triangles.len(), &mut rng)).collect();
+                f.draw_into(Rasterizer::Tiled, &mut target);
+                assert!(target.framebuffer == want, "{name}, order {round}: other bits than in the mesh's order");
+            }
+        }
+        let (_, coincident) = frames.last().unwrap();
+        let image = coincident.render().unwrap();
+        // (A white highlight adds as much green as red.)
+        assert!(image.rgb.chunks(3).any(|p| p[0] > p[1]) && image.rgb.chunks(3).all(|p| p[0] >= p[1]), "red wins");
+    }
+
     /// A one-sample image from the fast rasterizer needs no framebuffer;
     /// the reference rasterizer, supersampling and `--bench` do.
     #[test]

@@ -25,6 +25,7 @@
 //! shading at rasterization time would light each pixel about twice.
 
 mod bin;
+mod cull;
 mod setup8;
 mod shade;
 mod slabs;
@@ -56,6 +57,13 @@ pub struct Workspace {
     slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
     vertices: Vec<VertexBuffers>,
+    /// Per object, the runs of its triangles that its clusters' tests left.
+    runs: Vec<Vec<std::ops::Range<usize>>>,
+    /// Per object, an order to process all of its triangles in, instead of
+    /// the mesh's order less the culled clusters (for the tests that the
+    /// image does not depend on it).
+    #[cfg(test)]
+    pub(crate) orders: Vec<Vec<u32>>,
 }
 
 /// The last frame's stages. Rasterization and shading run per tile on all
@@ -67,7 +75,11 @@ pub struct Stages {
     pub setup_and_binning: Duration,
     pub rasterization: Duration,
     pub shading: Duration,
+    /// What the clusters' tests dropped, and how many triangles were set up.
+    pub culling: Culling,
 }
+
+pub use cull::Culling;
 
 /// One object's vertex-stage output buffers, kept between frames.
 type VertexBuffers = (Vec<WinVertex>, Vec<u8>, Vec<[Color; 2]>);
@@ -92,6 +104,12 @@ pub(crate) struct ObjectVertices<'a> {
     /// The object's first triangle in the frame's count of triangles
     /// ([`Aux::id`](crate::framebuffer::Aux::id)).
     pub first_triangle: u32,
+    /// The order to process the object's triangles in (what the chunks'
+    /// ranges index), or `None` for the mesh's order. The image does not depend
+    /// on the order: rasterization keeps each sample's nearest triangle and
+    /// among equally near ones the first in the mesh's order, as drawing in
+    /// that order with a less-than depth test does.
+    pub order: Option<Vec<u32>>,
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
@@ -166,13 +184,33 @@ fn draw_bands<'o>(
             }
             let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
             let textured = !g.uvs.is_empty() && g.materials.iter().any(|m| !m.maps.is_empty());
-            ObjectVertices { geometry: g, window, outcodes, colors, colored, textured, first_triangle: first }
+            ObjectVertices {
+                geometry: g,
+                window,
+                outcodes,
+                colors,
+                colored,
+                textured,
+                first_triangle: first,
+                order: None,
+            }
         })
         .collect();
     let vertex = start.elapsed();
+    let view = cull::View::new(clip_from_world, w, h);
+    let mut culling = Culling::default();
+    let mut runs = std::mem::take(&mut workspace.runs);
+    runs.resize_with(objects.len(), Vec::new);
+    for (g, runs) in objects.iter().zip(&mut runs) {
+        runs.clear();
+        cull::surviving_runs(g, &view, runs, &mut culling);
+    }
+    #[cfg(test)]
+    let vertices = ordered(vertices, &workspace.orders, &mut runs);
     let grid = bin::Grid::new(w, h);
     let mut chunks = std::mem::take(&mut workspace.chunks);
-    bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &grid, clip_from_world);
+    bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &runs, &grid, clip_from_world);
+    workspace.runs = runs;
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let any_colored = vertices.iter().any(|v| v.colored);
@@ -210,5 +248,22 @@ fn draw_bands<'o>(
         setup_and_binning,
         rasterization: Duration::from_nanos(raster_ns.into_inner()),
         shading: Duration::from_nanos(shade_ns.into_inner()),
+        culling,
     }
+}
+
+/// The objects given the workspace's orders of processing, where it has
+/// them, all of their triangles in that order.
+#[cfg(test)]
+fn ordered<'a>(
+    mut vertices: Vec<ObjectVertices<'a>>,
+    orders: &[Vec<u32>],
+    runs: &mut [Vec<std::ops::Range<usize>>],
+) -> Vec<ObjectVertices<'a>> {
+    for ((v, order), runs) in vertices.iter_mut().zip(orders).zip(runs) {
+        runs.clear();
+        runs.push(0..order.len());
+        v.order = Some(order.clone());
+    }
+    vertices
 }
