@@ -125,6 +125,8 @@ fn scene_light(scene: &crate::scene::Scene) -> Option<glam::DVec3> {
 struct Shown {
     generation: u64,
     image: Image,
+    /// Window pixels per image pixel, each way (2 for a preview).
+    scale: u32,
 }
 
 struct Drag {
@@ -328,7 +330,7 @@ impl App {
 
     fn frame_done(&mut self, done: Done) {
         match done {
-            Done::Frame { generation, image, exact, samples, took, triangles, camera } => {
+            Done::Frame { generation, image, scale, exact, samples, took, triangles, camera } => {
                 if self.home_camera.is_none() {
                     self.home_camera = Some(camera);
                 }
@@ -338,7 +340,8 @@ impl App {
                     return;
                 }
                 let settled = exact && generation == self.generation;
-                self.shown = Some(Shown { generation, image });
+                let size = format!("{}x{}", image.width, image.height);
+                self.shown = Some(Shown { generation, image, scale });
                 self.stats = format!(
                     "{:.1} ms, {triangles} triangles, {samples}x{samples} samples{}",
                     took.as_secs_f64() * 1000.0,
@@ -347,7 +350,7 @@ impl App {
                 self.present();
                 let what = if exact { "exact" } else { "preview" };
                 self.log(format_args!(
-                    "frame gen={generation} {what}{} samples={samples} render_ms={:.1}",
+                    "frame gen={generation} {what}{} samples={samples} size={size} render_ms={:.1}",
                     if settled { " settled" } else { "" },
                     took.as_secs_f64() * 1000.0
                 ));
@@ -385,14 +388,7 @@ impl App {
         let (w, h) = (size.width as usize, size.height as usize);
         buffer.fill(0);
         if let Some(shown) = &self.shown {
-            let img = &shown.image;
-            let (iw, ih) = (img.width as usize, img.height as usize);
-            for y in 0..h.min(ih) {
-                let row = &img.rgb[y * iw * 3..(y * iw + iw.min(w)) * 3];
-                for (p, c) in buffer[y * w..y * w + iw.min(w)].iter_mut().zip(row.chunks_exact(3)) {
-                    *p = (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2]);
-                }
-            }
+            blit(&mut buffer, w, h, &shown.image, shown.scale.max(1) as usize);
         }
         if self.help {
             let mut lines: Vec<String> = hud::KEYS.iter().map(|s| s.to_string()).collect();
@@ -404,6 +400,20 @@ impl App {
             hud::overlay(&mut buffer, w, h, &lines);
         }
         let _ = buffer.present();
+    }
+}
+
+/// Writes `img` into the `w × h` 0RGB buffer from its top-left corner, each
+/// image pixel as `scale × scale` window pixels (nearest), cut to the window.
+fn blit(buffer: &mut [u32], w: usize, h: usize, img: &Image, scale: usize) {
+    let (iw, ih) = (img.width as usize, img.height as usize);
+    let cols = w.min(iw * scale);
+    for y in 0..h.min(ih * scale) {
+        let row = &img.rgb[(y / scale) * iw * 3..][..iw * 3];
+        for (x, p) in buffer[y * w..y * w + cols].iter_mut().enumerate() {
+            let c = &row[(x / scale) * 3..][..3];
+            *p = (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2]);
+        }
     }
 }
 
@@ -463,6 +473,7 @@ impl ApplicationHandler<Done> for App {
                 } else {
                     self.drag = None;
                 }
+                self.worker.dragging(self.drag.is_some());
                 self.log(format_args!("event button {button:?} {state:?}"));
             }
             WindowEvent::CursorMoved { position, .. } => {
@@ -486,5 +497,23 @@ impl ApplicationHandler<Done> for App {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blit_scales_a_preview_up_and_cuts_it_to_the_window() {
+        // 2×1 image: red, green; shown at scale 2 in a 3×3 window.
+        let img = Image { width: 2, height: 1, rgb: vec![255, 0, 0, 0, 255, 0] };
+        let mut buffer = vec![7u32; 9];
+        blit(&mut buffer, 3, 3, &img, 2);
+        let (r, g) = (0xff0000, 0x00ff00);
+        assert_eq!(buffer, [r, r, g, r, r, g, 7, 7, 7]);
+        let mut buffer = vec![7u32; 9];
+        blit(&mut buffer, 3, 3, &img, 1);
+        assert_eq!(buffer, [r, g, 7, 7, 7, 7, 7, 7, 7]);
     }
 }

@@ -1,9 +1,14 @@
 //! The render thread: it draws the latest view asked for (on the rayon
 //! pool), never a queue of them: a request made while a frame is drawing
-//! replaces any request still waiting. A supersampled view is drawn first
-//! with one sample (the preview) and then exactly, unless a newer request
-//! came in between. Finished frames go to the event loop through its
-//! proxy, which wakes it: the loop itself only waits.
+//! replaces any request still waiting. A view that is supersampled, or
+//! whose last exact frame took longer than [`PREVIEW_ABOVE`], is drawn
+//! first as a preview (half the width and height, one sample; the window
+//! shows it scaled up) and then exactly, unless a newer request came in
+//! between. While a drag goes on, the exact frame waits for the input to
+//! pause ([`PAUSE`]) or the button to be let go, so that the next preview
+//! is not held up behind an exact frame that the next move replaces.
+//! Finished frames go to the event loop through its proxy, which wakes
+//! it: the loop itself only waits.
 
 use super::state::{Base, Orbit, Settings, View};
 use crate::frame::Frame;
@@ -14,6 +19,14 @@ use crate::scene::{Camera, Scene, Shading, parse_scene};
 use std::path::PathBuf;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
+
+/// An exact frame slower than this is previewed first (a supersampled one
+/// always is).
+const PREVIEW_ABOVE: Duration = Duration::from_millis(20);
+
+/// During a drag, how long after a preview the exact frame waits for the
+/// next move before it starts.
+const PAUSE: Duration = Duration::from_millis(50);
 
 /// What the event loop asks for.
 pub(super) struct Request {
@@ -35,6 +48,9 @@ pub(super) enum Done {
     Frame {
         generation: u64,
         image: Image,
+        /// Each image pixel covers `scale × scale` window pixels (2 for a
+        /// preview, 1 for an exact frame).
+        scale: u32,
         exact: bool,
         samples: u32,
         took: Duration,
@@ -55,6 +71,8 @@ struct Slot {
     request: Option<Request>,
     save: Option<Save>,
     explain: Option<(View, u32, u32)>,
+    /// A mouse button is held (a drag may be going on).
+    dragging: bool,
     quit: bool,
 }
 
@@ -70,7 +88,7 @@ impl Worker {
         let theirs = Arc::clone(&shared);
         let thread = std::thread::Builder::new()
             .name("lumina-view-render".into())
-            .spawn(move || Drawer { base, meshes, placed: None }.run(&theirs, &send))
+            .spawn(move || Drawer { base, meshes, placed: None, slow: false }.run(&theirs, &send))
             .expect("the render thread starts");
         Worker { shared, thread: Some(thread) }
     }
@@ -93,6 +111,12 @@ impl Worker {
     pub fn explain(&self, view: View, x: u32, y: u32) {
         self.with(|s| s.explain = Some((view, x, y)));
     }
+
+    /// Whether a mouse button is held: while it is, an exact frame waits
+    /// for the input to pause.
+    pub fn dragging(&self, held: bool) {
+        self.with(|s| s.dragging = held);
+    }
 }
 
 impl Drop for Worker {
@@ -110,6 +134,8 @@ struct Drawer {
     base: Base,
     meshes: Meshes,
     placed: Option<(Settings, Frame, Scene)>,
+    /// The last exact frame took longer than [`PREVIEW_ABOVE`].
+    slow: bool,
 }
 
 enum Job {
@@ -142,7 +168,7 @@ impl Drawer {
             };
             let newer = || slot.lock().unwrap().request.is_some();
             match job {
-                Job::Draw(r) => self.draw(r, send, &newer),
+                Job::Draw(r) => self.draw(r, send, &newer, &|| paused(shared)),
                 Job::Save(save) => send(Done::Saved(self.save(&save))),
                 Job::Explain(view, x, y) => match self.frame(&view) {
                     Ok((frame, scene)) if x < frame.image.width && y < frame.image.height => {
@@ -182,27 +208,31 @@ impl Drawer {
         Ok((frame, scene))
     }
 
-    fn draw(&mut self, r: Request, send: &dyn Fn(Done), newer: &dyn Fn() -> bool) {
-        let samples = r.view.samples;
-        // The preview: one sample, when the view has more.
-        let passes: &[bool] = if samples > 1 { &[false, true] } else { &[true] };
-        for &exact in passes {
-            if !exact && newer() {
+    fn draw(&mut self, r: Request, send: &dyn Fn(Done), newer: &dyn Fn() -> bool, paused: &dyn Fn() -> bool) {
+        let preview = r.view.samples > 1 || self.slow;
+        for exact in [false, true] {
+            if !exact && (!preview || newer()) {
                 continue;
             }
             let mut view = r.view.clone();
             if !exact {
                 view.samples = 1;
+                view.size = (view.size.0.div_ceil(2), view.size.1.div_ceil(2));
             }
             let t0 = Instant::now();
             let result = if r.split { self.split(&view) } else { self.image(&view) };
+            let took = t0.elapsed();
+            if exact {
+                self.slow = took > PREVIEW_ABOVE;
+            }
             match result {
                 Ok((image, triangles)) => send(Done::Frame {
                     generation: r.generation,
                     image,
+                    scale: if exact { 1 } else { 2 },
                     exact,
                     samples: view.samples,
-                    took: t0.elapsed(),
+                    took,
                     triangles,
                     camera: self.camera(),
                 }),
@@ -211,7 +241,7 @@ impl Drawer {
                     return;
                 }
             }
-            if newer() {
+            if newer() || (!exact && !paused()) {
                 return;
             }
         }
@@ -262,6 +292,21 @@ impl Drawer {
         crate::output::write_png(&save.png, &image).map_err(|e| e.to_string())?;
         Ok(format!("lumina render {} -o {}", shell_word(&save.toml), shell_word(&save.png)))
     }
+}
+
+/// Waits, while a button is held, until the input pauses: [`PAUSE`] with
+/// no newer request. False if a newer request came (or the window quits).
+fn paused((slot, wake): &(Mutex<Slot>, Condvar)) -> bool {
+    let until = Instant::now() + PAUSE;
+    let mut s = slot.lock().unwrap();
+    while s.dragging && s.request.is_none() && !s.quit {
+        let left = until.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            break;
+        }
+        s = wake.wait_timeout(s, left).unwrap().0;
+    }
+    s.request.is_none() && !s.quit
 }
 
 /// A path as one shell word.
