@@ -418,3 +418,19 @@ fn q_and_the_close_button_exit_0_and_a_stale_wayland_display_falls_back() {
     v.wait_for("event close");
     assert_eq!(v.exit_code(), 0);
 }
+
+#[test]
+fn t_shows_the_hud_at_the_cursor_and_hides_it_again() {
+    let Some(x) = Xvfb::start() else { return };
+    let v = Viewer::open(&x, &bunny(), &[]);
+    let home = render(&[]);
+    v.shows(&home);
+    v.press("t");
+    let hud = v.changes_from(&home);
+    // The lighting terms follow the cursor.
+    let id = &v.win.id;
+    assert!(x.tool("xdotool", &["mousemove", "--window", id, "120", "100"]).status.success());
+    v.changes_from(&hud);
+    v.press("t");
+    v.shows(&home);
+}

@@ -92,6 +92,7 @@ pub(super) fn run(args: ViewArgs) -> Result<(), CliError> {
             .is_some_and(|l| matches!(l.light.kind, crate::lighting::LightKind::Point { .. })),
         split: false,
         help: false,
+        hud: false,
         light_mode: false,
         generation: 0,
         shown: None,
@@ -157,6 +158,9 @@ struct App {
     scene_light_is_point: bool,
     split: bool,
     help: bool,
+    /// `t`: the frame's time and triangles, and the lighting terms at the
+    /// cursor.
+    hud: bool,
     /// `l`: the next left drag moves the first light.
     light_mode: bool,
     generation: u64,
@@ -164,7 +168,8 @@ struct App {
     cursor: PhysicalPosition<f64>,
     drag: Option<Drag>,
     modifiers: ModifiersState,
-    /// The `--debug-pixel` report at the cursor (with the help overlay).
+    /// The `--debug-pixel` report at the cursor (with the help overlay or
+    /// the HUD).
     explained: Option<String>,
     /// Why the window closed with an error.
     error: Option<String>,
@@ -189,7 +194,7 @@ impl App {
     fn redraw(&mut self) {
         self.generation += 1;
         self.worker.draw(Request { generation: self.generation, view: self.view.clone(), split: self.split });
-        if self.help {
+        if self.help || self.hud {
             self.explain();
         }
     }
@@ -265,10 +270,14 @@ impl App {
                 self.light_mode = !self.light_mode;
                 changed = false;
             }
-            "h" => {
-                self.help = !self.help;
+            "h" | "t" => {
+                if name == "h" {
+                    self.help = !self.help;
+                } else {
+                    self.hud = !self.hud;
+                }
                 changed = false;
-                if self.help {
+                if self.help || self.hud {
                     self.explain();
                 }
                 if let Some(w) = &self.window {
@@ -365,7 +374,7 @@ impl App {
             }
             Done::Explained(report) => {
                 self.explained = Some(report);
-                if self.help {
+                if self.help || self.hud {
                     self.present();
                 }
             }
@@ -376,7 +385,8 @@ impl App {
         }
     }
 
-    /// Blits the image shown (and the help overlay) to the window.
+    /// Blits the image shown (and the help overlay or the HUD) to the
+    /// window.
     fn present(&mut self) {
         let Some(win) = &mut self.window else { return };
         let size = win.window.inner_size();
@@ -398,6 +408,19 @@ impl App {
                 lines.extend(report.lines().map(hud::compact));
             }
             hud::overlay(&mut buffer, w, h, &lines);
+        } else if self.hud {
+            let stats = [self.stats.clone()];
+            let (_, sh) = hud::box_size(&stats);
+            hud::overlay_at(&mut buffer, w, h, (0, h.saturating_sub(sh)), &stats);
+            if let Some(report) = self.explained.as_deref().filter(|_| !self.split) {
+                // Beside the cursor, kept inside the window.
+                let lines = hud::terms(report);
+                let (bw, bh) = hud::box_size(&lines);
+                let (cx, cy) = (self.cursor.x.max(0.0) as usize + 16, self.cursor.y.max(0.0) as usize + 16);
+                let x = if cx + bw <= w { cx } else { cx.saturating_sub(bw + 32) };
+                let y = if cy + bh <= h { cy } else { h.saturating_sub(bh) };
+                hud::overlay_at(&mut buffer, w, h, (x, y), &lines);
+            }
         }
         let _ = buffer.present();
     }
@@ -480,7 +503,7 @@ impl ApplicationHandler<Done> for App {
                 self.cursor = position;
                 if self.drag.is_some() {
                     self.dragged(position);
-                } else if self.help {
+                } else if self.help || self.hud {
                     self.explain();
                 }
             }
