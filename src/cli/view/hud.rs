@@ -43,7 +43,9 @@ pub(super) fn terms(report: &str) -> Vec<String> {
         let named =
             |name: &str| format!("{}{name:<9}{}", " ".repeat(line.len() - t.len()).get(4..).unwrap_or(""), rgb());
         if t.starts_with("pixel") {
-            out.push(compact(t.split(": [[").next().unwrap_or(t)));
+            // The pixel alone (not which of its samples), to keep the box narrow.
+            let head = t.split(": [[").next().unwrap_or(t);
+            out.push(compact(head.split(", sample").next().unwrap_or(head)));
         } else if t.starts_with("vertex 2:") {
             out.push("(vertices 2 and 3 likewise)".into());
             break;
@@ -113,7 +115,7 @@ mod tests {
 
     #[test]
     fn terms_keep_each_light_and_its_three_terms() {
-        let report = "pixel (3, 4): [[object]] #1 (bunny.obj), triangle 7, front face, depth 0.5\n\
+        let report = "pixel (3, 4), sample (6, 8) of its 2×2: [[object]] #1 (bunny.obj), triangle 7, front face, depth 0.5\n\
             \x20 barycentric coordinates (0.2000, 0.3000, 0.5000)\n\
             \x20 phong: position and normal interpolated\n\
             \x20   p (0.0000, 1.0000, 2.0000), n (0.0000, 0.0000, 1.0000)\n\
