@@ -22,11 +22,13 @@ for _ in $(seq "$rounds"); do
     for bin in "$@"; do
         log=$("$bin" render "$scene" --bench "$frames" --threads "$threads" --timings -o "$out/ab.png" 2>&1)
         frame=$(grep -o 'median=[0-9.]*' <<<"$log" | cut -d= -f2)
-        stages=$(grep 'vertex stage' <<<"$log" | head -1 | grep -o '[0-9.]* ms' | tr -d ' ms' | tr '\n' ' ')
+        line=$(grep 'vertex stage' <<<"$log" | head -1)
+        stage() { grep -o "$1 [0-9.]* ms" <<<"$line" | grep -o '[0-9.]*' || echo 0; }
+        stages="$(stage 'vertex stage') $(stage 'setup and binning') $(stage 'rasterization') $(stage 'shading') $(stage 'occlusion test')"
         echo "$bin $frame $stages"
     done
 done | awk '
     { k = $1; seen[k] = 1; all[k] = all[k] " " $2
-      for (j = 2; j <= 6; j++) if (!((k, j) in m) || $j < m[k, j]) m[k, j] = $j }
-    END { for (k in seen) printf "%s\n  frame %s ms | vertex %s, setup %s, rasterization %s, shading %s ms\n  frames:%s\n",
-                                   k, m[k, 2], m[k, 3], m[k, 4], m[k, 5], m[k, 6], all[k] }'
+      for (j = 2; j <= 7; j++) if (!((k, j) in m) || $j < m[k, j]) m[k, j] = $j }
+    END { for (k in seen) printf "%s\n  frame %s ms | vertex %s, setup %s, rasterization %s, shading %s, occlusion test %s ms\n  frames:%s\n",
+                                   k, m[k, 2], m[k, 3], m[k, 4], m[k, 5], m[k, 6], m[k, 7], all[k] }'

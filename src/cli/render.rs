@@ -303,19 +303,6 @@ fn print_stages(s: crate::raster::tiled::Stages) {
         ms(s.rasterization),
         ms(s.shading)
     );
-    let c = s.culling;
-    let share = |n: usize| if c.triangles == 0 { 0.0 } else { 100.0 * n as f64 / c.triangles as f64 };
-    eprintln!(
-        "lumina:   {} triangles in {} clusters; culled by frustum {} clusters ({} triangles), by cone {} ({}); set up {} triangles ({:.1} %)",
-        c.triangles,
-        c.clusters,
-        c.frustum.0,
-        c.frustum.1,
-        c.cone.0,
-        c.cone.1,
-        c.set_up,
-        share(c.set_up)
-    );
 }
 
 /// The median of each stage over `frames` (a single frame's noise, on a
@@ -333,8 +320,6 @@ fn median_stages(frames: &[crate::raster::tiled::Stages]) -> crate::raster::tile
         setup_and_binning: median(|s| s.setup_and_binning),
         rasterization: median(|s| s.rasterization),
         shading: median(|s| s.shading),
-        // The same in every frame of one view.
-        culling: frames.first().map(|s| s.culling).unwrap_or_default(),
     }
 }
 

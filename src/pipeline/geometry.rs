@@ -2,7 +2,6 @@
 //! space, with the object's materials resolved. This is what a GPU driver
 //! would upload once; the frame ([`crate::Frame`]) reads it.
 
-use super::clusters::{Cluster, clusters};
 use crate::lighting::{Color, Environment, Material, MaterialPatch, Spectra, Terms, VertexTerms};
 use crate::mesh::{Mesh, NO_MATERIAL, NO_NORMAL, NO_UV, computed_normals};
 use crate::scene::{Cull, Interpolation, NormalsMode, Object, Shading};
@@ -50,9 +49,6 @@ pub struct ObjectGeometry {
     pub uvs: Vec<[f32; 2]>,
     /// How the object's textures are filtered.
     pub filter: Filter,
-    /// The triangles' clusters, for culling whole runs of them (empty:
-    /// none is culled by its cluster).
-    pub clusters: Vec<Cluster>,
 }
 
 /// A vertex's position and unit normal, in one 32-byte record.
@@ -194,9 +190,7 @@ impl ObjectGeometry {
             (Some(c), true) => (0..vertices).into_par_iter().map(|v| c[key(v).0 as usize]).collect(),
             _ => Vec::new(),
         };
-        let clusters = clusters(&positions, &triangles);
         ObjectGeometry {
-            clusters,
             positions,
             normals,
             colors,

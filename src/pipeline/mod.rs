@@ -21,7 +21,6 @@
 //! and [`crate::frame::Frame`] drives them for a frame.
 
 pub mod clip;
-pub mod clusters;
 pub mod geometry;
 pub mod setup;
 pub mod shader;

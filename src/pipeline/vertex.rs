@@ -456,7 +456,6 @@ mod tests {
             surface: Vec::new(),
             uvs: Vec::new(),
             filter: Default::default(),
-            clusters: Vec::new(),
             terms: Vec::new(),
             vertex_terms: Default::default(),
             colors: if colored {

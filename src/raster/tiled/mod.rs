@@ -10,9 +10,14 @@
 //! 3. **Rasterization** (`tile`), in parallel over bands of tiles, each
 //!    tile owned by one worker: the tile's triangles, in draw order, update
 //!    a tile-local depth buffer and a visibility buffer that records which
-//!    triangle won each sample. Coverage, depth and barycentrics come from
-//!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
-//!    methods as the reference rasterizer, so the two agree exactly.
+//!    triangle won each sample. Taken in another order (the tests' hook,
+//!    `Workspace::orders`), a depth equal to the one there is noted as a tie
+//!    and settled once the tile's triangles are in, for the triangle first
+//!    in the mesh's order: the image is then the same bytes as in the
+//!    mesh's order, as a unit test checks. Coverage, depth and
+//!    barycentrics come from the same
+//!    [`SetupTriangle`](crate::pipeline::setup::SetupTriangle) methods as
+//!    the reference rasterizer, so the two agree exactly.
 //! 4. **Shading** (`shade`), per tile, once per visible sample, the
 //!    lighting equation on 32 or 64 samples at a time, into a tile buffer
 //!    streamed out to the framebuffer. A triangle whose material reads
@@ -25,7 +30,6 @@
 //! shading at rasterization time would light each pixel about twice.
 
 mod bin;
-mod cull;
 mod setup8;
 mod shade;
 mod slabs;
@@ -57,11 +61,10 @@ pub struct Workspace {
     slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
     vertices: Vec<VertexBuffers>,
-    /// Per object, the runs of its triangles that its clusters' tests left.
+    /// Per object, the ranges of its order of processing to set up.
     runs: Vec<Vec<std::ops::Range<usize>>>,
     /// Per object, an order to process all of its triangles in, instead of
-    /// the mesh's order less the culled clusters (for the tests that the
-    /// image does not depend on it).
+    /// the mesh's (for the tests that the image does not depend on it).
     #[cfg(test)]
     pub(crate) orders: Vec<Vec<u32>>,
 }
@@ -75,11 +78,7 @@ pub struct Stages {
     pub setup_and_binning: Duration,
     pub rasterization: Duration,
     pub shading: Duration,
-    /// What the clusters' tests dropped, and how many triangles were set up.
-    pub culling: Culling,
 }
-
-pub use cull::Culling;
 
 /// One object's vertex-stage output buffers, kept between frames.
 type VertexBuffers = (Vec<WinVertex>, Vec<u8>, Vec<[Color; 2]>);
@@ -197,13 +196,11 @@ fn draw_bands<'o>(
         })
         .collect();
     let vertex = start.elapsed();
-    let view = cull::View::new(clip_from_world, w, h);
-    let mut culling = Culling::default();
     let mut runs = std::mem::take(&mut workspace.runs);
     runs.resize_with(objects.len(), Vec::new);
     for (g, runs) in objects.iter().zip(&mut runs) {
         runs.clear();
-        cull::surviving_runs(g, &view, runs, &mut culling);
+        runs.extend((!g.triangles.is_empty()).then_some(0..g.triangles.len()));
     }
     #[cfg(test)]
     let vertices = ordered(vertices, &workspace.orders, &mut runs);
@@ -215,9 +212,11 @@ fn draw_bands<'o>(
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let any_colored = vertices.iter().any(|v| v.colored);
     let any_textured = vertices.iter().any(|v| v.textured);
+    let in_mesh_order = vertices.iter().all(|v| v.order.is_none());
     out.enumerate().for_each_init(
         || (tile::Scratch::default(), shade::ShadeScratch::default()),
         |(scratch, shade_scratch), (band, mut out)| {
+            scratch.ties.noting = !in_mesh_order;
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
                 let t0 = Instant::now();
@@ -248,7 +247,6 @@ fn draw_bands<'o>(
         setup_and_binning,
         rasterization: Duration::from_nanos(raster_ns.into_inner()),
         shading: Duration::from_nanos(shade_ns.into_inner()),
-        culling,
     }
 }
 

@@ -52,7 +52,7 @@ pub(super) struct Scratch {
     pub drawn: Vec<Drawn>,
     /// The samples where a triangle's depth equalled the depth there, to be
     /// settled once the tile's triangles are all in ([`settle_ties`]).
-    ties: Vec<Tie>,
+    pub ties: Ties,
     /// Whether `depth` and `visible` hold their cleared values: after a
     /// tile in which no triangle won a sample (every depth test writes back
     /// the old values where it fails), so the next tile need not clear them.
@@ -67,7 +67,7 @@ const SCRATCH_SAMPLES: usize = TILE * TILE + 3 * TILE + LANES;
 impl Default for Scratch {
     fn default() -> Self {
         let (depth, visible) = (Box::new([1.0; SCRATCH_SAMPLES]), Box::new([NONE; SCRATCH_SAMPLES]));
-        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new(), ties: Vec::new(), clean: true }
+        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new(), ties: Ties::default(), clean: true }
     }
 }
 
@@ -84,12 +84,25 @@ struct Tie {
     z: f32,
 }
 
-/// Notes the ties of a depth test: lanes `bits` of eight depths `z` of
-/// triangle `id`, from sample `local`, in a run of eight or (`two_rows`)
-/// four and the four below them. Rare (overlapping faces), so out of line.
+/// A tile's ties, noted only where its triangles come in another order
+/// than the mesh's: in the mesh's order the first drawn already wins.
+#[derive(Default)]
+pub(super) struct Ties {
+    pub noting: bool,
+    list: Vec<Tie>,
+}
+
+/// Notes the ties of a depth test, if `ties` is noting: lanes `bits` of
+/// eight depths `z` of triangle `id`, from sample `local`, in a run of
+/// eight or (`two_rows`) four and the four below them. Rare (overlapping
+/// faces), so out of line.
 #[cold]
 #[inline(never)]
-fn note_ties(ties: &mut Vec<Tie>, local: usize, two_rows: bool, bits: u32, z: [f32; LANES], id: u32) {
+fn note_ties(ties: &mut Ties, local: usize, two_rows: bool, bits: u32, z: [f32; LANES], id: u32) {
+    if !ties.noting {
+        return;
+    }
+    let ties = &mut ties.list;
     for (i, &z) in z.iter().enumerate().filter(|&(i, _)| bits & (1 << i) != 0) {
         let sample = if two_rows && i >= 4 { local + TILE + i - 4 } else { local + i };
         ties.push(Tie { sample: sample as u32, drawn: id, z });
@@ -112,7 +125,8 @@ fn settle_ties(scratch: &mut Scratch, chunks: &[Chunk], drawn: &[Drawn]) {
         let chunk = &chunks[d.chunk as usize];
         (chunk.object, chunk.mesh_triangle(d.triangle as usize))
     };
-    for tie in scratch.ties.drain(..) {
+    let mut list = std::mem::take(&mut scratch.ties.list);
+    for tie in list.drain(..) {
         let s = tie.sample as usize;
         let winner = scratch.visible[s];
         if winner != NONE
@@ -122,6 +136,7 @@ fn settle_ties(scratch: &mut Scratch, chunks: &[Chunk], drawn: &[Drawn]) {
             scratch.visible[s] = tie.drawn;
         }
     }
+    scratch.ties.list = list;
 }
 
 kernel! { avx512;
@@ -187,7 +202,7 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
         this = following;
     }
     drawn.truncate(count);
-    if !scratch.ties.is_empty() {
+    if !scratch.ties.list.is_empty() {
         settle_ties(scratch, chunks, &drawn);
     }
     scratch.clean = count == 0;
@@ -556,7 +571,7 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
 unsafe fn depth_test_2x4_avx2(
     depth: *mut f32,
     visible: *mut f32,
-    ties: &mut Vec<Tie>,
+    ties: &mut Ties,
     local: usize,
     inside: std::arch::x86_64::__m256,
     z: std::arch::x86_64::__m256,
