@@ -12,7 +12,6 @@ use crate::wide::stream_line_avx;
 use crate::wide::{LANES, kernel, prefetch_at, stream_fence, stream_line, transpose_4x8};
 use glam::{Mat4, Vec3};
 use rayon::prelude::*;
-use std::ops::Range;
 use std::sync::Arc;
 
 /// Triangles per chunk of setup work. Fixed, so that binning (and so the
@@ -79,7 +78,7 @@ const BLOCK: usize = 64;
 const NO_BLOCK: u32 = u32::MAX;
 
 /// The set-up and binned triangles of one contiguous run of one object's
-/// triangles in their order of processing ([`ObjectVertices::order`]).
+/// triangles.
 ///
 /// Each record is written once, straight into the bins of the tiles its
 /// bounds touch: a tile's bin is a chain of blocks of [`BLOCK`] records
@@ -91,6 +90,8 @@ const NO_BLOCK: u32 = u32::MAX;
 #[derive(Default)]
 pub(super) struct Chunk {
     pub object: usize,
+    /// The object's triangle the chunk's range starts at.
+    pub first: usize,
     /// The blocks, [`SLAB_BLOCKS`] to a slab: slot `i` is record `i % SLAB`
     /// of slab `i / SLAB`, and block `b` holds the [`BLOCK`] slots from
     /// `b * BLOCK`. Kept from frame to frame, so that their pages are not
@@ -170,13 +171,6 @@ impl Chunk {
     pub fn records_in(&self, i: usize) -> (&RasterTriangle, &ShadingKey) {
         let slab = self.slabs.get(i / SLAB);
         (&slab.raster[i % SLAB], &slab.keys[i % SLAB])
-    }
-
-    /// The index in its object of the mesh triangle that the record in slot
-    /// `i` is (or is a clipped piece of).
-    pub fn mesh_triangle(&self, i: usize) -> u32 {
-        let key = self.records_in(i).1;
-        key.triangle().unwrap_or_else(|| self.piece_triangles[key.piece().expect("a piece")])
     }
 
     /// The `len` records from slot `start`, of one block.
@@ -283,65 +277,35 @@ impl Chunk {
     }
 }
 
-/// Sets up and bins the triangles `runs` of every object (per object,
-/// ranges of its order of processing), into `chunks` (whose memory is
-/// reused: fresh pages cost more than the copy into them, 10 % of a dragon
-/// frame).
+/// Sets up and bins every triangle of every object, in draw order, into
+/// `chunks` (whose memory is reused: fresh pages cost more than the copy
+/// into them, 10 % of a dragon frame).
 pub(super) fn bin_all(
     chunks: &mut Vec<Chunk>,
     pool: &Arc<SlabPool>,
     objects: &[ObjectVertices],
-    runs: &[Vec<Range<usize>>],
     grid: &Grid,
     clip_from_world: Mat4,
 ) {
-    let work = chunk_work(runs);
+    let mut work = Vec::new();
+    for (o, obj) in objects.iter().enumerate() {
+        let n = obj.geometry.triangles.len();
+        work.extend((0..n.div_ceil(CHUNK)).map(|c| (o, c * CHUNK..((c + 1) * CHUNK).min(n))));
+    }
     // Bins far larger than the caches are written with streaming stores
     // (the stores then need not read each line first: setup and binning of
     // the dragon 38 -> 33 ms); bins that fit are written normally, so that
     // they are still in cache when the tiles read them (the bunny's frame
     // measured 10 % slower streamed).
-    let triangles: usize = runs.iter().flatten().map(|r| r.len()).sum();
+    let triangles: usize = objects.iter().map(|o| o.geometry.triangles.len()).sum();
     let stream = triangles * (size_of::<RasterTriangle>() + size_of::<ShadingKey>()) > STREAM_ABOVE_BYTES;
     chunks.truncate(work.len());
     pool.settle();
     chunks.resize_with(work.len(), || Chunk::new(pool));
-    chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, ranges))| {
+    chunks.par_iter_mut().zip(work).for_each(|(chunk, (o, range))| {
         let frame = FrameBinning { objects, grid, clip_from_world, stream };
-        chunk.object = o;
-        chunk.clear(grid.tiles());
-        for range in ranges {
-            set_up_chunk(chunk, &frame, o, range)
-        }
-        stream_fence();
+        set_up_chunk(chunk, &frame, o, range)
     });
-}
-
-/// The runs split into chunks of work of at most [`CHUNK`] triangles, each
-/// a list of ranges of one object's order of processing. Fixed by the runs
-/// alone, not by the threads.
-fn chunk_work(runs: &[Vec<Range<usize>>]) -> Vec<(usize, Vec<Range<usize>>)> {
-    let mut work = Vec::new();
-    for (o, runs) in runs.iter().enumerate() {
-        let (mut ranges, mut size) = (Vec::new(), 0);
-        for run in runs {
-            let mut start = run.start;
-            while start < run.end {
-                let end = run.end.min(start + CHUNK - size);
-                ranges.push(start..end);
-                size += end - start;
-                start = end;
-                if size == CHUNK {
-                    work.push((o, std::mem::take(&mut ranges)));
-                    size = 0;
-                }
-            }
-        }
-        if !ranges.is_empty() {
-            work.push((o, ranges));
-        }
-    }
-    work
 }
 
 /// What setting up any chunk of the frame reads.
@@ -355,8 +319,7 @@ pub(super) struct FrameBinning<'a> {
 }
 
 kernel! { avx512;
-    /// Sets up and bins the triangles `range` of object `o`'s order of
-    /// processing into `chunk`, after what it holds.
+    /// Sets up and bins one chunk: the triangles `range` of object `o`.
     fn set_up_chunk(
         chunk: &mut Chunk,
         frame: &FrameBinning,
@@ -379,9 +342,11 @@ fn set_up_chunk_body<const AVX2: bool>(
     let obj = &objects[o];
     let g = obj.geometry;
     let perspective = g.interpolation == Interpolation::Perspective;
+    chunk.object = o;
+    chunk.first = range.start;
+    chunk.clear(grid.tiles());
     let mut corners = setup8::Corners::default();
-    let order = obj.order.as_deref().map(|order| &order[range.clone()]);
-    let triangles = &g.triangles[if order.is_some() { 0..0 } else { range.clone() }];
+    let triangles = &g.triangles[range.clone()];
     let mut group = range.start;
     while group < range.end {
         let count = (range.end - group).min(LANES);
@@ -392,51 +357,30 @@ fn set_up_chunk_body<const AVX2: bool>(
         // prefetches were a tenth of the setup's instructions. A whole group
         // or none, so that the loop's bounds are static: taken one triangle
         // at a time, the loop's checks added a third to each prefetch.)
-        // The group's triangles (the last one repeated past the chunk's
-        // end), their materials, and their indices in the object.
-        let mut tris = [[0u32; 3]; LANES];
-        let mut materials = [0u32; LANES];
-        let mut index = [0u32; LANES];
-        match order {
-            None => {
-                if let Some(ahead) = triangles.get(at + 2 * LANES..at + 3 * LANES) {
-                    for tri in ahead {
-                        for &v in tri {
-                            prefetch_at(&obj.window, v as usize);
-                        }
-                    }
-                }
-                match triangles.get(at..at + LANES) {
-                    Some(whole) => tris.copy_from_slice(whole),
-                    None => {
-                        for (i, tri) in tris.iter_mut().enumerate() {
-                            *tri = triangles[at + i.min(count - 1)];
-                        }
-                    }
-                }
-                match g.triangle_materials.get(group..group + LANES) {
-                    Some(whole) => materials.copy_from_slice(whole),
-                    None => materials[..count].copy_from_slice(&g.triangle_materials[group..group + count]),
-                }
-                for (i, index) in index.iter_mut().enumerate() {
-                    *index = (group + i) as u32;
-                }
-            }
-            Some(order) => {
-                if let Some(ahead) = order.get(at + 2 * LANES..at + 3 * LANES) {
-                    for &t in ahead {
-                        prefetch_at(&g.triangles, t as usize);
-                    }
-                }
-                for i in 0..LANES {
-                    let t = order[at + i.min(count - 1)];
-                    index[i] = t;
-                    tris[i] = g.triangles[t as usize];
-                    materials[i] = g.triangle_materials[t as usize];
+        if let Some(ahead) = triangles.get(at + 2 * LANES..at + 3 * LANES) {
+            for tri in ahead {
+                for &v in tri {
+                    prefetch_at(&obj.window, v as usize);
                 }
             }
         }
-        // Each corner's eight vertices transposed in registers.
+        // The group's corners into lanes (the last triangle repeated past
+        // the chunk's end), each corner's eight vertices transposed in
+        // registers.
+        let mut tris = [[0u32; 3]; LANES];
+        match triangles.get(at..at + LANES) {
+            Some(whole) => tris.copy_from_slice(whole),
+            None => {
+                for (i, tri) in tris.iter_mut().enumerate() {
+                    *tri = triangles[at + i.min(count - 1)];
+                }
+            }
+        }
+        let mut materials = [0u32; LANES];
+        match g.triangle_materials.get(group..group + LANES) {
+            Some(whole) => materials.copy_from_slice(whole),
+            None => materials[..count].copy_from_slice(&g.triangle_materials[group..group + count]),
+        }
         let mut inv_w = [[1f32; LANES]; 3];
         for k in 0..3 {
             let mut rows = [&obj.window[tris[0][k] as usize]; LANES];
@@ -464,12 +408,12 @@ fn set_up_chunk_body<const AVX2: bool>(
         while lanes != 0 {
             let i = lanes.trailing_zeros() as usize;
             lanes &= lanes - 1;
-            let t = index[i];
+            let t = group + i;
             if scalar & (1 << i) != 0 {
-                set_up_one(chunk, obj, t as usize, grid, clip_from_world, stream);
+                set_up_one(chunk, obj, t, grid, clip_from_world, stream);
             } else {
                 let inv_w = [inv_w[0][i], inv_w[1][i], inv_w[2][i]];
-                let key = ShadingKey::from_word(tris[i], material_words[i], inv_w, t);
+                let key = ShadingKey::from_word(tris[i], material_words[i], inv_w, (t - range.start) as u32);
                 let r = set.raster(i);
                 match set.tile(i) {
                     Some(tile) => chunk.append_to::<AVX2>(tile, stream, &r, &key),
@@ -479,6 +423,7 @@ fn set_up_chunk_body<const AVX2: bool>(
         }
         group += count;
     }
+    stream_fence();
 }
 
 /// The scalar setup of triangle `t`: a large one, or one that needs
@@ -504,7 +449,8 @@ fn set_up_one(chunk: &mut Chunk, obj: &ObjectVertices, t: usize, grid: &Grid, cl
         let s = setup_footprint(&f, win, [Vec3::X, Vec3::Y, Vec3::Z], perspective);
         let inv_w = if perspective { win.map(|v| v.inv_w) } else { [1.0; 3] };
         let front = s.front;
-        chunk.push(grid, stream, s, ShadingKey::new(tri, material, front, inv_w, t as u32));
+        let offset = (t - chunk.first) as u32;
+        chunk.push(grid, stream, s, ShadingKey::new(tri, material, front, inv_w, offset));
         return;
     }
     let clip = tri.map(|i| clip_from_world * g.positions[i as usize].extend(1.0));

@@ -10,14 +10,9 @@
 //! 3. **Rasterization** (`tile`), in parallel over bands of tiles, each
 //!    tile owned by one worker: the tile's triangles, in draw order, update
 //!    a tile-local depth buffer and a visibility buffer that records which
-//!    triangle won each sample. Taken in another order (the tests' hook,
-//!    `Workspace::orders`), a depth equal to the one there is noted as a tie
-//!    and settled once the tile's triangles are in, for the triangle first
-//!    in the mesh's order: the image is then the same bytes as in the
-//!    mesh's order, as a unit test checks. Coverage, depth and
-//!    barycentrics come from the same
-//!    [`SetupTriangle`](crate::pipeline::setup::SetupTriangle) methods as
-//!    the reference rasterizer, so the two agree exactly.
+//!    triangle won each sample. Coverage, depth and barycentrics come from
+//!    the same [`SetupTriangle`](crate::pipeline::setup::SetupTriangle)
+//!    methods as the reference rasterizer, so the two agree exactly.
 //! 4. **Shading** (`shade`), per tile, once per visible sample, the
 //!    lighting equation on 32 or 64 samples at a time, into a tile buffer
 //!    streamed out to the framebuffer. A triangle whose material reads
@@ -61,12 +56,6 @@ pub struct Workspace {
     slabs: std::sync::Arc<slabs::SlabPool>,
     /// Per object, the vertex stage's output buffers.
     vertices: Vec<VertexBuffers>,
-    /// Per object, the ranges of its order of processing to set up.
-    runs: Vec<Vec<std::ops::Range<usize>>>,
-    /// Per object, an order to process all of its triangles in, instead of
-    /// the mesh's (for the tests that the image does not depend on it).
-    #[cfg(test)]
-    pub(crate) orders: Vec<Vec<u32>>,
 }
 
 /// The last frame's stages. Rasterization and shading run per tile on all
@@ -103,12 +92,6 @@ pub(crate) struct ObjectVertices<'a> {
     /// The object's first triangle in the frame's count of triangles
     /// ([`Aux::id`](crate::framebuffer::Aux::id)).
     pub first_triangle: u32,
-    /// The order to process the object's triangles in (what the chunks'
-    /// ranges index), or `None` for the mesh's order. The image does not depend
-    /// on the order: rasterization keeps each sample's nearest triangle and
-    /// among equally near ones the first in the mesh's order, as drawing in
-    /// that order with a less-than depth test does.
-    pub order: Option<Vec<u32>>,
 }
 
 /// Draws every object into `fb`, writing every sample (the ones no
@@ -183,40 +166,20 @@ fn draw_bands<'o>(
             }
             let colored = !g.colors.is_empty() && g.shading != Shading::Gouraud;
             let textured = !g.uvs.is_empty() && g.materials.iter().any(|m| !m.maps.is_empty());
-            ObjectVertices {
-                geometry: g,
-                window,
-                outcodes,
-                colors,
-                colored,
-                textured,
-                first_triangle: first,
-                order: None,
-            }
+            ObjectVertices { geometry: g, window, outcodes, colors, colored, textured, first_triangle: first }
         })
         .collect();
     let vertex = start.elapsed();
-    let mut runs = std::mem::take(&mut workspace.runs);
-    runs.resize_with(objects.len(), Vec::new);
-    for (g, runs) in objects.iter().zip(&mut runs) {
-        runs.clear();
-        runs.extend((!g.triangles.is_empty()).then_some(0..g.triangles.len()));
-    }
-    #[cfg(test)]
-    let vertices = ordered(vertices, &workspace.orders, &mut runs);
     let grid = bin::Grid::new(w, h);
     let mut chunks = std::mem::take(&mut workspace.chunks);
-    bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &runs, &grid, clip_from_world);
-    workspace.runs = runs;
+    bin::bin_all(&mut chunks, &workspace.slabs, &vertices, &grid, clip_from_world);
     let setup_and_binning = start.elapsed() - vertex;
     let (raster_ns, shade_ns) = (AtomicU64::new(0), AtomicU64::new(0));
     let any_colored = vertices.iter().any(|v| v.colored);
     let any_textured = vertices.iter().any(|v| v.textured);
-    let in_mesh_order = vertices.iter().all(|v| v.order.is_none());
     out.enumerate().for_each_init(
         || (tile::Scratch::default(), shade::ShadeScratch::default()),
         |(scratch, shade_scratch), (band, mut out)| {
-            scratch.ties.noting = !in_mesh_order;
             for tx in 0..grid.tiles_x {
                 let t = grid.tile(tx, band);
                 let t0 = Instant::now();
@@ -248,20 +211,4 @@ fn draw_bands<'o>(
         rasterization: Duration::from_nanos(raster_ns.into_inner()),
         shading: Duration::from_nanos(shade_ns.into_inner()),
     }
-}
-
-/// The objects given the workspace's orders of processing, where it has
-/// them, all of their triangles in that order.
-#[cfg(test)]
-fn ordered<'a>(
-    mut vertices: Vec<ObjectVertices<'a>>,
-    orders: &[Vec<u32>],
-    runs: &mut [Vec<std::ops::Range<usize>>],
-) -> Vec<ObjectVertices<'a>> {
-    for ((v, order), runs) in vertices.iter_mut().zip(orders).zip(runs) {
-        runs.clear();
-        runs.push(0..order.len());
-        v.order = Some(order.clone());
-    }
-    vertices
 }

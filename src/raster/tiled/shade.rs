@@ -235,7 +235,7 @@ fn mesh_triangle(visible: &Visible) -> usize {
     let Visible { chunk, key, .. } = *visible;
     match key.piece() {
         Some(p) => chunk.piece_triangles[p] as usize,
-        None => key.triangle().expect("a whole triangle") as usize,
+        None => chunk.first + key.offset().expect("a whole triangle") as usize,
     }
 }
 

@@ -50,9 +50,6 @@ pub(super) struct Scratch {
     /// Per sample: index into `drawn` of the triangle that won it, or NONE.
     pub visible: Box<[u32; SCRATCH_SAMPLES]>,
     pub drawn: Vec<Drawn>,
-    /// The samples where a triangle's depth equalled the depth there, to be
-    /// settled once the tile's triangles are all in ([`settle_ties`]).
-    pub ties: Ties,
     /// Whether `depth` and `visible` hold their cleared values: after a
     /// tile in which no triangle won a sample (every depth test writes back
     /// the old values where it fails), so the next tile need not clear them.
@@ -67,84 +64,15 @@ const SCRATCH_SAMPLES: usize = TILE * TILE + 3 * TILE + LANES;
 impl Default for Scratch {
     fn default() -> Self {
         let (depth, visible) = (Box::new([1.0; SCRATCH_SAMPLES]), Box::new([NONE; SCRATCH_SAMPLES]));
-        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new(), ties: Ties::default(), clean: true }
+        Scratch { runs: Vec::new(), depth, visible, drawn: Vec::new(), clean: true }
     }
-}
-
-/// A sample where a triangle's depth equalled the depth already there. Of
-/// two equally near triangles the one first in the mesh's order wins, as
-/// drawing in that order with a less-than depth test leaves it; the tiles
-/// may take their triangles in another order, so the depth test leaves the
-/// sample to the one that came first and notes the tie here.
-#[derive(Clone, Copy, Debug)]
-struct Tie {
-    sample: u32,
-    /// The tying triangle's index into `drawn`.
-    drawn: u32,
-    z: f32,
-}
-
-/// A tile's ties, noted only where its triangles come in another order
-/// than the mesh's: in the mesh's order the first drawn already wins.
-#[derive(Default)]
-pub(super) struct Ties {
-    pub noting: bool,
-    list: Vec<Tie>,
-}
-
-/// Notes the ties of a depth test, if `ties` is noting: lanes `bits` of
-/// eight depths `z` of triangle `id`, from sample `local`, in a run of
-/// eight or (`two_rows`) four and the four below them. Rare (overlapping
-/// faces), so out of line.
-#[cold]
-#[inline(never)]
-fn note_ties(ties: &mut Ties, local: usize, two_rows: bool, bits: u32, z: [f32; LANES], id: u32) {
-    if !ties.noting {
-        return;
-    }
-    let ties = &mut ties.list;
-    for (i, &z) in z.iter().enumerate().filter(|&(i, _)| bits & (1 << i) != 0) {
-        let sample = if two_rows && i >= 4 { local + TILE + i - 4 } else { local + i };
-        ties.push(Tie { sample: sample as u32, drawn: id, z });
-    }
-}
-
-/// The lanes of a mask as bits.
-#[inline(always)]
-fn mask_bits(m: M32x8) -> u32 {
-    m.0.iter().enumerate().fold(0, |bits, (i, &lane)| bits | (lane & 1) << i)
-}
-
-/// Settles the tile's ties: a sample whose winner's depth equals a tying
-/// triangle's goes to whichever of the two is first in the mesh's order
-/// (the objects in the scene's order, each one's triangles in its mesh's).
-#[cold]
-#[inline(never)]
-fn settle_ties(scratch: &mut Scratch, chunks: &[Chunk], drawn: &[Drawn]) {
-    let place = |d: Drawn| {
-        let chunk = &chunks[d.chunk as usize];
-        (chunk.object, chunk.mesh_triangle(d.triangle as usize))
-    };
-    let mut list = std::mem::take(&mut scratch.ties.list);
-    for tie in list.drain(..) {
-        let s = tie.sample as usize;
-        let winner = scratch.visible[s];
-        if winner != NONE
-            && scratch.depth[s] == tie.z
-            && place(drawn[tie.drawn as usize]) < place(drawn[winner as usize])
-        {
-            scratch.visible[s] = tie.drawn;
-        }
-    }
-    scratch.ties.list = list;
 }
 
 kernel! { avx512;
-    /// Rasterizes the tile's triangles with a less-than depth test, ties
-    /// settled afterwards: `visible` then names each sample's front-most
-    /// triangle (the first in the mesh's order, on a tie), exactly as
-    /// drawing them in that order would leave it, whatever order they came
-    /// in.
+    /// Rasterizes the tile's triangles, in draw order, with a less-than
+    /// depth test: afterwards `visible` names each sample's front-most
+    /// triangle (the first drawn, on a tie), exactly as drawing them in
+    /// order would leave it.
     pub(super) fn rasterize(scratch: &mut Scratch, chunks: &[Chunk], t: TileRect) {
         rasterize_body::<AVX2>(scratch, chunks, t)
     }
@@ -187,7 +115,6 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
                 prefetch(ahead);
             }
             let id = count as u32;
-            drawn[count] = Drawn { chunk: run.chunk, triangle: (start + k) as u32 };
             let won = if tri.centres != 0 {
                 rasterize_tiny::<AVX2>(scratch, tri, t, id, &lanes)
             } else if tri.is_big() {
@@ -197,14 +124,12 @@ fn rasterize_body<const AVX2: bool>(scratch: &mut Scratch, chunks: &[Chunk], t: 
             } else {
                 rasterize_small::<AVX2>(scratch, tri, t, id, &lanes)
             };
+            drawn[count] = Drawn { chunk: run.chunk, triangle: (start + k) as u32 };
             count += usize::from(won);
         }
         this = following;
     }
     drawn.truncate(count);
-    if !scratch.ties.list.is_empty() {
-        settle_ties(scratch, chunks, &drawn);
-    }
     scratch.clean = count == 0;
     scratch.drawn = drawn;
     scratch.runs = runs;
@@ -224,15 +149,10 @@ fn depth_test<const AVX2: bool>(
     let visible: &mut [u32; LANES] = (&mut scratch.visible[local..local + LANES]).try_into().expect("eight lanes");
     let old = F32s(*depth);
     let pass = covered & z.lt(old);
-    let tie = covered & z.eq(old);
     store_whole::<AVX2, _>(depth, pass.select(z, old).0);
     let winners = pass.select_u32([id; LANES], *visible);
     store_whole::<AVX2, _>(visible, winners);
-    let tied = tie.any();
-    if tied {
-        note_ties(&mut scratch.ties, local, false, mask_bits(tie), z.0, id);
-    }
-    pass.any() | tied
+    pass.any()
 }
 
 /// The depth test of four samples at `local` and the four below them.
@@ -247,18 +167,13 @@ fn depth_test_2x4(scratch: &mut Scratch, local: usize, covered: crate::wide::M32
     visible[4..].copy_from_slice(&scratch.visible[below..below + 4]);
     let old = F32s(old);
     let pass = covered & z.lt(old);
-    let tie = covered & z.eq(old);
-    let tied = tie.any();
-    if tied {
-        note_ties(&mut scratch.ties, local, true, mask_bits(tie), z.0, id);
-    }
     let depth = pass.select(z, old).0;
     let visible = pass.select_u32([id; LANES], visible);
     scratch.depth[local..local + 4].copy_from_slice(&depth[..4]);
     scratch.depth[below..below + 4].copy_from_slice(&depth[4..]);
     scratch.visible[local..local + 4].copy_from_slice(&visible[..4]);
     scratch.visible[below..below + 4].copy_from_slice(&visible[4..]);
-    pass.any() | tied
+    pass.any()
 }
 
 /// Each lane's column and row in a block of four columns by two rows, and
@@ -377,7 +292,7 @@ unsafe fn tiny_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, first: usize
             let byte = _mm256_set1_epi32(((s.centres >> (8 * block)) & 0xff) as i32);
             let inside = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(byte, bit), bit));
             let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
-            won |= depth_test_2x4_avx2(depth, visible, &mut scratch.ties, local, inside, z, id);
+            won |= depth_test_2x4_avx2(depth, visible, local, inside, z, id);
             row = _mm256_add_epi32(row, _mm256_set1_epi32(2));
             local += 2 * TILE;
         }
@@ -544,7 +459,7 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
             let covered = _mm256_and_si256(_mm256_cmpgt_epi32(all, _mm256_set1_epi32(-1)), in_columns);
             let inside = _mm256_castsi256_ps(_mm256_andnot_si256(below, covered));
             let z = _mm256_add_ps(z_row, _mm256_mul_ps(_mm256_cvtepi32_ps(row), dzdy));
-            won |= depth_test_2x4_avx2(depth, visible, &mut scratch.ties, local, inside, z, id);
+            won |= depth_test_2x4_avx2(depth, visible, local, inside, z, id);
             for k in 0..3 {
                 e[k] = _mm256_add_epi32(e[k], step[k]);
             }
@@ -558,9 +473,8 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
 
 /// [`depth_test_2x4`] in AVX2 on the tile buffers `depth` and `visible`
 /// (the winners' indices, as f32 bits), for the narrow and the tiny rows:
-/// the lanes of `inside` where `z` is nearer take `z` and `id`, and those
-/// where it is as near are noted in `ties`. Returns the lanes that won or
-/// tied, as bits.
+/// the lanes of `inside` where `z` is nearer take `z` and `id`. Returns
+/// the lanes that won, as bits.
 ///
 /// # Safety
 /// The CPU must have AVX2, and both rows of four from `local` and from
@@ -571,7 +485,6 @@ unsafe fn narrow_rows_avx2(scratch: &mut Scratch, r: &NarrowRows) -> bool {
 unsafe fn depth_test_2x4_avx2(
     depth: *mut f32,
     visible: *mut f32,
-    ties: &mut Ties,
     local: usize,
     inside: std::arch::x86_64::__m256,
     z: std::arch::x86_64::__m256,
@@ -584,11 +497,6 @@ unsafe fn depth_test_2x4_avx2(
         let (top, bottom) = (depth.add(local), depth.add(local + TILE));
         let old = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(_mm_loadu_ps(top)), _mm_loadu_ps(bottom));
         let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
-        let tie = _mm256_movemask_ps(_mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_EQ_OQ>(z, old)));
-        if tie != 0 {
-            let id = _mm256_cvtsi256_si32(_mm256_castps_si256(id)) as u32;
-            note_ties(ties, local, true, tie as u32, std::mem::transmute::<__m256, [f32; 8]>(z), id);
-        }
         let new = _mm256_blendv_ps(old, z, pass);
         _mm_storeu_ps(top, _mm256_castps256_ps128(new));
         _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
@@ -597,7 +505,7 @@ unsafe fn depth_test_2x4_avx2(
         let new = _mm256_blendv_ps(old, id, pass);
         _mm_storeu_ps(top, _mm256_castps256_ps128(new));
         _mm_storeu_ps(bottom, _mm256_extractf128_ps::<1>(new));
-        _mm256_movemask_ps(pass) | tie
+        _mm256_movemask_ps(pass)
     }
 }
 
@@ -699,7 +607,6 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
             across[k] = _mm256_set1_epi32(s.step_x[k] * 8);
         }
         let (z, dzdx) = (_mm256_set1_ps(s.depth.z), _mm256_set1_ps(s.depth.dzdx));
-        let id_u32 = id;
         let (span, id) = (_mm256_set1_epi32(x1 - x0), _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)));
         let mut won = 0;
         for y in y0..=y1 {
@@ -717,12 +624,6 @@ unsafe fn small_rows_avx2(scratch: &mut Scratch, s: &RasterTriangle, t: TileRect
                 let local = (y - t.y0) as usize * TILE + (x - t.x0) as usize;
                 let old = _mm256_loadu_ps(depth.add(local));
                 let pass = _mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
-                let tie = _mm256_movemask_ps(_mm256_and_ps(inside, _mm256_cmp_ps::<_CMP_EQ_OQ>(z, old)));
-                if tie != 0 {
-                    let z = transmute::<__m256, [f32; 8]>(z);
-                    note_ties(&mut scratch.ties, local, false, tie as u32, z, id_u32);
-                    won |= tie;
-                }
                 // Hidden, so that the blends are not made masked stores (see
                 // `store_whole`).
                 _mm256_storeu_ps(depth.add(local), hidden_ps(_mm256_blendv_ps(old, z, pass)));

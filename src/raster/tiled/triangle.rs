@@ -104,9 +104,8 @@ pub(super) struct ShadingKey {
     /// 1/w at each corner given to setup (the vertices, or a clipped
     /// piece's corners); 1 for screen-linear interpolation.
     pub inv_w: [f32; 3],
-    /// The mesh triangle's index in its object (below 2^31: a mesh of
-    /// 2^31 triangles would take 24 GiB of indices alone), or for a
-    /// clipped piece [`PIECE`] and its index in the chunk's `pieces`.
+    /// The mesh triangle's index counted from its chunk's first, or for
+    /// a clipped piece [`PIECE`] and its index in the chunk's `pieces`.
     index: u32,
 }
 
@@ -122,21 +121,21 @@ unsafe impl Plain for RasterTriangle {}
 unsafe impl Plain for ShadingKey {}
 
 impl ShadingKey {
-    /// The key of the object's mesh triangle `triangle`.
+    /// The key of the triangle `offset` after its chunk's first.
     #[inline(always)]
-    pub fn new(vertices: [u32; 3], material: u32, front: bool, inv_w: [f32; 3], triangle: u32) -> Self {
+    pub fn new(vertices: [u32; 3], material: u32, front: bool, inv_w: [f32; 3], offset: u32) -> Self {
         debug_assert!(material < FRONT, "material indices are below 2^31");
-        debug_assert!(triangle < PIECE, "triangle indices are below 2^31");
+        debug_assert!(offset < PIECE, "offsets are below 2^31");
         let material = material | if front { FRONT } else { 0 };
-        ShadingKey { vertices, material, inv_w, index: triangle }
+        ShadingKey { vertices, material, inv_w, index: offset }
     }
 
     /// [`ShadingKey::new`] with the material and facing given as eight
     /// lanes' words ([`ShadingKey::material_words`]), put together once for
     /// a set-up group instead of once for each kept lane.
     #[inline(always)]
-    pub fn from_word(vertices: [u32; 3], material_word: u32, inv_w: [f32; 3], triangle: u32) -> Self {
-        ShadingKey { vertices, material: material_word, inv_w, index: triangle }
+    pub fn from_word(vertices: [u32; 3], material_word: u32, inv_w: [f32; 3], offset: u32) -> Self {
+        ShadingKey { vertices, material: material_word, inv_w, index: offset }
     }
 
     /// Makes this the key of clipped piece `piece` of the chunk.
@@ -152,10 +151,10 @@ impl ShadingKey {
         (self.index & PIECE != 0).then_some((self.index & !PIECE) as usize)
     }
 
-    /// The mesh triangle's index in its object, for a triangle drawn
-    /// whole.
+    /// The mesh triangle's index counted from its chunk's first, for a
+    /// triangle drawn whole.
     #[inline(always)]
-    pub fn triangle(&self) -> Option<u32> {
+    pub fn offset(&self) -> Option<u32> {
         (self.index & PIECE == 0).then_some(self.index)
     }
 
